@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(vkisect VERSION 0.1.0 DESCRIPTION "Segment and ray intersections on Vulkan compute" LANGUAGES CXX)
+
+option(VKISECT_BUILD_TESTS "Build the vkisect test suite" ${PROJECT_IS_TOP_LEVEL})
+option(VKISECT_BUILD_TOOLS "Build the vkisect command-line tools" ${PROJECT_IS_TOP_LEVEL})
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+find_package(glm CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/VkisectShaders.cmake)
+
+# Warnings for everything vkisect compiles; -ffp-contract=off keeps the C++
+# reference from fusing a*b+c, as the `precise` values in the shaders do.
+add_library(vkisect_build_flags INTERFACE)
+target_compile_options(vkisect_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
+
+add_subdirectory(host)
+if(VKISECT_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(VKISECT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,6 @@
+// vkisect: segment and ray intersections on Vulkan compute shaders.
+#pragma once
+
+#include <vkisect/context.hpp>
+#include <vkisect/error.hpp>
+#include <vkisect/seg2d.hpp>

@@ -1,0 +1,444 @@
+#include "context_impl.hpp"
+
+#include <vkisect/error.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace vkisect {
+namespace {
+
+constexpr const char* validation_layer = "VK_LAYER_KHRONOS_validation";
+
+std::string lower(std::string s)
+{
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+}
+
+std::optional<std::string> requested_device(const ContextOptions& options)
+{
+    if (options.device_name) {
+        return options.device_name;
+    }
+    if (const char* env = std::getenv("VKISECT_DEVICE"); env != nullptr && *env != '\0') {
+        return std::string(env);
+    }
+    return std::nullopt;
+}
+
+bool requested_validation(const ContextOptions& options)
+{
+    if (options.validation) {
+        return *options.validation;
+    }
+    const char* env = std::getenv("VKISECT_VALIDATION");
+    return env != nullptr && std::strcmp(env, "1") == 0;
+}
+
+// Lower is preferred: discrete, integrated, virtual, other, CPU.
+int type_rank(VkPhysicalDeviceType type)
+{
+    switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 4;
+    default: return 3;
+    }
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                     VkDebugUtilsMessageTypeFlagsEXT,
+                                                     const VkDebugUtilsMessengerCallbackDataEXT* data, void* user)
+{
+    auto* impl = static_cast<Context::Impl*>(user);
+    std::string text = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) ? "validation error: " : "validation warning: ";
+    text += data->pMessage != nullptr ? data->pMessage : "(no message)";
+    if (impl->print_validation_messages) {
+        std::fprintf(stderr, "vkisect: %s\n", text.c_str());
+    }
+    std::lock_guard lock(impl->message_mutex);
+    impl->messages.push_back(std::move(text));
+    return VK_FALSE;
+}
+
+struct Candidate {
+    VkPhysicalDevice handle;
+    DeviceInfo info;
+    uint32_t queue_family;
+};
+
+std::vector<Candidate> enumerate(detail::VulkanFunctions& vk, VkInstance instance, const ContextOptions& options)
+{
+    uint32_t count = 0;
+    VK_CHECK(vk.vkEnumeratePhysicalDevices(instance, &count, nullptr));
+    std::vector<VkPhysicalDevice> handles(count);
+    VK_CHECK(vk.vkEnumeratePhysicalDevices(instance, &count, handles.data()));
+    handles.resize(count);
+
+    std::vector<Candidate> candidates;
+    for (VkPhysicalDevice handle : handles) {
+        VkPhysicalDeviceProperties props{};
+        vk.vkGetPhysicalDeviceProperties(handle, &props);
+        uint32_t family_count = 0;
+        vk.vkGetPhysicalDeviceQueueFamilyProperties(handle, &family_count, nullptr);
+        std::vector<VkQueueFamilyProperties> families(family_count);
+        vk.vkGetPhysicalDeviceQueueFamilyProperties(handle, &family_count, families.data());
+        uint32_t compute_family = UINT32_MAX;
+        for (uint32_t i = 0; i < family_count; ++i) {
+            if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) != 0 && families[i].queueCount > 0) {
+                compute_family = i;
+                break;
+            }
+        }
+        Candidate c{handle, {}, compute_family};
+        c.info.name = props.deviceName;
+        c.info.type = props.deviceType;
+        c.info.api_version = props.apiVersion;
+        c.info.driver_version = props.driverVersion;
+        c.info.usable = compute_family != UINT32_MAX && props.apiVersion >= VK_API_VERSION_1_1;
+        candidates.push_back(std::move(c));
+    }
+
+    std::optional<std::string> wanted = requested_device(options);
+    Candidate* best = nullptr;
+    for (Candidate& c : candidates) {
+        if (!c.info.usable) {
+            continue;
+        }
+        if (wanted && lower(c.info.name).find(lower(*wanted)) == std::string::npos) {
+            continue;
+        }
+        if (best == nullptr || type_rank(c.info.type) < type_rank(best->info.type)) {
+            best = &c;
+        }
+    }
+    if (best != nullptr) {
+        best->info.chosen = true;
+    }
+    return candidates;
+}
+
+VkInstance create_instance(detail::VulkanFunctions& vk, bool validation, Context::Impl* messages_to,
+                           VkDebugUtilsMessengerCreateInfoEXT* messenger_info)
+{
+    std::vector<const char*> layers;
+    std::vector<const char*> extensions;
+    if (validation) {
+        uint32_t count = 0;
+        VK_CHECK(vk.vkEnumerateInstanceLayerProperties(&count, nullptr));
+        std::vector<VkLayerProperties> available(count);
+        VK_CHECK(vk.vkEnumerateInstanceLayerProperties(&count, available.data()));
+        bool found = std::any_of(available.begin(), available.begin() + count,
+                                 [](const VkLayerProperties& l) { return std::strcmp(l.layerName, validation_layer) == 0; });
+        if (!found) {
+            throw Error(ErrorCode::layer_missing,
+                        std::string("validation was requested but ") + validation_layer +
+                            " is not installed (Debian package: vulkan-validationlayers)");
+        }
+        layers.push_back(validation_layer);
+        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        *messenger_info = VkDebugUtilsMessengerCreateInfoEXT{};
+        messenger_info->sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
+        messenger_info->messageSeverity =
+            VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+        messenger_info->messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                                      VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                                      VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+        messenger_info->pfnUserCallback = on_validation_message;
+        messenger_info->pUserData = messages_to;
+    }
+    VkApplicationInfo app{};
+    app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
+    app.pApplicationName = "vkisect";
+    app.pEngineName = "vkisect";
+    app.apiVersion = VK_API_VERSION_1_1;
+    VkInstanceCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
+    info.pNext = validation ? messenger_info : nullptr;
+    info.pApplicationInfo = &app;
+    info.enabledLayerCount = static_cast<uint32_t>(layers.size());
+    info.ppEnabledLayerNames = layers.data();
+    info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
+    info.ppEnabledExtensionNames = extensions.data();
+    VkInstance instance = VK_NULL_HANDLE;
+    VK_CHECK(vk.vkCreateInstance(&info, nullptr, &instance));
+    return instance;
+}
+
+std::string device_list(const std::vector<Candidate>& candidates)
+{
+    std::string text;
+    for (const Candidate& c : candidates) {
+        text += (text.empty() ? "" : ", ") + ("'" + c.info.name + "'");
+    }
+    return text.empty() ? "none" : text;
+}
+
+} // namespace
+
+const char* to_string(VkPhysicalDeviceType type)
+{
+    switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
+    default: return "other";
+    }
+}
+
+std::vector<DeviceInfo> Context::list_devices(const ContextOptions& options)
+{
+    detail::VulkanFunctions vk;
+    vk.load_global();
+    VkDebugUtilsMessengerCreateInfoEXT unused{};
+    VkInstance instance = create_instance(vk, false, nullptr, &unused);
+    vk.load_instance(instance);
+    std::vector<DeviceInfo> result;
+    try {
+        for (Candidate& c : enumerate(vk, instance, options)) {
+            result.push_back(std::move(c.info));
+        }
+    } catch (...) {
+        vk.vkDestroyInstance(instance, nullptr);
+        throw;
+    }
+    vk.vkDestroyInstance(instance, nullptr);
+    return result;
+}
+
+Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>())
+{
+    Impl& m = *impl_;
+    m.validation = requested_validation(options);
+    m.print_validation_messages = options.print_validation_messages;
+    m.vk.load_global();
+    VkDebugUtilsMessengerCreateInfoEXT messenger_info{};
+    m.instance = create_instance(m.vk, m.validation, &m, &messenger_info);
+    m.vk.load_instance(m.instance);
+    if (m.validation) {
+        if (m.vk.vkCreateDebugUtilsMessengerEXT == nullptr) {
+            throw Error(ErrorCode::layer_missing, "validation layer loaded without VK_EXT_debug_utils");
+        }
+        VK_CHECK(m.vk.vkCreateDebugUtilsMessengerEXT(m.instance, &messenger_info, nullptr, &m.messenger));
+    }
+
+    std::vector<Candidate> candidates = enumerate(m.vk, m.instance, options);
+    auto chosen = std::find_if(candidates.begin(), candidates.end(), [](const Candidate& c) { return c.info.chosen; });
+    if (chosen == candidates.end()) {
+        if (std::optional<std::string> wanted = requested_device(options)) {
+            throw Error(ErrorCode::device_not_found,
+                        "no usable Vulkan device matches '" + *wanted + "' (devices: " + device_list(candidates) + ")");
+        }
+        throw Error(ErrorCode::no_suitable_device,
+                    "no Vulkan 1.1 device with a compute queue (devices: " + device_list(candidates) +
+                        "; on a machine without a GPU install Mesa lavapipe, Debian package mesa-vulkan-drivers)");
+    }
+    m.physical_device = chosen->handle;
+    m.info = chosen->info;
+    m.queue_family = chosen->queue_family;
+    m.vk.vkGetPhysicalDeviceProperties(m.physical_device, &m.properties);
+    m.vk.vkGetPhysicalDeviceMemoryProperties(m.physical_device, &m.memory_properties);
+
+    float priority = 1.0f;
+    VkDeviceQueueCreateInfo queue_info{};
+    queue_info.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
+    queue_info.queueFamilyIndex = m.queue_family;
+    queue_info.queueCount = 1;
+    queue_info.pQueuePriorities = &priority;
+    VkDeviceCreateInfo device_info{};
+    device_info.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
+    device_info.queueCreateInfoCount = 1;
+    device_info.pQueueCreateInfos = &queue_info;
+    VK_CHECK(m.vk.vkCreateDevice(m.physical_device, &device_info, nullptr, &m.device));
+    m.vk.load_device(m.device);
+    m.vk.vkGetDeviceQueue(m.device, m.queue_family, 0, &m.queue);
+
+    VkCommandPoolCreateInfo pool_info{};
+    pool_info.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool_info.queueFamilyIndex = m.queue_family;
+    VK_CHECK(m.vk.vkCreateCommandPool(m.device, &pool_info, nullptr, &m.command_pool));
+    VkCommandBufferAllocateInfo cb_info{};
+    cb_info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    cb_info.commandPool = m.command_pool;
+    cb_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cb_info.commandBufferCount = 1;
+    VK_CHECK(m.vk.vkAllocateCommandBuffers(m.device, &cb_info, &m.command_buffer));
+    VkFenceCreateInfo fence_info{};
+    fence_info.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+    VK_CHECK(m.vk.vkCreateFence(m.device, &fence_info, nullptr, &m.fence));
+
+    constexpr uint32_t max_pipelines = 16;
+    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, max_pipelines * 8};
+    VkDescriptorPoolCreateInfo dp_info{};
+    dp_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+    dp_info.maxSets = max_pipelines;
+    dp_info.poolSizeCount = 1;
+    dp_info.pPoolSizes = &pool_size;
+    VK_CHECK(m.vk.vkCreateDescriptorPool(m.device, &dp_info, nullptr, &m.descriptor_pool));
+}
+
+Context::~Context() = default;
+
+Context::Impl::~Impl()
+{
+    if (device != VK_NULL_HANDLE) {
+        vk.vkDeviceWaitIdle(device);
+        for (ComputePipeline& p : pipelines) {
+            if (p.pipeline != VK_NULL_HANDLE) {
+                vk.vkDestroyPipeline(device, p.pipeline, nullptr);
+            }
+            if (p.layout != VK_NULL_HANDLE) {
+                vk.vkDestroyPipelineLayout(device, p.layout, nullptr);
+            }
+            if (p.set_layout != VK_NULL_HANDLE) {
+                vk.vkDestroyDescriptorSetLayout(device, p.set_layout, nullptr);
+            }
+        }
+        if (descriptor_pool != VK_NULL_HANDLE) {
+            vk.vkDestroyDescriptorPool(device, descriptor_pool, nullptr);
+        }
+        if (fence != VK_NULL_HANDLE) {
+            vk.vkDestroyFence(device, fence, nullptr);
+        }
+        if (command_pool != VK_NULL_HANDLE) {
+            vk.vkDestroyCommandPool(device, command_pool, nullptr);
+        }
+        vk.vkDestroyDevice(device, nullptr);
+    }
+    if (messenger != VK_NULL_HANDLE) {
+        vk.vkDestroyDebugUtilsMessengerEXT(instance, messenger, nullptr);
+    }
+    if (instance != VK_NULL_HANDLE) {
+        vk.vkDestroyInstance(instance, nullptr);
+    }
+}
+
+const DeviceInfo& Context::device() const { return impl_->info; }
+bool Context::validation_enabled() const { return impl_->validation; }
+
+std::vector<std::string> Context::validation_messages() const
+{
+    std::lock_guard lock(impl_->message_mutex);
+    return impl_->messages;
+}
+
+size_t Context::Impl::message_count() const
+{
+    std::lock_guard lock(message_mutex);
+    return messages.size();
+}
+
+void Context::Impl::throw_if_new_messages(size_t since) const
+{
+    std::lock_guard lock(message_mutex);
+    if (messages.size() > since) {
+        throw Error(ErrorCode::validation_message,
+                    std::to_string(messages.size() - since) + " validation message(s) during the query; first: " +
+                        messages[since]);
+    }
+}
+
+ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> spirv, uint32_t binding_count,
+                                         uint32_t push_constant_bytes)
+{
+    if (pipelines.size() <= id) {
+        pipelines.resize(id + 1);
+    }
+    ComputePipeline& p = pipelines[id];
+    if (p.pipeline != VK_NULL_HANDLE) {
+        return p;
+    }
+    std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
+    for (uint32_t i = 0; i < binding_count; ++i) {
+        bindings[i] = VkDescriptorSetLayoutBinding{i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    }
+    VkDescriptorSetLayoutCreateInfo set_info{};
+    set_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+    set_info.bindingCount = binding_count;
+    set_info.pBindings = bindings.data();
+    VK_CHECK(vk.vkCreateDescriptorSetLayout(device, &set_info, nullptr, &p.set_layout));
+
+    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
+    VkPipelineLayoutCreateInfo layout_info{};
+    layout_info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+    layout_info.setLayoutCount = 1;
+    layout_info.pSetLayouts = &p.set_layout;
+    layout_info.pushConstantRangeCount = 1;
+    layout_info.pPushConstantRanges = &push;
+    VK_CHECK(vk.vkCreatePipelineLayout(device, &layout_info, nullptr, &p.layout));
+
+    VkShaderModuleCreateInfo module_info{};
+    module_info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+    module_info.codeSize = spirv.size_bytes();
+    module_info.pCode = spirv.data();
+    VkShaderModule module = VK_NULL_HANDLE;
+    VK_CHECK(vk.vkCreateShaderModule(device, &module_info, nullptr, &module));
+    VkComputePipelineCreateInfo pipeline_info{};
+    pipeline_info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+    pipeline_info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    pipeline_info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    pipeline_info.stage.module = module;
+    pipeline_info.stage.pName = "main";
+    pipeline_info.layout = p.layout;
+    VkResult result = vk.vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipeline_info, nullptr, &p.pipeline);
+    vk.vkDestroyShaderModule(device, module, nullptr);
+    VK_CHECK(result);
+
+    VkDescriptorSetAllocateInfo alloc{};
+    alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+    alloc.descriptorPool = descriptor_pool;
+    alloc.descriptorSetCount = 1;
+    alloc.pSetLayouts = &p.set_layout;
+    VK_CHECK(vk.vkAllocateDescriptorSets(device, &alloc, &p.set));
+    p.binding_count = binding_count;
+    return p;
+}
+
+void Context::Impl::bind(ComputePipeline& p, std::span<const VkDescriptorBufferInfo> buffers)
+{
+    std::vector<VkWriteDescriptorSet> writes(buffers.size());
+    for (size_t i = 0; i < buffers.size(); ++i) {
+        writes[i] = VkWriteDescriptorSet{};
+        writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        writes[i].dstSet = p.set;
+        writes[i].dstBinding = static_cast<uint32_t>(i);
+        writes[i].descriptorCount = 1;
+        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        writes[i].pBufferInfo = &buffers[i];
+    }
+    vk.vkUpdateDescriptorSets(device, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+}
+
+void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& record)
+{
+    VK_CHECK(vk.vkResetCommandBuffer(command_buffer, 0));
+    VkCommandBufferBeginInfo begin{};
+    begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vk.vkBeginCommandBuffer(command_buffer, &begin));
+    record(command_buffer);
+    // Shader writes become visible to host reads of the mapped memory.
+    VkMemoryBarrier to_host{};
+    to_host.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    to_host.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vk.vkCmdPipelineBarrier(command_buffer, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                            &to_host, 0, nullptr, 0, nullptr);
+    VK_CHECK(vk.vkEndCommandBuffer(command_buffer));
+    VkSubmitInfo submit{};
+    submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &command_buffer;
+    VK_CHECK(vk.vkResetFences(device, 1, &fence));
+    VK_CHECK(vk.vkQueueSubmit(queue, 1, &submit, fence));
+    VK_CHECK(vk.vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
+}
+
+} // namespace vkisect

@@ -1,0 +1,75 @@
+// The inside of vkisect::Context, shared by the backends.
+#pragma once
+
+#include "vulkan_functions.hpp"
+
+#include <vkisect/context.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace vkisect {
+
+// A compute pipeline with its layout: one descriptor set of storage buffers
+// (bindings 0..binding_count-1) and a push-constant block.
+struct ComputePipeline {
+    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    VkDescriptorSet set = VK_NULL_HANDLE; // reused: every submit is waited for before the next update
+    uint32_t binding_count = 0;
+};
+
+struct Context::Impl {
+    detail::VulkanFunctions vk;
+    VkInstance instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice physical_device = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    uint32_t queue_family = 0;
+    VkQueue queue = VK_NULL_HANDLE;
+    VkPhysicalDeviceProperties properties{};
+    VkPhysicalDeviceMemoryProperties memory_properties{};
+    DeviceInfo info;
+    bool validation = false;
+    bool print_validation_messages = true;
+
+    VkCommandPool command_pool = VK_NULL_HANDLE;
+    VkCommandBuffer command_buffer = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    VkDescriptorPool descriptor_pool = VK_NULL_HANDLE;
+    std::vector<ComputePipeline> pipelines; // indexed by the backend's pipeline ids
+
+    // Held for the whole of a query: queue, command buffer and descriptor
+    // sets are single-threaded objects.
+    std::mutex query_mutex;
+
+    mutable std::mutex message_mutex;
+    std::vector<std::string> messages;
+
+    ~Impl();
+
+    // The pipeline for `spirv`, created on first use and kept for the
+    // context's lifetime. Call with query_mutex held.
+    ComputePipeline& pipeline(uint32_t id, std::span<const uint32_t> spirv, uint32_t binding_count,
+                              uint32_t push_constant_bytes);
+
+    // Records with `record` into the context's command buffer, submits, and
+    // waits for completion (all device writes are then visible to the host:
+    // a compute-to-host barrier is appended).
+    void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+
+    // Binds buffers (buffer, offset, range) to the pipeline's set.
+    void bind(ComputePipeline& p, std::span<const VkDescriptorBufferInfo> buffers);
+
+    size_t message_count() const;
+    // Throws Error(validation_message) if messages arrived after index `since`.
+    void throw_if_new_messages(size_t since) const;
+};
+
+} // namespace vkisect

@@ -1,0 +1,101 @@
+#include "gpu_buffer.hpp"
+
+#include <vkisect/error.hpp>
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+namespace vkisect::detail {
+namespace {
+
+uint32_t find_memory_type(const VkPhysicalDeviceMemoryProperties& props, uint32_t allowed, VkDeviceSize bytes)
+{
+    const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    const VkMemoryPropertyFlags preferred[] = {host | VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, host};
+    for (VkMemoryPropertyFlags wanted : preferred) {
+        for (uint32_t i = 0; i < props.memoryTypeCount; ++i) {
+            const VkMemoryType& type = props.memoryTypes[i];
+            if ((allowed & (1u << i)) != 0 && (type.propertyFlags & wanted) == wanted &&
+                props.memoryHeaps[type.heapIndex].size >= bytes) {
+                return i;
+            }
+        }
+    }
+    throw Error(ErrorCode::out_of_memory,
+                "no host-visible, host-coherent memory type can hold a buffer of " + std::to_string(bytes) + " bytes");
+}
+
+} // namespace
+
+GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&context)
+{
+    size_ = std::max<VkDeviceSize>(16, (bytes + 15) / 16 * 16);
+    auto& vk = context.vk;
+    VkBufferCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+    info.size = size_;
+    info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    try {
+        VK_CHECK(vk.vkCreateBuffer(context.device, &info, nullptr, &buffer_));
+        VkMemoryRequirements req{};
+        vk.vkGetBufferMemoryRequirements(context.device, buffer_, &req);
+        VkMemoryAllocateInfo alloc{};
+        alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+        alloc.allocationSize = req.size;
+        alloc.memoryTypeIndex = find_memory_type(context.memory_properties, req.memoryTypeBits, req.size);
+        VK_CHECK(vk.vkAllocateMemory(context.device, &alloc, nullptr, &memory_));
+        VK_CHECK(vk.vkBindBufferMemory(context.device, buffer_, memory_, 0));
+        VK_CHECK(vk.vkMapMemory(context.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+    } catch (...) {
+        release();
+        throw;
+    }
+}
+
+GpuBuffer::~GpuBuffer() { release(); }
+
+GpuBuffer::GpuBuffer(GpuBuffer&& other) noexcept
+    : context_(std::exchange(other.context_, nullptr)), buffer_(std::exchange(other.buffer_, VK_NULL_HANDLE)),
+      memory_(std::exchange(other.memory_, VK_NULL_HANDLE)), size_(std::exchange(other.size_, 0)),
+      mapped_(std::exchange(other.mapped_, nullptr))
+{
+}
+
+GpuBuffer& GpuBuffer::operator=(GpuBuffer&& other) noexcept
+{
+    if (this != &other) {
+        release();
+        context_ = std::exchange(other.context_, nullptr);
+        buffer_ = std::exchange(other.buffer_, VK_NULL_HANDLE);
+        memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
+        size_ = std::exchange(other.size_, 0);
+        mapped_ = std::exchange(other.mapped_, nullptr);
+    }
+    return *this;
+}
+
+void GpuBuffer::release() noexcept
+{
+    if (context_ == nullptr) {
+        return;
+    }
+    auto& vk = context_->vk;
+    if (mapped_ != nullptr) {
+        vk.vkUnmapMemory(context_->device, memory_);
+    }
+    if (buffer_ != VK_NULL_HANDLE) {
+        vk.vkDestroyBuffer(context_->device, buffer_, nullptr);
+    }
+    if (memory_ != VK_NULL_HANDLE) {
+        vk.vkFreeMemory(context_->device, memory_, nullptr);
+    }
+    context_ = nullptr;
+    buffer_ = VK_NULL_HANDLE;
+    memory_ = VK_NULL_HANDLE;
+    mapped_ = nullptr;
+    size_ = 0;
+}
+
+} // namespace vkisect::detail

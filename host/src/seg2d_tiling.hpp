@@ -1,0 +1,48 @@
+// How a 2D query is cut into dispatches that respect a device's limits.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace vkisect::detail {
+
+enum class Seg2DOutput { count, hits, pairs };
+
+struct TilingLimits {
+    uint64_t max_binding_bytes;      // maxStorageBufferRange (or lower)
+    uint64_t max_workgroups_x;       // maxComputeWorkGroupCount[0]
+    uint64_t max_pairs_per_dispatch; // bounds one dispatch's duration
+    uint64_t workgroup_size;         // invocations per workgroup (one A element each)
+};
+
+// One dispatch: A elements [a_begin, a_begin + a_count) against B elements
+// [b_begin, b_begin + b_count). Tiles are ordered by A range, then B range;
+// every tile start is a multiple of `alignment_elements`.
+struct Seg2DTile {
+    uint64_t a_begin, a_count;
+    uint64_t b_begin, b_count;
+    bool first_b_tile; // the first tile of its A range
+};
+
+struct Seg2DTiling {
+    uint64_t a_tile = 0;        // A elements per tile (the last may be shorter)
+    uint64_t b_tile = 0;        // B elements per tile
+    std::vector<Seg2DTile> tiles;
+    uint64_t tested_pairs = 0;  // sum of a_count * b_count (the work, for progress)
+    bool several_b_tiles = false;
+};
+
+// Tile sizes are multiples of alignment_elements (64), so that every bound
+// range starts at a multiple of 64 * 16 bytes (segments) and 64 * 4 bytes
+// (counts), which satisfies any minStorageBufferOffsetAlignment (at most 256).
+// Self queries (A against itself, j > i) start each A range's B ranges at the
+// A range's start. For hits, one A element's hits in one B tile always fit
+// one binding (b_tile * 44 bytes <= max_binding_bytes); for pairs, one tile's
+// kinds do (a_tile * b_tile * 4 bytes).
+Seg2DTiling plan_seg2d_tiles(uint64_t n_a, uint64_t n_b, bool self, Seg2DOutput output, const TilingLimits& limits);
+
+constexpr uint64_t alignment_elements = 64;
+constexpr uint64_t segment_bytes = 16;
+constexpr uint64_t hit_record_bytes = 44;
+
+} // namespace vkisect::detail

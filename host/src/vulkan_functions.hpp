@@ -1,0 +1,89 @@
+// The Vulkan entry points vkisect uses, loaded through vkGetInstanceProcAddr
+// and vkGetDeviceProcAddr (the library is compiled with VK_NO_PROTOTYPES, so
+// no call bypasses this table).
+#pragma once
+
+#include <vulkan/vulkan_core.h>
+
+namespace vkisect::detail {
+
+#define VKISECT_GLOBAL_FUNCTIONS(X)      \
+    X(vkCreateInstance)                  \
+    X(vkEnumerateInstanceLayerProperties) \
+    X(vkEnumerateInstanceExtensionProperties)
+
+#define VKISECT_INSTANCE_FUNCTIONS(X)           \
+    X(vkDestroyInstance)                        \
+    X(vkEnumeratePhysicalDevices)               \
+    X(vkGetPhysicalDeviceProperties)            \
+    X(vkGetPhysicalDeviceQueueFamilyProperties) \
+    X(vkGetPhysicalDeviceMemoryProperties)      \
+    X(vkCreateDevice)                           \
+    X(vkGetDeviceProcAddr)                      \
+    X(vkCreateDebugUtilsMessengerEXT)           \
+    X(vkDestroyDebugUtilsMessengerEXT)
+
+#define VKISECT_DEVICE_FUNCTIONS(X)     \
+    X(vkDestroyDevice)                  \
+    X(vkGetDeviceQueue)                 \
+    X(vkDeviceWaitIdle)                 \
+    X(vkCreateBuffer)                   \
+    X(vkDestroyBuffer)                  \
+    X(vkGetBufferMemoryRequirements)    \
+    X(vkAllocateMemory)                 \
+    X(vkFreeMemory)                     \
+    X(vkBindBufferMemory)               \
+    X(vkMapMemory)                      \
+    X(vkUnmapMemory)                    \
+    X(vkCreateShaderModule)             \
+    X(vkDestroyShaderModule)            \
+    X(vkCreateDescriptorSetLayout)      \
+    X(vkDestroyDescriptorSetLayout)     \
+    X(vkCreatePipelineLayout)           \
+    X(vkDestroyPipelineLayout)          \
+    X(vkCreateComputePipelines)         \
+    X(vkDestroyPipeline)                \
+    X(vkCreateDescriptorPool)           \
+    X(vkDestroyDescriptorPool)          \
+    X(vkAllocateDescriptorSets)         \
+    X(vkUpdateDescriptorSets)           \
+    X(vkCreateCommandPool)              \
+    X(vkDestroyCommandPool)             \
+    X(vkAllocateCommandBuffers)         \
+    X(vkBeginCommandBuffer)             \
+    X(vkEndCommandBuffer)               \
+    X(vkResetCommandBuffer)             \
+    X(vkCmdBindPipeline)                \
+    X(vkCmdBindDescriptorSets)          \
+    X(vkCmdPushConstants)               \
+    X(vkCmdDispatch)                    \
+    X(vkCmdPipelineBarrier)             \
+    X(vkQueueSubmit)                    \
+    X(vkCreateFence)                    \
+    X(vkDestroyFence)                   \
+    X(vkWaitForFences)                  \
+    X(vkResetFences)
+
+struct VulkanFunctions {
+    PFN_vkGetInstanceProcAddr vkGetInstanceProcAddr = nullptr;
+#define VKISECT_DECLARE(name) PFN_##name name = nullptr;
+    VKISECT_GLOBAL_FUNCTIONS(VKISECT_DECLARE)
+    VKISECT_INSTANCE_FUNCTIONS(VKISECT_DECLARE)
+    VKISECT_DEVICE_FUNCTIONS(VKISECT_DECLARE)
+#undef VKISECT_DECLARE
+
+    // The loader's vkGetInstanceProcAddr, then the global functions.
+    void load_global();
+    // Instance functions; vkCreateDebugUtilsMessengerEXT may stay null.
+    void load_instance(VkInstance instance);
+    // Device functions; throws Error if one is missing.
+    void load_device(VkDevice device);
+};
+
+// Throws Error(vulkan_call_failed) naming the call and the source line when
+// `result` is an error. Active in every build type.
+void check(VkResult result, const char* call, const char* file, int line);
+
+} // namespace vkisect::detail
+
+#define VK_CHECK(call) ::vkisect::detail::check((call), #call, __FILE__, __LINE__)

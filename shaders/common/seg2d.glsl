@@ -1,0 +1,201 @@
+// vkisect: 2D segment (or ray) x segment, cross-product method.
+//
+// Source: the project's seed document (after the classic derivation, "How do
+// you detect where two line segments intersect?", Stack Overflow 563198).
+// Segment A runs from p0 to p0 + r, segment B from q0 to q0 + s; their points
+// are p0 + t r and q0 + u s, and with cross(v, w) = v.x w.y - v.y w.x:
+//     d = cross(r, s),  t = cross(q0 - p0, s) / d,  u = cross(q0 - p0, r) / d.
+//
+// Shared by the compute shaders and the C++ reference (see seg2d_types.glsl
+// for the language subset). Contracts:
+// - Every classification is decided without division, on numerators compared
+//   with their denominator after normalising its sign, and every value that
+//   decides is `precise` (no contraction into FMA, no reassociation). Where
+//   every product is exact in float32 (e.g. integer coordinates of magnitude
+//   <= 1000) the kind is exact.
+// - Parameters t, u are numerator / denominator, except that a numerator equal
+//   to 0 or to its denominator gives exactly 0 or 1; a reported endpoint is
+//   the input endpoint itself, bit for bit.
+// - A zero-length segment is a point; a ray with a zero direction is a point.
+// - Inputs must be finite (the host rejects NaN and Inf before dispatch).
+
+#ifndef VKISECT_SEG2D_GLSL
+#define VKISECT_SEG2D_GLSL
+
+#include "seg2d_types.glsl"
+
+float seg2d_cross(vec2 v, vec2 w)
+{
+    precise float c = v.x * w.y - v.y * w.x;
+    return c;
+}
+
+// dot() is written out: a built-in dot may be evaluated with fused operations.
+float seg2d_dot(vec2 v, vec2 w)
+{
+    precise float c = v.x * w.x + v.y * w.y;
+    return c;
+}
+
+// n / d with exact 0 and 1 at the ends (d != 0).
+float seg2d_ratio(float n, float d)
+{
+    precise float q = n / d;
+    return n == 0.0f ? 0.0f : (n == d ? 1.0f : q);
+}
+
+vec2 seg2d_point_at(vec2 p0, vec2 r, float t)
+{
+    precise vec2 x = p0 + t * r;
+    return x;
+}
+
+// Classifies A = [p0, p1] (when a_ray: the ray from p0 through p1, t >= 0)
+// against B = [q0, q1]. Fills kind, t, u, x, y and the *_end fields; a and b
+// are left 0 for the caller. For kinds below SEG2D_KIND_FIRST_HIT every
+// parameter is 0.
+Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
+{
+    Hit2DRecord h;
+    h.a = 0u;
+    h.b = 0u;
+    h.kind = SEG2D_KIND_DISJOINT;
+    h.t = 0.0f;
+    h.u = 0.0f;
+    h.x = 0.0f;
+    h.y = 0.0f;
+
+    precise vec2 r = p1 - p0;
+    precise vec2 s = q1 - q0;
+    precise vec2 qp = q0 - p0;
+    bool a_point = r.x == 0.0f && r.y == 0.0f;
+    bool b_point = s.x == 0.0f && s.y == 0.0f;
+    precise float d = seg2d_cross(r, s);
+    precise float tn = seg2d_cross(qp, s); // t = tn / d
+    precise float un = seg2d_cross(qp, r); // u = un / d
+
+    if (d != 0.0f) {
+        // Seed cases 3 and 4: the lines meet in one point.
+        if (d < 0.0f) {
+            d = -d;
+            tn = -tn;
+            un = -un;
+        }
+        bool t_in = tn >= 0.0f && (a_ray || tn <= d);
+        bool u_in = un >= 0.0f && un <= d;
+        if (t_in && u_in) {
+            bool a_end = tn == 0.0f || (!a_ray && tn == d);
+            bool b_end = un == 0.0f || un == d;
+            h.kind = (a_end || b_end) ? SEG2D_KIND_TOUCH : SEG2D_KIND_CROSS;
+            h.t = seg2d_ratio(tn, d);
+            h.u = seg2d_ratio(un, d);
+            vec2 x = seg2d_point_at(p0, r, h.t);
+            if (a_end) {
+                x = tn == 0.0f ? p0 : p1;
+            }
+            if (b_end) {
+                x = un == 0.0f ? q0 : q1;
+            }
+            h.x = x.x;
+            h.y = x.y;
+        }
+    } else if (a_point && b_point) {
+        if (p0.x == q0.x && p0.y == q0.y) {
+            h.kind = SEG2D_KIND_TOUCH;
+            h.x = p0.x;
+            h.y = p0.y;
+        }
+    } else if (a_point) {
+        // p0 lies on B's line iff cross(q0 - p0, s) == 0.
+        precise float f = -seg2d_dot(qp, s); // u = f / (s.s)
+        precise float ss = seg2d_dot(s, s);
+        if (tn != 0.0f) {
+            h.kind = SEG2D_KIND_DISJOINT;
+        } else if (f >= 0.0f && f <= ss) {
+            h.kind = SEG2D_KIND_TOUCH;
+            h.u = seg2d_ratio(f, ss);
+            h.x = p0.x;
+            h.y = p0.y;
+        } else {
+            h.kind = SEG2D_KIND_COLLINEAR;
+        }
+    } else if (b_point) {
+        // q0 lies on A's line iff cross(q0 - p0, r) == 0.
+        precise float e = seg2d_dot(qp, r); // t = e / (r.r)
+        precise float rr = seg2d_dot(r, r);
+        if (un != 0.0f) {
+            h.kind = SEG2D_KIND_DISJOINT;
+        } else if (e >= 0.0f && (a_ray || e <= rr)) {
+            h.kind = SEG2D_KIND_TOUCH;
+            h.t = seg2d_ratio(e, rr);
+            h.x = q0.x;
+            h.y = q0.y;
+        } else {
+            h.kind = SEG2D_KIND_COLLINEAR;
+        }
+    } else if (un != 0.0f) {
+        // Seed case 2: parallel, on distinct lines.
+        h.kind = SEG2D_KIND_PARALLEL;
+    } else {
+        // Seed case 1: collinear. In units of r.r along A, A covers [0, rr]
+        // (a ray: [0, inf)) and B covers [lo, hi].
+        precise float rr = seg2d_dot(r, r);
+        precise float ss = seg2d_dot(s, s);
+        precise float e0 = seg2d_dot(qp, r);
+        precise vec2 q1p = q1 - p0;
+        precise float e1 = seg2d_dot(q1p, r);
+        bool b_reversed = e1 < e0;
+        float lo = min(e0, e1);
+        float hi = max(e0, e1);
+        // Each end of the shared part is an input endpoint; a B endpoint is
+        // preferred where both coincide, so that its u is exactly 0 or 1.
+        bool start_is_p0 = lo < 0.0f;
+        bool end_is_p1 = !a_ray && hi > rr;
+        float start = start_is_p0 ? 0.0f : lo;
+        float end = end_is_p1 ? rr : hi;
+        if (start > end) {
+            h.kind = SEG2D_KIND_COLLINEAR;
+        } else {
+            h.kind = start == end ? SEG2D_KIND_TOUCH : SEG2D_KIND_OVERLAP;
+            if (start_is_p0) {
+                precise vec2 pq = p0 - q0;
+                h.t = 0.0f;
+                h.u = seg2d_ratio(seg2d_dot(pq, s), ss);
+                h.x = p0.x;
+                h.y = p0.y;
+            } else {
+                vec2 q = b_reversed ? q1 : q0;
+                h.t = seg2d_ratio(lo, rr);
+                h.u = b_reversed ? 1.0f : 0.0f;
+                h.x = q.x;
+                h.y = q.y;
+            }
+            if (end_is_p1) {
+                precise vec2 pq = p1 - q0;
+                h.t_end = 1.0f;
+                h.u_end = seg2d_ratio(seg2d_dot(pq, s), ss);
+                h.x_end = p1.x;
+                h.y_end = p1.y;
+            } else {
+                vec2 q = b_reversed ? q0 : q1;
+                h.t_end = seg2d_ratio(hi, rr);
+                h.u_end = b_reversed ? 0.0f : 1.0f;
+                h.x_end = q.x;
+                h.y_end = q.y;
+            }
+            return h;
+        }
+    }
+    h.t_end = h.t;
+    h.u_end = h.u;
+    h.x_end = h.x;
+    h.y_end = h.y;
+    return h;
+}
+
+bool seg2d_is_hit(uint kind)
+{
+    return kind >= SEG2D_KIND_FIRST_HIT;
+}
+
+#endif

@@ -1,0 +1,58 @@
+// vkisect: 2D segment x segment record layouts and constants.
+//
+// This file is compiled twice: by glslangValidator as part of the compute
+// shaders, and by the C++ host (host/src/shared_glsl.hpp) with GLM types, so
+// the layouts and constants exist exactly once. It must stay in the subset of
+// GLSL 4.50 that is also valid C++20: plain structs of 32-bit scalars (std430
+// then equals the C layout, which host/src/shared_glsl.hpp checks with
+// static_assert), `const uint` constants, no constructors, no out parameters.
+
+#ifndef VKISECT_SEG2D_TYPES_GLSL
+#define VKISECT_SEG2D_TYPES_GLSL
+
+// Pair kinds. The numeric values are part of the public ABI (vkisect::Kind2D).
+// Every value >= SEG2D_KIND_FIRST_HIT is an intersection.
+const uint SEG2D_KIND_DISJOINT = 0u;  // not parallel and not meeting, or a point off the other's line
+const uint SEG2D_KIND_PARALLEL = 1u;  // r x s == 0, on distinct lines
+const uint SEG2D_KIND_COLLINEAR = 2u; // on one line, nothing shared
+const uint SEG2D_KIND_CROSS = 3u;     // one point interior to both
+const uint SEG2D_KIND_TOUCH = 4u;     // one point that is an endpoint of A or of B
+const uint SEG2D_KIND_OVERLAP = 5u;   // collinear, shared part of positive length
+const uint SEG2D_KIND_FIRST_HIT = 3u;
+
+// Seg2DDispatch.flags bits.
+const uint SEG2D_FLAG_A_RAYS = 1u;     // rows of A are rays: t >= 0, unbounded
+const uint SEG2D_FLAG_SELF = 2u;       // A against itself: only pairs with b_index > a_index
+const uint SEG2D_FLAG_ACCUMULATE = 4u; // count kernel adds to the existing counts
+
+// Push constants of every seg2d kernel (std430, 32 bytes).
+struct Seg2DDispatch {
+    uint a_first;   // global index of A element 0 of the bound A range
+    uint a_begin;   // first local A index processed (one invocation per index)
+    uint a_count;   // end of the local A indices processed (exclusive)
+    uint b_first;   // global index of B element 0 of the bound B range
+    uint b_count;   // B elements in this dispatch
+    uint flags;     // SEG2D_FLAG_* bits
+    uint out_base;  // fill kernel: subtracted from each offset (hits of earlier sub-ranges)
+    uint pad0;
+};
+
+// One intersecting pair as written by the fill kernel (std430, 44 bytes).
+// For an overlap, (t, u, x, y) is the start of the shared part (smaller t)
+// and the *_end fields its end; for cross and touch the *_end fields repeat
+// the point.
+struct Hit2DRecord {
+    uint a;
+    uint b;
+    uint kind;
+    float t;
+    float u;
+    float x;
+    float y;
+    float t_end;
+    float u_end;
+    float x_end;
+    float y_end;
+};
+
+#endif

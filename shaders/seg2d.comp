@@ -1,0 +1,94 @@
+#version 450
+// vkisect: 2D segment x segment kernels. One source, three variants chosen at
+// build time with -D (see CMakeLists.txt):
+//   SEG2D_MODE_COUNT  counts[i]  = hits of A element i (plus counts[i] with SEG2D_FLAG_ACCUMULATE)
+//   SEG2D_MODE_FILL   hits[counts[i] - out_base + k] = k-th hit of A element i, in B order
+//   SEG2D_MODE_PAIRS  kinds[i * b_count + j] = kind of pair (i, j), every pair of the tile
+// Indices i, j are local to the bound ranges; Seg2DDispatch gives their
+// global origins. One invocation per A element; B is staged through shared
+// memory in tiles of one workgroup.
+#extension GL_GOOGLE_include_directive : require
+
+#include "common/seg2d.glsl"
+
+#ifndef SEG2D_WORKGROUP_SIZE
+#define SEG2D_WORKGROUP_SIZE 64
+#endif
+
+layout(local_size_x = SEG2D_WORKGROUP_SIZE) in;
+
+// Segments as (x0, y0, x1, y1).
+layout(std430, set = 0, binding = 0) readonly buffer SegmentsA { vec4 seg_a[]; };
+layout(std430, set = 0, binding = 1) readonly buffer SegmentsB { vec4 seg_b[]; };
+
+#if defined(SEG2D_MODE_COUNT)
+layout(std430, set = 0, binding = 2) buffer Counts { uint counts[]; };
+#elif defined(SEG2D_MODE_FILL)
+layout(std430, set = 0, binding = 2) readonly buffer Offsets { uint counts[]; };
+layout(std430, set = 0, binding = 3) writeonly buffer Hits { Hit2DRecord hits[]; };
+#elif defined(SEG2D_MODE_PAIRS)
+layout(std430, set = 0, binding = 2) writeonly buffer Kinds { uint kinds[]; };
+#else
+#error "define one of SEG2D_MODE_COUNT, SEG2D_MODE_FILL, SEG2D_MODE_PAIRS"
+#endif
+
+layout(push_constant) uniform PushConstants { Seg2DDispatch pc; };
+
+shared vec4 tile_b[SEG2D_WORKGROUP_SIZE];
+
+void main()
+{
+    uint i = pc.a_begin + gl_GlobalInvocationID.x;
+    bool in_range = i < pc.a_count;
+    vec4 a = in_range ? seg_a[i] : vec4(0.0f);
+    uint a_global = pc.a_first + i;
+    bool a_ray = (pc.flags & SEG2D_FLAG_A_RAYS) != 0u;
+    bool self = (pc.flags & SEG2D_FLAG_SELF) != 0u;
+
+#if defined(SEG2D_MODE_COUNT)
+    uint n = 0u;
+#elif defined(SEG2D_MODE_FILL)
+    uint out_index = in_range ? counts[i] - pc.out_base : 0u;
+#endif
+
+    for (uint base = 0u; base < pc.b_count; base += SEG2D_WORKGROUP_SIZE) {
+        uint j_load = base + gl_LocalInvocationID.x;
+        if (j_load < pc.b_count) {
+            tile_b[gl_LocalInvocationID.x] = seg_b[j_load];
+        }
+        // The tile is complete before anyone reads it.
+        barrier();
+        if (in_range) {
+            uint tile_count = min(uint(SEG2D_WORKGROUP_SIZE), pc.b_count - base);
+            for (uint k = 0u; k < tile_count; ++k) {
+                uint j = base + k;
+                vec4 b = tile_b[k];
+                Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
+#if defined(SEG2D_MODE_PAIRS)
+                kinds[i * pc.b_count + j] = h.kind;
+#else
+                bool counted = seg2d_is_hit(h.kind) && !(self && pc.b_first + j <= a_global);
+#if defined(SEG2D_MODE_COUNT)
+                n += counted ? 1u : 0u;
+#else
+                if (counted) {
+                    h.a = a_global;
+                    h.b = pc.b_first + j;
+                    hits[out_index] = h;
+                    ++out_index;
+                }
+#endif
+#endif
+            }
+        }
+        // Everyone is done with the tile before it is overwritten.
+        barrier();
+    }
+
+#if defined(SEG2D_MODE_COUNT)
+    if (in_range) {
+        bool accumulate = (pc.flags & SEG2D_FLAG_ACCUMULATE) != 0u;
+        counts[i] = (accumulate ? counts[i] : 0u) + n;
+    }
+#endif
+}
