@@ -1,1 +1,12 @@
+find_package(CLI11 CONFIG REQUIRED)
+find_path(FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h REQUIRED)
 
+# Input parsing and scene generation shared by the tools and the tests.
+add_library(vkisect_tools_common STATIC common/csv_input.cpp common/scenes.cpp)
+target_include_directories(vkisect_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common
+                                                PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
+target_link_libraries(vkisect_tools_common PUBLIC vkisect::vkisect PRIVATE vkisect_build_flags)
+
+add_executable(vkisect_cli cli/main.cpp cli/csv_output.cpp)
+set_target_properties(vkisect_cli PROPERTIES OUTPUT_NAME vkisect RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(vkisect_cli PRIVATE vkisect_tools_common CLI11::CLI11 vkisect_build_flags)

@@ -1,0 +1,168 @@
+#include "scenes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+namespace vkisect::tools {
+namespace {
+
+using Rng = std::mt19937_64;
+
+float uniform(Rng& rng, float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
+int integer(Rng& rng, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
+
+Segment2D from_ints(int x0, int y0, int x1, int y1)
+{
+    return {static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1), static_cast<float>(y1)};
+}
+
+int clamp1000(int v) { return std::clamp(v, -1000, 1000); }
+
+} // namespace
+
+std::vector<Segment2D> uniform_segments(size_t n, uint64_t seed, float max_length)
+{
+    Rng rng(seed);
+    std::vector<Segment2D> out(n);
+    for (Segment2D& s : out) {
+        float x = uniform(rng, 0.0f, 1.0f);
+        float y = uniform(rng, 0.0f, 1.0f);
+        float angle = uniform(rng, 0.0f, 6.2831853f);
+        float length = uniform(rng, 0.0f, max_length);
+        s = {x, y, x + length * std::cos(angle), y + length * std::sin(angle)};
+    }
+    return out;
+}
+
+std::vector<Segment2D> clustered_segments(size_t n, uint64_t seed)
+{
+    Rng rng(seed);
+    const int clusters = 8;
+    std::vector<std::pair<float, float>> centres(clusters);
+    for (auto& c : centres) {
+        c = {uniform(rng, 0.0f, 1.0f), uniform(rng, 0.0f, 1.0f)};
+    }
+    std::normal_distribution<float> spread(0.0f, 0.02f);
+    std::vector<Segment2D> out(n);
+    for (Segment2D& s : out) {
+        auto [cx, cy] = centres[static_cast<size_t>(integer(rng, 0, clusters - 1))];
+        s = {cx + spread(rng), cy + spread(rng), cx + spread(rng), cy + spread(rng)};
+    }
+    return out;
+}
+
+std::vector<Segment2D> offset_segments(size_t n, uint64_t seed)
+{
+    Rng rng(seed);
+    std::vector<Segment2D> out(n);
+    for (Segment2D& s : out) {
+        float x = 1.0e4f + uniform(rng, 0.0f, 4.0f);
+        float y = 1.0e4f + uniform(rng, 0.0f, 4.0f);
+        float angle = uniform(rng, 0.0f, 6.2831853f);
+        float length = uniform(rng, 0.01f, 1.0f);
+        s = {x, y, x + length * std::cos(angle), y + length * std::sin(angle)};
+    }
+    return out;
+}
+
+std::vector<Segment2D> adversarial_integer_segments(size_t n, uint64_t seed)
+{
+    Rng rng(seed);
+    std::vector<Segment2D> out;
+    out.reserve(n);
+    // A small pool of points makes shared endpoints frequent.
+    std::vector<std::pair<int, int>> pool(24);
+    for (auto& p : pool) {
+        p = {integer(rng, -40, 40), integer(rng, -40, 40)};
+    }
+    auto pick = [&] { return pool[static_cast<size_t>(integer(rng, 0, static_cast<int>(pool.size()) - 1))]; };
+    while (out.size() < n) {
+        switch (integer(rng, 0, 7)) {
+        case 0: { // shared endpoints
+            auto [x0, y0] = pick();
+            auto [x1, y1] = pick();
+            out.push_back(from_ints(x0, y0, x1, y1));
+            break;
+        }
+        case 1: { // fan around a centre
+            auto [cx, cy] = pick();
+            int spokes = integer(rng, 3, 8);
+            for (int k = 0; k < spokes && out.size() < n; ++k) {
+                out.push_back(from_ints(cx, cy, clamp1000(cx + integer(rng, -60, 60)), clamp1000(cy + integer(rng, -60, 60))));
+            }
+            break;
+        }
+        case 2: { // T-junction: an endpoint exactly inside another segment
+            int x = integer(rng, -50, 50), y = integer(rng, -50, 50);
+            int dx = integer(rng, -5, 5), dy = integer(rng, -5, 5);
+            int k = integer(rng, 2, 9);
+            int j = integer(rng, 1, k - 1);
+            out.push_back(from_ints(x, y, x + k * dx, y + k * dy));
+            if (out.size() < n) {
+                int ex = x + j * dx, ey = y + j * dy;
+                out.push_back(from_ints(ex, ey, ex + integer(rng, -30, 30), ey + integer(rng, -30, 30)));
+            }
+            break;
+        }
+        case 3: { // collinear family on one lattice line
+            int x = integer(rng, -50, 50), y = integer(rng, -50, 50);
+            int dx = integer(rng, -4, 4), dy = integer(rng, -4, 4);
+            int members = integer(rng, 2, 5);
+            for (int m = 0; m < members && out.size() < n; ++m) {
+                int k0 = integer(rng, -10, 10), k1 = integer(rng, -10, 10);
+                out.push_back(from_ints(x + k0 * dx, y + k0 * dy, x + k1 * dx, y + k1 * dy));
+            }
+            break;
+        }
+        case 4: { // parallel strip
+            int x = integer(rng, -50, 50), y = integer(rng, -50, 50);
+            int dx = integer(rng, -6, 6), dy = integer(rng, -6, 6);
+            int rows = integer(rng, 2, 4);
+            for (int m = 0; m < rows && out.size() < n; ++m) {
+                int ox = -dy * m, oy = dx * m;
+                int len = integer(rng, 1, 6);
+                out.push_back(from_ints(x + ox, y + oy, x + ox + len * dx, y + oy + len * dy));
+            }
+            break;
+        }
+        case 5: { // a point, often on a pool segment's lattice line
+            auto [x0, y0] = pick();
+            auto [x1, y1] = pick();
+            int g = std::max(1, std::abs(std::gcd(x1 - x0, y1 - y0)));
+            int j = integer(rng, -1, g + 1);
+            int px = x0 + j * (x1 - x0) / g, py = y0 + j * (y1 - y0) / g;
+            out.push_back(from_ints(px, py, px, py));
+            break;
+        }
+        case 6: { // extreme magnitudes
+            out.push_back(from_ints(integer(rng, -1000, 1000), integer(rng, -1000, 1000), integer(rng, -1000, 1000),
+                                    integer(rng, -1000, 1000)));
+            break;
+        }
+        default: { // short random lattice segments
+            int x = integer(rng, -50, 50), y = integer(rng, -50, 50);
+            out.push_back(from_ints(x, y, x + integer(rng, -20, 20), y + integer(rng, -20, 20)));
+            break;
+        }
+        }
+    }
+    out.resize(n);
+    return out;
+}
+
+std::vector<Segment2D> default_scene()
+{
+    std::vector<Segment2D> scene = uniform_segments(6000, 1);
+    std::vector<Segment2D> clustered = clustered_segments(2000, 2);
+    scene.insert(scene.end(), clustered.begin(), clustered.end());
+    // The integer cases, scaled into the unit square by a power of two (exact).
+    for (Segment2D s : adversarial_integer_segments(2000, 3)) {
+        const float k = 1.0f / 128.0f;
+        scene.push_back({0.5f + s.x0 * k, 0.5f + s.y0 * k, 0.5f + s.x1 * k, 0.5f + s.y1 * k});
+    }
+    return scene;
+}
+
+} // namespace vkisect::tools

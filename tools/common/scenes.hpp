@@ -1,0 +1,28 @@
+// Generated 2D scenes: the CLI's built-in default scene, and the random and
+// adversarial sets the tests and benchmarks use. Deterministic for a seed.
+#pragma once
+
+#include <vkisect/seg2d.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace vkisect::tools {
+
+// Endpoints uniform in the unit square, lengths up to `max_length`.
+std::vector<Segment2D> uniform_segments(size_t n, uint64_t seed, float max_length = 0.1f);
+// Segments around a few Gaussian centres: dense, many hits per segment.
+std::vector<Segment2D> clustered_segments(size_t n, uint64_t seed);
+// Coordinates around 1e4 with lengths 0.01 to 1: products that round in float32.
+std::vector<Segment2D> offset_segments(size_t n, uint64_t seed);
+// Integer coordinates of magnitude <= 1000, built to hit every case exactly:
+// shared endpoints, fans, T-junctions, collinear families (overlapping,
+// touching end to end, disjoint), parallel strips, points on segments, and
+// random lattice segments. Every cross product of two differences of such
+// coordinates is exact in float32.
+std::vector<Segment2D> adversarial_integer_segments(size_t n, uint64_t seed);
+
+// The CLI's built-in default scene: a mix of the above.
+std::vector<Segment2D> default_scene();
+
+} // namespace vkisect::tools
