@@ -1,1 +1,22 @@
+find_package(GTest CONFIG REQUIRED)
 
+# Every test runs with the validation layer on (the GPU suites also require it
+# explicitly); VKISECT_DEVICE may select a device, lavapipe otherwise.
+set(VKISECT_TEST_ENV "VKISECT_VALIDATION=1")
+
+function(vkisect_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE vkisect::vkisect vkisect_tools_common GTest::gtest_main vkisect_build_flags)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/host/src ${VKISECT_SHADER_DIR})
+  target_compile_definitions(${name} PRIVATE VK_NO_PROTOTYPES)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" ${ARGN})
+endfunction()
+
+vkisect_test(test_csv_input)
+vkisect_test(test_seg2d_cpu)
+vkisect_test(test_seg2d_gpu)
+vkisect_test(test_seg2d_large LABELS large TIMEOUT 1200)
+vkisect_test(test_cli)
+target_compile_definitions(test_cli PRIVATE VKISECT_CLI="$<TARGET_FILE:vkisect_cli>")
+add_dependencies(test_cli vkisect_cli)

@@ -1,0 +1,183 @@
+// The vkisect command line: output formats, empty inputs, and every error
+// path (exit status and a message naming the file and line).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+    int status;
+    std::string out;
+    std::string err;
+};
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() / ("vkisect_cli_" + std::to_string(::getpid()) + "_" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    std::string file(const std::string& name, const std::string& content)
+    {
+        fs::path p = dir_ / name;
+        std::ofstream(p, std::ios::binary) << content;
+        return p.string();
+    }
+
+    static std::string slurp(const fs::path& p)
+    {
+        std::ifstream in(p, std::ios::binary);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    }
+
+    Outcome run(const std::string& args)
+    {
+        fs::path out = dir_ / "stdout.txt";
+        fs::path err = dir_ / "stderr.txt";
+        std::string command = std::string(VKISECT_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+        int raw = std::system(command.c_str());
+        return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+    }
+
+    fs::path dir_;
+};
+
+const char* crossing_pair = "x0,y0,x1,y1\n0,0,2,2\n0,2,2,0\n";
+
+TEST_F(Cli, HitsCountAndPairsOutputs)
+{
+    std::string a = file("a.csv", crossing_pair);
+    for (const char* backend : {"gpu", "cpu"}) {
+        SCOPED_TRACE(backend);
+        Outcome hits = run("seg2d " + a + " --backend " + backend);
+        EXPECT_EQ(hits.status, 0) << hits.err;
+        EXPECT_EQ(hits.out, "a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end\n0,1,cross,0.5,0.5,1,1,0.5,0.5,1,1\n");
+        Outcome count = run("seg2d " + a + " --mode count --backend " + backend);
+        EXPECT_EQ(count.out, "a,hits\n0,1\n1,0\n");
+        Outcome pairs = run("seg2d " + a + " " + a + " --mode pairs --backend " + backend);
+        EXPECT_EQ(pairs.out, "a,b,kind\n0,0,overlap\n0,1,cross\n1,0,cross\n1,1,overlap\n");
+    }
+}
+
+TEST_F(Cli, OverlapReportsBothEndsAndRaysAreUnbounded)
+{
+    std::string a = file("a.csv", "0,0,4,0\n");
+    std::string b = file("b.csv", "1,0,6,0\n9,-1,9,1\n");
+    Outcome overlap = run("seg2d " + a + " " + b);
+    EXPECT_EQ(overlap.out, "a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end\n0,0,overlap,0.25,0,1,0,1,0.6,4,0\n");
+    Outcome rays = run("seg2d " + a + " " + b + " --rays --mode count");
+    EXPECT_EQ(rays.out, "a,hits\n0,2\n");
+}
+
+TEST_F(Cli, OutputFileOption)
+{
+    std::string a = file("a.csv", crossing_pair);
+    std::string out = (dir_ / "out.csv").string();
+    Outcome r = run("seg2d " + a + " --mode count -o " + out);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(slurp(out), "a,hits\n0,1\n1,0\n");
+}
+
+TEST_F(Cli, EmptyInputGivesEmptyWellFormedOutput)
+{
+    std::string empty = file("empty.csv", "");
+    std::string header = file("header.csv", "x0,y0,x1,y1\n# nothing else\n");
+    EXPECT_EQ(run("seg2d " + empty).out, "a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end\n");
+    EXPECT_EQ(run("seg2d " + header + " --mode count").out, "a,hits\n");
+    Outcome pairs = run("seg2d " + header + " " + empty + " --mode pairs");
+    EXPECT_EQ(pairs.status, 0) << pairs.err;
+    EXPECT_EQ(pairs.out, "a,b,kind\n");
+}
+
+TEST_F(Cli, MalformedRowsNameFileAndLine)
+{
+    std::string columns = file("columns.csv", "x0,y0,x1,y1\n0,0,1,1\n0,0,1\n");
+    Outcome r = run("seg2d " + columns);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(columns + ":3: expected 4 columns (x0,y0,x1,y1), found 3"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+
+    std::string word = file("word.csv", "0,0,1,1\n0,zero,1,1\n");
+    r = run("seg2d " + word + " --backend cpu");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(word + ":2: column 2: 'zero' is not a number"), std::string::npos) << r.err;
+
+    std::string good = file("good.csv", crossing_pair);
+    std::string nan = file("nan.csv", "0,0,1,1\n\n0,0,NaN,1\n");
+    r = run("seg2d " + good + " " + nan);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(nan + ":3: column 3: 'NaN' is not a finite float"), std::string::npos) << r.err;
+
+    std::string inf = file("inf.csv", "0,0,1,inf\n");
+    r = run("seg2d " + inf);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(inf + ":1: column 4: 'inf' is not a finite float"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, MissingOrUnreadableFiles)
+{
+    std::string missing = (dir_ / "missing.csv").string();
+    Outcome r = run("seg2d " + missing);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(missing + ": cannot open: No such file or directory"), std::string::npos) << r.err;
+
+    r = run("seg2d " + dir_.string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(dir_.string() + ": is a directory"), std::string::npos) << r.err;
+
+    std::string a = file("a.csv", crossing_pair);
+    r = run("seg2d " + a + " -o " + (dir_ / "no" / "such" / "dir.csv").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("cannot open for writing"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UnknownOptionsAndValuesAreUsageErrors)
+{
+    std::string a = file("a.csv", crossing_pair);
+    Outcome r = run("seg2d " + a + " --bogus");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.err.find("--bogus"), std::string::npos) << r.err;
+
+    r = run("seg2d " + a + " --mode everything");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.err.find("everything"), std::string::npos) << r.err;
+
+    r = run("");
+    EXPECT_NE(r.status, 0);
+
+    r = run("seg2d " + a + " --device no-such-device-name");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("no-such-device-name"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, InfoListsTheChosenDevice)
+{
+    Outcome r = run("info");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("<- chosen"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, DemoRunsBothBackendsAndTheyAgree)
+{
+    Outcome r = run("demo --mode count");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("agree pair for pair"), std::string::npos) << r.err;
+}
+
+} // namespace

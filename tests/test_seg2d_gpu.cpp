@@ -1,0 +1,217 @@
+// GPU (on lavapipe in CI) against the C++ reference, element by element:
+// the same pairs with the same kinds, parameters within test_support.hpp's
+// ULP bound; and against the exact integer oracle on the adversarial set.
+#include "context_impl.hpp"
+#include "gpu_fixture.hpp"
+#include "integer_oracle.hpp"
+#include "scenes.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <numeric>
+
+namespace vkisect::test {
+namespace {
+
+struct Set {
+    const char* name;
+    std::vector<Segment2D> a;
+    std::vector<Segment2D> b; // empty: within(a)
+    bool rays;
+};
+
+std::vector<Set> float_and_integer_sets()
+{
+    std::vector<Set> sets;
+    sets.push_back({"uniform", tools::uniform_segments(2000, 1), {}, false});
+    sets.push_back({"clustered", tools::clustered_segments(1500, 2), {}, false});
+    sets.push_back({"offset 1e4, short", tools::offset_segments(2000, 3), {}, false});
+    sets.push_back({"adversarial integer", tools::adversarial_integer_segments(3000, 4), {}, false});
+    sets.push_back({"uniform A x B", tools::uniform_segments(1000, 5, 0.3f), tools::uniform_segments(1500, 6), false});
+    sets.push_back({"integer rays x segments", tools::adversarial_integer_segments(700, 7),
+                    tools::adversarial_integer_segments(2000, 8), true});
+    sets.push_back({"uniform rays x segments", tools::uniform_segments(500, 9), tools::uniform_segments(1500, 10), true});
+    return sets;
+}
+
+Seg2DQuery query_of(const Set& s)
+{
+    return s.b.empty() ? Seg2DQuery::within(s.a, s.rays) : Seg2DQuery::between(s.a, s.b, s.rays);
+}
+
+void expect_gpu_equals_cpu(Context& context, const Set& set, const QueryOptions& options)
+{
+    auto gpu = make_gpu_seg2d(context);
+    auto cpu = make_cpu_seg2d();
+    Seg2DQuery q = query_of(set);
+    std::vector<Kind2D> gpu_kinds = gpu->pairs(q, options);
+    std::vector<Kind2D> cpu_kinds = cpu->pairs(q);
+    expect_same_elements<Kind2D>(gpu_kinds, cpu_kinds, set.name);
+    std::vector<Hit2D> gpu_hits = gpu->hits(q, options);
+    std::vector<Hit2D> cpu_hits = cpu->hits(q);
+    expect_same_hits(gpu_hits, cpu_hits, set.a, set.name);
+    expect_same_elements<uint32_t>(gpu->count(q, options), cpu->count(q), set.name);
+    EXPECT_FALSE(cpu_hits.empty()) << set.name << ": a set without hits tests little";
+}
+
+class Seg2DGpu : public GpuTest {};
+
+TEST_F(Seg2DGpu, EqualsCpuOnEverySet)
+{
+    for (const Set& set : float_and_integer_sets()) {
+        SCOPED_TRACE(set.name);
+        expect_gpu_equals_cpu(context(), set, {});
+    }
+}
+
+// Tiny limits force many A tiles, many B tiles, and hit output split into
+// several fill dispatches, on inputs small enough to check completely.
+TEST_F(Seg2DGpu, EqualsCpuWhenTiledFinely)
+{
+    QueryOptions tiny;
+    tiny.max_pairs_per_dispatch = 4096;
+    tiny.max_binding_bytes = 16384; // 372 hits or 1024 segments per binding
+    std::vector<Set> sets;
+    sets.push_back({"clustered, tiled", tools::clustered_segments(1000, 31), {}, false});
+    sets.push_back({"integer A x B, tiled", tools::adversarial_integer_segments(700, 32),
+                    tools::adversarial_integer_segments(1300, 33), false});
+    sets.push_back({"rays, tiled", tools::uniform_segments(300, 34), tools::uniform_segments(2100, 35), true});
+    for (const Set& set : sets) {
+        SCOPED_TRACE(set.name);
+        expect_gpu_equals_cpu(context(), set, tiny);
+    }
+}
+
+TEST_F(Seg2DGpu, AdversarialIntegerSetMatchesExactOracle)
+{
+    std::vector<Segment2D> a = tools::adversarial_integer_segments(2500, 41);
+    auto gpu = make_gpu_seg2d(context());
+    for (bool rays : {false, true}) {
+        std::vector<Kind2D> kinds = gpu->pairs(Seg2DQuery::within(a, rays));
+        size_t k = 0;
+        size_t wrong = 0;
+        for (size_t i = 0; i < a.size(); ++i) {
+            for (size_t j = i + 1; j < a.size(); ++j, ++k) {
+                Kind2D want = oracle_kind(a[i], a[j], rays);
+                if (kinds[k] != want && ++wrong <= 10) {
+                    ADD_FAILURE() << (rays ? "rays " : "") << "pair (" << i << ", " << j << "): got "
+                                  << to_string(kinds[k]) << ", exact " << to_string(want);
+                }
+            }
+        }
+        EXPECT_EQ(wrong, 0u);
+    }
+}
+
+TEST_F(Seg2DGpu, CountsEqualHitTallies)
+{
+    std::vector<Segment2D> a = tools::clustered_segments(3000, 51);
+    auto gpu = make_gpu_seg2d(context());
+    std::vector<uint32_t> counts = gpu->count(Seg2DQuery::within(a));
+    std::vector<uint32_t> tally(a.size(), 0);
+    for (const Hit2D& h : gpu->hits(Seg2DQuery::within(a))) {
+        ++tally[h.a];
+    }
+    EXPECT_EQ(counts, tally);
+}
+
+TEST_F(Seg2DGpu, EmptyInputsGiveEmptyResults)
+{
+    auto gpu = make_gpu_seg2d(context());
+    std::vector<Segment2D> none;
+    std::vector<Segment2D> one = {{0, 0, 1, 1}};
+    EXPECT_TRUE(gpu->hits(Seg2DQuery::within(none)).empty());
+    EXPECT_TRUE(gpu->pairs(Seg2DQuery::within(one)).empty());
+    EXPECT_TRUE(gpu->hits(Seg2DQuery::within(one)).empty());
+    EXPECT_EQ(gpu->count(Seg2DQuery::between(one, none)), std::vector<uint32_t>{0});
+    EXPECT_TRUE(gpu->count(Seg2DQuery::between(none, one)).empty());
+}
+
+TEST_F(Seg2DGpu, RejectsNonFiniteInputNamingTheElement)
+{
+    auto gpu = make_gpu_seg2d(context());
+    std::vector<Segment2D> a = {{0, 0, 1, 1}, {0, 0, 1, 1}, {0, 0, 1, -INFINITY}};
+    try {
+        gpu->hits(Seg2DQuery::within(a));
+        FAIL() << "Inf accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::invalid_input);
+        EXPECT_NE(std::string(e.what()).find("A[2].y1 is infinite"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(Seg2DGpu, ProgressReachesTheTotal)
+{
+    std::vector<Segment2D> a = tools::uniform_segments(1000, 61);
+    auto gpu = make_gpu_seg2d(context());
+    QueryOptions options;
+    options.max_pairs_per_dispatch = 65536;
+    uint64_t last_done = 0, last_total = 0, calls = 0;
+    options.progress = [&](uint64_t done, uint64_t total) {
+        EXPECT_GE(done, last_done);
+        last_done = done;
+        last_total = total;
+        ++calls;
+    };
+    gpu->count(Seg2DQuery::within(a), options);
+    EXPECT_GT(calls, 1u);
+    EXPECT_EQ(last_done, last_total);
+}
+
+TEST(Seg2DContext, UnknownDeviceNameIsAClearError)
+{
+    ContextOptions options;
+    options.device_name = "no-such-device-name";
+    try {
+        Context context(options);
+        FAIL() << "a context was created";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::device_not_found);
+        EXPECT_NE(std::string(e.what()).find("no-such-device-name"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Seg2DContext, DeviceChosenByNameSubstring)
+{
+    std::vector<DeviceInfo> devices = Context::list_devices();
+    ASSERT_FALSE(devices.empty());
+    ContextOptions options;
+    options.device_name = devices.front().name.substr(0, 4);
+    options.validation = false;
+    Context context(options);
+    EXPECT_NE(context.device().name.find(*options.device_name), std::string::npos);
+}
+
+// The validation hook itself: a deliberately invalid call must be reported,
+// and a query context with new messages must refuse to pass silently.
+TEST(Seg2DContext, ValidationMessagesAreCaughtAndFailTheQuery)
+{
+    ContextOptions options;
+    options.validation = true;
+    options.print_validation_messages = false;
+    Context context(options);
+    Context::Impl& impl = context.impl();
+    VkBufferCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+    info.size = 0; // invalid: VUID-VkBufferCreateInfo-size-00912
+    info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkResult result = impl.vk.vkCreateBuffer(impl.device, &info, nullptr, &buffer);
+    if (result == VK_SUCCESS && buffer != VK_NULL_HANDLE) {
+        impl.vk.vkDestroyBuffer(impl.device, buffer, nullptr);
+    }
+    std::vector<std::string> messages = context.validation_messages();
+    ASSERT_FALSE(messages.empty()) << "the validation layer reported nothing";
+    EXPECT_NE(messages.front().find("00912"), std::string::npos) << messages.front();
+    try {
+        impl.throw_if_new_messages(0);
+        FAIL() << "messages did not fail the query";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::validation_message);
+    }
+}
+
+} // namespace
+} // namespace vkisect::test

@@ -1,0 +1,31 @@
+// Size: a self-intersection count over 100,000 random segments (5e9 pairs)
+// completes on the GPU backend through its tiling, and equals the C++
+// reference for every segment.
+#include "gpu_fixture.hpp"
+#include "scenes.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+namespace vkisect::test {
+namespace {
+
+class Seg2DLarge : public GpuTest {};
+
+TEST_F(Seg2DLarge, SelfCountOf100kSegmentsEqualsCpu)
+{
+    std::vector<Segment2D> a = tools::uniform_segments(100000, 77, 0.02f);
+    Seg2DQuery q = Seg2DQuery::within(a);
+    ASSERT_EQ(q.pair_count(), 4999950000u);
+    std::vector<uint32_t> gpu = make_gpu_seg2d(context())->count(q);
+    std::vector<uint32_t> cpu = make_cpu_seg2d()->count(q);
+    expect_same_elements<uint32_t>(gpu, cpu, "100k self count");
+    uint64_t total = std::accumulate(cpu.begin(), cpu.end(), uint64_t{0});
+    EXPECT_GT(total, 100000u);
+    std::printf("100k self count: %llu hits\n", static_cast<unsigned long long>(total));
+}
+
+} // namespace
+} // namespace vkisect::test

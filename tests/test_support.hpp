@@ -1,0 +1,81 @@
+// Helpers shared by the test suites: element-by-element comparison of
+// results with a stated ULP bound.
+#pragma once
+
+#include <vkisect/seg2d.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace vkisect::test {
+
+// The GPU/CPU parameter bound: t and u within 4 ULP of each other, x and y
+// within 4 ULP at the magnitude of the point's terms (max of |x|, |x0|,
+// |t (x1 - x0)|), since x = x0 + t (x1 - x0) inherits t's error scaled by
+// the segment. Vulkan's division is accurate to 2.5 ULP; the rest is exact
+// rounding of precise operations.
+constexpr float max_ulps = 4.0f;
+
+inline float ulp_at(float magnitude)
+{
+    magnitude = std::max(std::fabs(magnitude), std::numeric_limits<float>::min());
+    return std::nextafter(magnitude, std::numeric_limits<float>::infinity()) - magnitude;
+}
+
+inline bool within_ulps(float a, float b, float scale)
+{
+    return std::fabs(a - b) <= max_ulps * ulp_at(std::max({std::fabs(a), std::fabs(b), std::fabs(scale)}));
+}
+
+inline std::string describe(const Hit2D& h)
+{
+    std::ostringstream s;
+    s << "(" << h.a << ", " << h.b << ") " << to_string(h.kind) << " t=" << h.t << " u=" << h.u << " x=" << h.x
+      << " y=" << h.y << " end t=" << h.t_end << " u=" << h.u_end << " x=" << h.x_end << " y=" << h.y_end;
+    return s.str();
+}
+
+// Same pairs in the same order with the same kinds, parameters within the bound.
+inline void expect_same_hits(std::span<const Hit2D> got, std::span<const Hit2D> want, std::span<const Segment2D> a,
+                             const char* label)
+{
+    ASSERT_EQ(got.size(), want.size()) << label << ": hit count";
+    size_t reported = 0;
+    for (size_t k = 0; k < got.size() && reported < 10; ++k) {
+        const Hit2D& g = got[k];
+        const Hit2D& w = want[k];
+        bool same = g.a == w.a && g.b == w.b && g.kind == w.kind;
+        if (same) {
+            const Segment2D& s = a[g.a];
+            float sx = std::max(std::fabs(s.x0), std::fabs(s.x1 - s.x0) * std::max(std::fabs(w.t), std::fabs(w.t_end)));
+            float sy = std::max(std::fabs(s.y0), std::fabs(s.y1 - s.y0) * std::max(std::fabs(w.t), std::fabs(w.t_end)));
+            same = within_ulps(g.t, w.t, 0) && within_ulps(g.u, w.u, 0) && within_ulps(g.t_end, w.t_end, 0) &&
+                   within_ulps(g.u_end, w.u_end, 0) && within_ulps(g.x, w.x, sx) && within_ulps(g.y, w.y, sy) &&
+                   within_ulps(g.x_end, w.x_end, sx) && within_ulps(g.y_end, w.y_end, sy);
+        }
+        if (!same) {
+            ADD_FAILURE() << label << ": hit " << k << " differs:\n  got  " << describe(g) << "\n  want " << describe(w);
+            ++reported;
+        }
+    }
+}
+
+template <class T>
+void expect_same_elements(std::span<const T> got, std::span<const T> want, const char* label)
+{
+    ASSERT_EQ(got.size(), want.size()) << label;
+    size_t reported = 0;
+    for (size_t k = 0; k < got.size() && reported < 10; ++k) {
+        if (!(got[k] == want[k])) {
+            ADD_FAILURE() << label << ": element " << k << " differs: got " << static_cast<uint64_t>(got[k])
+                          << ", want " << static_cast<uint64_t>(want[k]);
+            ++reported;
+        }
+    }
+}
+
+} // namespace vkisect::test
