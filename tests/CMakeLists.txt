@@ -20,3 +20,9 @@ vkisect_test(test_seg2d_large LABELS large TIMEOUT 1200)
 vkisect_test(test_cli)
 target_compile_definitions(test_cli PRIVATE VKISECT_CLI="$<TARGET_FILE:vkisect_cli>")
 add_dependencies(test_cli vkisect_cli)
+
+# The README's API example runs and prints what the README says it prints.
+add_test(NAME hello_seg2d COMMAND hello_seg2d)
+set_tests_properties(hello_seg2d PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
+  PASS_REGULAR_EXPRESSION "0 x 1: cross at \\(1, 1\\), t = 0.5, u = 0.5\n0 x 2: cross at \\(1, 1\\), t = 0.5, u = 0.5\n1 x 2: cross at \\(1, 1\\), t = 0.5, u = 0.5\nhits per A row against B: 1 1 1\n"
+  FAIL_REGULAR_EXPRESSION "validation")

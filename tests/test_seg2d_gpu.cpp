@@ -215,3 +215,19 @@ TEST(Seg2DContext, ValidationMessagesAreCaughtAndFailTheQuery)
 
 } // namespace
 } // namespace vkisect::test
+
+namespace vkisect::test {
+namespace {
+
+// lavapipe stops an invocation's loops after 65535 iterations in all; a B
+// set longer than that must still be counted completely (it is tiled).
+TEST_F(Seg2DGpu, LongBSetsAreCountedCompletely)
+{
+    std::vector<Segment2D> a(64, Segment2D{0, 0, 2, 2});
+    std::vector<Segment2D> b(70000, Segment2D{0, 2, 2, 0});
+    std::vector<uint32_t> counts = make_gpu_seg2d(context())->count(Seg2DQuery::between(a, b));
+    EXPECT_EQ(counts, std::vector<uint32_t>(64, 70000));
+}
+
+} // namespace
+} // namespace vkisect::test

@@ -10,3 +10,7 @@ target_link_libraries(vkisect_tools_common PUBLIC vkisect::vkisect PRIVATE vkise
 add_executable(vkisect_cli cli/main.cpp cli/csv_output.cpp)
 set_target_properties(vkisect_cli PROPERTIES OUTPUT_NAME vkisect RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(vkisect_cli PRIVATE vkisect_tools_common CLI11::CLI11 vkisect_build_flags)
+
+add_executable(hello_seg2d examples/hello_seg2d.cpp)
+set_target_properties(hello_seg2d PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(hello_seg2d PRIVATE vkisect::vkisect vkisect_build_flags)

@@ -122,6 +122,7 @@ private:
         tiling_limits.max_pairs_per_dispatch =
             options.max_pairs_per_dispatch != 0 ? options.max_pairs_per_dispatch : default_pairs_per_dispatch;
         tiling_limits.workgroup_size = workgroup_size;
+        tiling_limits.max_b_per_dispatch = detail::default_max_b_per_dispatch;
         detail::Seg2DTiling plan =
             detail::plan_seg2d_tiles(query.a.size(), n_b, query.self, output, tiling_limits);
         if (plan.tiles.empty()) {

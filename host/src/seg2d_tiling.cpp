@@ -26,7 +26,7 @@ Seg2DTiling plan_seg2d_tiles(uint64_t n_a, uint64_t n_b, bool self, Seg2DOutput 
     if (output == Seg2DOutput::pairs) {
         b_limit = std::min(b_limit, limits.max_binding_bytes / 4 / alignment_elements);
     }
-    b_limit = align_down(b_limit);
+    b_limit = align_down(std::min(b_limit, limits.max_b_per_dispatch));
     if (b_limit == 0) {
         throw Error(ErrorCode::invalid_input, "max_binding_bytes " + std::to_string(limits.max_binding_bytes) +
                                                   " is too small for one tile of 64 elements");

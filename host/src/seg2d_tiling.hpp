@@ -13,7 +13,15 @@ struct TilingLimits {
     uint64_t max_workgroups_x;       // maxComputeWorkGroupCount[0]
     uint64_t max_pairs_per_dispatch; // bounds one dispatch's duration
     uint64_t workgroup_size;         // invocations per workgroup (one A element each)
+    uint64_t max_b_per_dispatch;     // loop iterations of one invocation (see below)
 };
+
+// Mesa's llvmpipe (lavapipe) ends every loop of an invocation silently after
+// 65535 iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS in gallivm, "shared
+// between every loop in a shader"; measured here on Mesa 22.3.6: a B range
+// of 70000 counted only the first 63551). The kernels run one iteration per
+// B element, so B ranges are capped well below it on every device.
+constexpr uint64_t default_max_b_per_dispatch = 32768;
 
 // One dispatch: A elements [a_begin, a_begin + a_count) against B elements
 // [b_begin, b_begin + b_count). Tiles are ordered by A range, then B range;
