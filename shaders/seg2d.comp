@@ -54,15 +54,15 @@ void main()
     // loop-iteration cap of Mesa's llvmpipe (seg2d_tiling.hpp).
     for (uint j = 0u; in_range && j < pc.b_count; ++j) {
         vec4 b = seg_b[j];
+        bool wanted = !(self && pc.b_first + j <= a_global);
+#if defined(SEG2D_MODE_COUNT)
+        n += (wanted && seg2d_meets(a.xy, a.zw, b.xy, b.zw, a_ray)) ? 1u : 0u;
+#else
         Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
 #if defined(SEG2D_MODE_PAIRS)
         kinds[i * pc.b_count + j] = h.kind;
 #else
-        bool counted = seg2d_is_hit(h.kind) && !(self && pc.b_first + j <= a_global);
-#if defined(SEG2D_MODE_COUNT)
-        n += counted ? 1u : 0u;
-#else
-        if (counted) {
+        if (wanted && seg2d_is_hit(h.kind)) {
             h.a = a_global;
             h.b = pc.b_first + j;
             hits[out_index] = h;

@@ -192,6 +192,16 @@ void expect_matches_oracle(std::span<const Segment2D> a, std::span<const Segment
         n_hits += is_hit(kind) ? 1 : 0;
     }
     ASSERT_EQ(hits.size(), n_hits);
+    // count() decides with its own fast path; it must agree with the oracle too.
+    std::vector<uint32_t> counts = cpu->count(q);
+    std::vector<uint32_t> oracle_counts(a.size(), 0);
+    k = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        for (size_t j = self ? i + 1 : 0; j < bb.size(); ++j, ++k) {
+            oracle_counts[i] += is_hit(oracle_kind(a[i], bb[j], rays)) ? 1 : 0;
+        }
+    }
+    EXPECT_EQ(counts, oracle_counts);
     for (const Hit2D& h : hits) {
         const Segment2D& s = a[h.a];
         const Segment2D& o = bb[h.b];

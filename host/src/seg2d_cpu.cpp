@@ -128,7 +128,12 @@ public:
         for_each_row(query, threads_, options, 64, [&](size_t, size_t i, size_t j_begin, size_t n_b) {
             uint32_t n = 0;
             for (size_t j = j_begin; j < n_b; ++j) {
-                n += shared::seg2d_is_hit(intersect(query.a[i], b[j], query.a_rays).kind) ? 1u : 0u;
+                const Segment2D& sa = query.a[i];
+                const Segment2D& sb = b[j];
+                n += shared::seg2d_meets(shared::vec2(sa.x0, sa.y0), shared::vec2(sa.x1, sa.y1),
+                                         shared::vec2(sb.x0, sb.y0), shared::vec2(sb.x1, sb.y1), query.a_rays)
+                         ? 1u
+                         : 0u;
             }
             counts[i] = n;
         });

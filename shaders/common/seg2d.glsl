@@ -50,6 +50,13 @@ vec2 seg2d_point_at(vec2 p0, vec2 r, float t)
     return x;
 }
 
+// Seed case 3 with the sign of d normalised (d > 0): A(t) = B(u) with
+// 0 <= t <= 1 (a ray: t >= 0) and 0 <= u <= 1, as t = tn / d and u = un / d.
+bool seg2d_meet_inside(float d, float tn, float un, bool a_ray)
+{
+    return tn >= 0.0f && (a_ray || tn <= d) && un >= 0.0f && un <= d;
+}
+
 // Classifies A = [p0, p1] (when a_ray: the ray from p0 through p1, t >= 0)
 // against B = [q0, q1]. Fills kind, t, u, x, y and the *_end fields; a and b
 // are left 0 for the caller. For kinds below SEG2D_KIND_FIRST_HIT every
@@ -81,9 +88,7 @@ Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
             tn = -tn;
             un = -un;
         }
-        bool t_in = tn >= 0.0f && (a_ray || tn <= d);
-        bool u_in = un >= 0.0f && un <= d;
-        if (t_in && u_in) {
+        if (seg2d_meet_inside(d, tn, un, a_ray)) {
             bool a_end = tn == 0.0f || (!a_ray && tn == d);
             bool b_end = un == 0.0f || un == d;
             h.kind = (a_end || b_end) ? SEG2D_KIND_TOUCH : SEG2D_KIND_CROSS;
@@ -196,6 +201,24 @@ Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
 bool seg2d_is_hit(uint kind)
 {
     return kind >= SEG2D_KIND_FIRST_HIT;
+}
+
+// seg2d_is_hit(seg2d_intersect(...).kind), for counting: the common case
+// (d != 0) decided without parameters or branches, the rest (parallel,
+// collinear, points) by seg2d_intersect itself.
+bool seg2d_meets(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
+{
+    precise vec2 r = p1 - p0;
+    precise vec2 s = q1 - q0;
+    precise vec2 qp = q0 - p0;
+    precise float d = seg2d_cross(r, s);
+    if (d == 0.0f) {
+        return seg2d_is_hit(seg2d_intersect(p0, p1, q0, q1, a_ray).kind);
+    }
+    float sign_d = d < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
+    precise float tn = seg2d_cross(qp, s);
+    precise float un = seg2d_cross(qp, r);
+    return seg2d_meet_inside(d * sign_d, tn * sign_d, un * sign_d, a_ray);
 }
 
 #endif
