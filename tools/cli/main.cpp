@@ -194,13 +194,24 @@ int cmd_seg2d(const std::string& a_path, const std::string& b_path, const Common
 
 bool same_hit(const Hit2D& x, const Hit2D& y) { return x.a == y.a && x.b == y.b && x.kind == y.kind; }
 
-int cmd_demo(const CommonOptions& o)
+int cmd_demo(const CommonOptions& o, size_t uniform_n)
 {
-    std::vector<Segment2D> scene = tools::default_scene();
-    Seg2DQuery q = Seg2DQuery::within(scene, o.rays);
+    std::vector<Segment2D> scene;
+    std::vector<Segment2D> other;
+    Seg2DQuery q;
+    if (uniform_n == 0) {
+        scene = tools::default_scene();
+        q = Seg2DQuery::within(scene, o.rays);
+        std::fprintf(stderr, "vkisect demo: built-in scene of %zu segments (uniform, clustered, integer lattice cases), %s, %llu pairs\n",
+                     scene.size(), o.rays ? "rows as rays" : "self-intersection", static_cast<unsigned long long>(q.pair_count()));
+    } else {
+        scene = tools::uniform_segments(uniform_n, 1);
+        other = tools::uniform_segments(uniform_n, 2);
+        q = Seg2DQuery::between(scene, other, o.rays);
+        std::fprintf(stderr, "vkisect demo: %zu x %zu uniform segments (unit square, length <= 0.1), %llu pairs\n",
+                     uniform_n, uniform_n, static_cast<unsigned long long>(q.pair_count()));
+    }
     check_pair_limit(q, o.mode);
-    std::fprintf(stderr, "vkisect demo: built-in scene of %zu segments (uniform, clustered, integer lattice cases), %s, %llu pairs\n",
-                 scene.size(), o.rays ? "rows as rays" : "self-intersection", static_cast<unsigned long long>(q.pair_count()));
     Backends backends(o);
     std::vector<std::string> names = o.backend == "both" ? std::vector<std::string>{"gpu", "cpu"}
                                                            : std::vector<std::string>{o.backend};
@@ -281,6 +292,8 @@ int main(int argc, char** argv)
     demo_options.backend = "both";
     CLI::App* demo = app.add_subcommand("demo", "run the built-in default scene on GPU and CPU and compare them");
     demo->add_flag("--rays", demo_options.rays, "treat the scene's rows as rays");
+    size_t uniform_n = 0;
+    demo->add_option("--uniform", uniform_n, "instead of the default scene: N uniform segments against N others (a benchmark)");
     add_common(*demo, demo_options, true);
 
     std::string info_device;
@@ -298,7 +311,7 @@ int main(int argc, char** argv)
             return cmd_seg2d(a_path, b_path, seg2d_options);
         }
         if (demo->parsed()) {
-            return cmd_demo(demo_options);
+            return cmd_demo(demo_options, uniform_n);
         }
         if (info->parsed()) {
             return cmd_info(info_device);
