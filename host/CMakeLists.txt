@@ -4,8 +4,9 @@ add_library(vkisect
   src/gpu_buffer.cpp
   src/seg2d.cpp
   src/seg2d_cpu.cpp
+  src/pair_gpu.cpp
   src/seg2d_gpu.cpp
-  src/seg2d_tiling.cpp
+  src/pair_tiling.cpp
   src/vulkan_functions.cpp)
 add_library(vkisect::vkisect ALIAS vkisect)
 target_include_directories(vkisect

@@ -1,11 +1,12 @@
 #version 450
 // vkisect: 2D segment x segment kernels. One source, three variants chosen at
 // build time with -D (see CMakeLists.txt):
-//   SEG2D_MODE_COUNT  counts[i]  = hits of A element i (plus counts[i] with SEG2D_FLAG_ACCUMULATE)
+//   SEG2D_MODE_COUNT  counts[i]  = hits of A element i (plus counts[i] with PAIR_FLAG_ACCUMULATE)
 //   SEG2D_MODE_FILL   hits[counts[i] - out_base + k] = k-th hit of A element i, in B order
 //   SEG2D_MODE_PAIRS  kinds[i * b_count + j] = kind of pair (i, j), every pair of the tile
-// Indices i, j are local to the bound ranges; Seg2DDispatch gives their
-// global origins. One invocation per A element, looping over the B range.
+// Bindings and push constants follow the pair-kernel convention of
+// host/src/pair_gpu.hpp; indices i, j are local to the bound ranges and
+// PairDispatch gives their global origins. One invocation per A element, looping over the B range.
 // (Staging B through shared memory was measured slower on lavapipe, 3.2e8
 // against 4.1e8 pairs/s for count at 16384 x 16384.)
 #extension GL_GOOGLE_include_directive : require
@@ -28,12 +29,12 @@ layout(std430, set = 0, binding = 2) buffer Counts { uint counts[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Offsets { uint counts[]; };
 layout(std430, set = 0, binding = 3) writeonly buffer Hits { Hit2DRecord hits[]; };
 #elif defined(SEG2D_MODE_PAIRS)
-layout(std430, set = 0, binding = 2) writeonly buffer Kinds { uint kinds[]; };
+layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; // binding 2 unused
 #else
 #error "define one of SEG2D_MODE_COUNT, SEG2D_MODE_FILL, SEG2D_MODE_PAIRS"
 #endif
 
-layout(push_constant) uniform PushConstants { Seg2DDispatch pc; };
+layout(push_constant) uniform PushConstants { PairDispatch pc; };
 
 void main()
 {
@@ -41,8 +42,8 @@ void main()
     bool in_range = i < pc.a_count;
     vec4 a = in_range ? seg_a[i] : vec4(0.0f);
     uint a_global = pc.a_first + i;
-    bool a_ray = (pc.flags & SEG2D_FLAG_A_RAYS) != 0u;
-    bool self = (pc.flags & SEG2D_FLAG_SELF) != 0u;
+    bool a_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
+    bool self = (pc.flags & PAIR_FLAG_SELF) != 0u;
 
 #if defined(SEG2D_MODE_COUNT)
     uint n = 0u;
@@ -74,7 +75,7 @@ void main()
 
 #if defined(SEG2D_MODE_COUNT)
     if (in_range) {
-        bool accumulate = (pc.flags & SEG2D_FLAG_ACCUMULATE) != 0u;
+        bool accumulate = (pc.flags & PAIR_FLAG_ACCUMULATE) != 0u;
         counts[i] = (accumulate ? counts[i] : 0u) + n;
     }
 #endif

@@ -19,7 +19,7 @@ namespace vkisect::detail {
 
 // std430 of a struct of 32-bit scalars is the C layout; the public Hit2D is
 // the same record with a typed kind, so results are copied bit for bit.
-static_assert(sizeof(shared::Seg2DDispatch) == 32);
+static_assert(sizeof(shared::PairDispatch) == 32);
 static_assert(sizeof(shared::Hit2DRecord) == 44);
 static_assert(sizeof(Hit2D) == sizeof(shared::Hit2DRecord));
 static_assert(offsetof(Hit2D, a) == offsetof(shared::Hit2DRecord, a));

@@ -10,6 +10,8 @@
 #ifndef VKISECT_SEG2D_TYPES_GLSL
 #define VKISECT_SEG2D_TYPES_GLSL
 
+#include "pair_dispatch.glsl"
+
 // Pair kinds. The numeric values are part of the public ABI (vkisect::Kind2D).
 // Every value >= SEG2D_KIND_FIRST_HIT is an intersection.
 const uint SEG2D_KIND_DISJOINT = 0u;  // not parallel and not meeting, or a point off the other's line
@@ -19,23 +21,6 @@ const uint SEG2D_KIND_CROSS = 3u;     // one point interior to both
 const uint SEG2D_KIND_TOUCH = 4u;     // one point that is an endpoint of A or of B
 const uint SEG2D_KIND_OVERLAP = 5u;   // collinear, shared part of positive length
 const uint SEG2D_KIND_FIRST_HIT = 3u;
-
-// Seg2DDispatch.flags bits.
-const uint SEG2D_FLAG_A_RAYS = 1u;     // rows of A are rays: t >= 0, unbounded
-const uint SEG2D_FLAG_SELF = 2u;       // A against itself: only pairs with b_index > a_index
-const uint SEG2D_FLAG_ACCUMULATE = 4u; // count kernel adds to the existing counts
-
-// Push constants of every seg2d kernel (std430, 32 bytes).
-struct Seg2DDispatch {
-    uint a_first;   // global index of A element 0 of the bound A range
-    uint a_begin;   // first local A index processed (one invocation per index)
-    uint a_count;   // end of the local A indices processed (exclusive)
-    uint b_first;   // global index of B element 0 of the bound B range
-    uint b_count;   // B elements in this dispatch
-    uint flags;     // SEG2D_FLAG_* bits
-    uint out_base;  // fill kernel: subtracted from each offset (hits of earlier sub-ranges)
-    uint pad0;
-};
 
 // One intersecting pair as written by the fill kernel (std430, 44 bytes).
 // For an overlap, (t, u, x, y) is the start of the shared part (smaller t)

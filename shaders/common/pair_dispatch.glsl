@@ -1,0 +1,29 @@
+// vkisect: the push constants and flags shared by every pair kernel (2D and
+// 3D). Same GLSL/C++ subset and double compilation as seg2d_types.glsl.
+//
+// A pair kernel runs one invocation per element of a range of A (segments)
+// and loops over a range of B (segments or triangles). Indices i, j in the
+// kernel are local to the bound ranges; the fields below give their global
+// origins.
+
+#ifndef VKISECT_PAIR_DISPATCH_GLSL
+#define VKISECT_PAIR_DISPATCH_GLSL
+
+// PairDispatch.flags bits.
+const uint PAIR_FLAG_A_RAYS = 1u;     // elements of A are rays: parameter >= 0, unbounded
+const uint PAIR_FLAG_SELF = 2u;       // A against itself: only pairs with b_index > a_index
+const uint PAIR_FLAG_ACCUMULATE = 4u; // per-A kernels combine with the existing per-A results (a later B tile)
+
+// Push constants of every pair kernel (std430, 32 bytes).
+struct PairDispatch {
+    uint a_first;   // global index of A element 0 of the bound A range
+    uint a_begin;   // first local A index processed (one invocation per index)
+    uint a_count;   // end of the local A indices processed (exclusive)
+    uint b_first;   // global index of B element 0 of the bound B range
+    uint b_count;   // B elements in this dispatch
+    uint flags;     // PAIR_FLAG_* bits
+    uint out_base;  // fill kernels: subtracted from each offset (hits of earlier sub-ranges)
+    uint pad0;
+};
+
+#endif
