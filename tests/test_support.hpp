@@ -3,6 +3,7 @@
 #pragma once
 
 #include <vkisect/seg2d.hpp>
+#include <vkisect/segtri.hpp>
 
 #include <gtest/gtest.h>
 
@@ -56,6 +57,57 @@ inline void expect_same_hits(std::span<const Hit2D> got, std::span<const Hit2D> 
             same = within_ulps(g.t, w.t, 0) && within_ulps(g.u, w.u, 0) && within_ulps(g.t_end, w.t_end, 0) &&
                    within_ulps(g.u_end, w.u_end, 0) && within_ulps(g.x, w.x, sx) && within_ulps(g.y, w.y, sy) &&
                    within_ulps(g.x_end, w.x_end, sx) && within_ulps(g.y_end, w.y_end, sy);
+        }
+        if (!same) {
+            ADD_FAILURE() << label << ": hit " << k << " differs:\n  got  " << describe(g) << "\n  want " << describe(w);
+            ++reported;
+        }
+    }
+}
+
+inline std::string describe(const SegTriHit& h)
+{
+    std::ostringstream s;
+    s << "(" << h.seg << ", " << h.tri << ") " << to_string(h.kind) << " feature=" << static_cast<int64_t>(
+        h.feature == no_feature ? -1 : static_cast<int64_t>(h.feature))
+      << " r=" << h.r << " s=" << h.s << " t=" << h.t << " p=(" << h.x << ", " << h.y << ", " << h.z << ") end r="
+      << h.r_end << " s=" << h.s_end << " t=" << h.t_end << " p=(" << h.x_end << ", " << h.y_end << ", " << h.z_end
+      << ")";
+    return s.str();
+}
+
+// 3D: the same pairs in the same order with the same kinds and features; r
+// within the bound; the point within the bound at the magnitude of its terms
+// (P0 and r (P1 - P0)); s and t within the bound at the magnitude of
+// |P - V0| / (shortest edge of u, v), since s and t are differences of the
+// point's coordinates divided by an edge (0 to 1 for a point in the triangle).
+inline void expect_same_segtri_hits(std::span<const SegTriHit> got, std::span<const SegTriHit> want,
+                                    std::span<const Segment3D> segments, std::span<const Triangle3D> triangles,
+                                    const char* label)
+{
+    ASSERT_EQ(got.size(), want.size()) << label << ": hit count";
+    size_t reported = 0;
+    for (size_t k = 0; k < got.size() && reported < 10; ++k) {
+        const SegTriHit& g = got[k];
+        const SegTriHit& w = want[k];
+        bool same = g.seg == w.seg && g.tri == w.tri && g.kind == w.kind && g.feature == w.feature;
+        if (same) {
+            const Segment3D& sg = segments[g.seg];
+            const Triangle3D& tr = triangles[g.tri];
+            float rmax = std::max(std::fabs(w.r), std::fabs(w.r_end));
+            float px = std::max(std::fabs(sg.x0), std::fabs(sg.x1 - sg.x0) * rmax);
+            float py = std::max(std::fabs(sg.y0), std::fabs(sg.y1 - sg.y0) * rmax);
+            float pz = std::max(std::fabs(sg.z0), std::fabs(sg.z1 - sg.z0) * rmax);
+            float edge = std::min(std::hypot(tr.x1 - tr.x0, tr.y1 - tr.y0, tr.z1 - tr.z0),
+                                  std::hypot(tr.x2 - tr.x0, tr.y2 - tr.y0, tr.z2 - tr.z0));
+            float st_scale = edge > 0 ? std::max(1.0f, std::max({px, py, pz, std::fabs(tr.x0), std::fabs(tr.y0),
+                                                                 std::fabs(tr.z0)}) / edge)
+                                      : 1.0f;
+            same = within_ulps(g.r, w.r, 0) && within_ulps(g.r_end, w.r_end, 0) && within_ulps(g.x, w.x, px) &&
+                   within_ulps(g.y, w.y, py) && within_ulps(g.z, w.z, pz) && within_ulps(g.x_end, w.x_end, px) &&
+                   within_ulps(g.y_end, w.y_end, py) && within_ulps(g.z_end, w.z_end, pz) &&
+                   within_ulps(g.s, w.s, st_scale) && within_ulps(g.t, w.t, st_scale) &&
+                   within_ulps(g.s_end, w.s_end, st_scale) && within_ulps(g.t_end, w.t_end, st_scale);
         }
         if (!same) {
             ADD_FAILURE() << label << ": hit " << k << " differs:\n  got  " << describe(g) << "\n  want " << describe(w);

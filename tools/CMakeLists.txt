@@ -2,7 +2,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_path(FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h REQUIRED)
 
 # Input parsing and scene generation shared by the tools and the tests.
-add_library(vkisect_tools_common STATIC common/csv_input.cpp common/scenes.cpp)
+add_library(vkisect_tools_common STATIC common/csv_input.cpp common/exact_segtri.cpp common/mesh_input.cpp common/scenes.cpp common/scenes3d.cpp)
 target_include_directories(vkisect_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common
                                                 PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
 target_link_libraries(vkisect_tools_common PUBLIC vkisect::vkisect PRIVATE vkisect_build_flags)

@@ -1,11 +1,6 @@
 // Backend-independent parts of the 2D queries.
 #include "shared_types.hpp"
 
-#include <vkisect/error.hpp>
-
-#include <cmath>
-#include <string>
-
 namespace vkisect {
 
 std::string_view to_string(Kind2D kind)
@@ -37,37 +32,4 @@ uint64_t Seg2DQuery::pair_count() const
     return self ? (n == 0 ? 0 : n * (n - 1) / 2) : n * static_cast<uint64_t>(b.size());
 }
 
-namespace detail {
-namespace {
-
-void validate_set(std::span<const Segment2D> set, const char* set_name)
-{
-    if (set.size() > UINT32_MAX) {
-        throw Error(ErrorCode::invalid_input, std::string(set_name) + " has " + std::to_string(set.size()) +
-                                                  " segments; at most 4294967295 are supported");
-    }
-    static constexpr const char* fields[] = {"x0", "y0", "x1", "y1"};
-    for (size_t i = 0; i < set.size(); ++i) {
-        const float values[] = {set[i].x0, set[i].y0, set[i].x1, set[i].y1};
-        for (int f = 0; f < 4; ++f) {
-            if (!std::isfinite(values[f])) {
-                throw Error(ErrorCode::invalid_input, std::string(set_name) + "[" + std::to_string(i) + "]." +
-                                                          fields[f] + " is " + (std::isnan(values[f]) ? "NaN" : "infinite"));
-            }
-        }
-    }
-}
-
-} // namespace
-
-void validate(const Seg2DQuery& query)
-{
-    validate_set(query.a, "A");
-    if (query.self && !query.b.empty()) {
-        throw Error(ErrorCode::invalid_input, "a within() query takes no B set");
-    }
-    validate_set(query.b, "B");
-}
-
-} // namespace detail
 } // namespace vkisect

@@ -1,20 +1,9 @@
-// The C++ reference backend: the shaders' formula source compiled as C++
-// (with -ffp-contract=off, the counterpart of `precise`), on every core.
+// The C++ 2D reference backend: the shaders' formula source compiled as C++
+// (shared_formulas.hpp), on every core.
 #include "parallel_rows.hpp"
-#include "shared_types.hpp"
+#include "shared_formulas.hpp"
 
 #include <vkisect/seg2d.hpp>
-
-
-namespace vkisect::shared {
-using glm::max;
-using glm::min;
-using glm::vec2;
-#define precise
-// The one translation unit that compiles the formula as C++.
-#include "common/seg2d.glsl"
-#undef precise
-} // namespace vkisect::shared
 
 namespace vkisect {
 namespace {

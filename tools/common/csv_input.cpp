@@ -1,5 +1,7 @@
 #include "csv_input.hpp"
 
+#include "input_internal.hpp"
+
 #include <fast_float/fast_float.h>
 
 #include <cerrno>
@@ -10,6 +12,10 @@
 #include <sstream>
 
 namespace vkisect::tools {
+
+using detail::parse_float;
+using detail::Parsed;
+
 namespace {
 
 std::string_view trim(std::string_view s)
@@ -40,7 +46,9 @@ std::vector<std::string_view> split_fields(std::string_view line)
     return fields;
 }
 
-enum class Parsed { number, not_a_number, not_finite };
+} // namespace
+
+namespace detail {
 
 Parsed parse_float(std::string_view field, float& value)
 {
@@ -65,7 +73,25 @@ Parsed parse_float(std::string_view field, float& value)
     return Parsed::number;
 }
 
-} // namespace
+std::string read_text_file(const std::string& path, std::string_view expected)
+{
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        throw InputError(path + ": is a directory, not " + std::string(expected));
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw InputError(path + ": cannot open: " + std::strerror(errno));
+    }
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad()) {
+        throw InputError(path + ": read failed: " + std::strerror(errno));
+    }
+    return std::move(buffer).str();
+}
+
+} // namespace detail
 
 std::vector<float> parse_number_rows(std::string_view text, const std::string& path, size_t columns,
                                      std::string_view column_names)
@@ -119,20 +145,7 @@ std::vector<float> parse_number_rows(std::string_view text, const std::string& p
 
 std::vector<float> read_number_rows(const std::string& path, size_t columns, std::string_view column_names)
 {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-        throw InputError(path + ": is a directory, not a CSV file");
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw InputError(path + ": cannot open: " + std::strerror(errno));
-    }
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    if (in.bad()) {
-        throw InputError(path + ": read failed: " + std::strerror(errno));
-    }
-    return parse_number_rows(buffer.view(), path, columns, column_names);
+    return parse_number_rows(detail::read_text_file(path, "a CSV file"), path, columns, column_names);
 }
 
 std::vector<Segment2D> read_segments2d(const std::string& path)
@@ -141,6 +154,17 @@ std::vector<Segment2D> read_segments2d(const std::string& path)
     std::vector<Segment2D> segments(v.size() / 4);
     for (size_t i = 0; i < segments.size(); ++i) {
         segments[i] = {v[4 * i], v[4 * i + 1], v[4 * i + 2], v[4 * i + 3]};
+    }
+    return segments;
+}
+
+std::vector<Segment3D> read_segments3d(const std::string& path)
+{
+    std::vector<float> v = read_number_rows(path, 6, "x0,y0,z0,x1,y1,z1");
+    std::vector<Segment3D> segments(v.size() / 6);
+    for (size_t i = 0; i < segments.size(); ++i) {
+        const float* r = &v[6 * i];
+        segments[i] = {r[0], r[1], r[2], r[3], r[4], r[5]};
     }
     return segments;
 }

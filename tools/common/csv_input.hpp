@@ -7,6 +7,7 @@
 #pragma once
 
 #include <vkisect/seg2d.hpp>
+#include <vkisect/segtri.hpp>
 
 #include <cstddef>
 #include <stdexcept>
@@ -30,5 +31,8 @@ std::vector<float> parse_number_rows(std::string_view text, const std::string& p
 
 // Rows x0,y0,x1,y1.
 std::vector<Segment2D> read_segments2d(const std::string& path);
+
+// Rows x0,y0,z0,x1,y1,z1.
+std::vector<Segment3D> read_segments3d(const std::string& path);
 
 } // namespace vkisect::tools

@@ -4,3 +4,4 @@
 #include <vkisect/context.hpp>
 #include <vkisect/error.hpp>
 #include <vkisect/seg2d.hpp>
+#include <vkisect/segtri.hpp>

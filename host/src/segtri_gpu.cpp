@@ -1,0 +1,115 @@
+// The GPU 3D backend: shaders/segtri.comp in its five variants, run through
+// the shared pair machinery (pair_gpu.hpp).
+#include "context_impl.hpp"
+#include "pair_gpu.hpp"
+#include "shared_types.hpp"
+
+#include <vkisect/segtri.hpp>
+
+#include <segtri_any_spv.h>
+#include <segtri_closest_spv.h>
+#include <segtri_count_spv.h>
+#include <segtri_fill_spv.h>
+#include <segtri_pairs_spv.h>
+
+#include <algorithm>
+#include <cstring>
+
+namespace vkisect {
+namespace {
+
+using detail::PairKernel;
+using detail::PairTile;
+
+// Context pipeline slots of the 3D kernels (0-2 are the 2D kernels').
+const PairKernel count_kernel{3, segtri_count_spv};
+const PairKernel fill_kernel{4, segtri_fill_spv};
+const PairKernel pairs_kernel{5, segtri_pairs_spv};
+const PairKernel closest_kernel{6, segtri_closest_spv};
+const PairKernel any_kernel{7, segtri_any_spv};
+
+detail::PairInput pair_input(const SegTriQuery& q)
+{
+    detail::PairInput in;
+    in.a = q.segments.data();
+    in.n_a = q.segments.size();
+    in.a_bytes = sizeof(Segment3D);
+    in.b = q.triangles.data();
+    in.n_b = q.triangles.size();
+    in.b_bytes = sizeof(Triangle3D);
+    in.flags = q.rays ? shared::PAIR_FLAG_A_RAYS : 0u;
+    return in;
+}
+
+class GpuSegTri final : public SegTriBackend {
+public:
+    explicit GpuSegTri(Context& context) : gpu_(context.impl()) {}
+
+    std::string_view name() const override { return "gpu"; }
+
+    std::vector<SegTriHit> hits(const SegTriQuery& q, const QueryOptions& options) override
+    {
+        detail::validate(q);
+        std::vector<SegTriHit> out;
+        if (gpu_.hits(pair_input(q), count_kernel, fill_kernel, out, options)) {
+            std::sort(out.begin(), out.end(), [](const SegTriHit& x, const SegTriHit& y) {
+                return x.seg != y.seg ? x.seg < y.seg : x.tri < y.tri;
+            });
+        }
+        return out;
+    }
+
+    std::vector<SegTriHit> closest(const SegTriQuery& q, const QueryOptions& options) override
+    {
+        detail::validate(q);
+        std::vector<SegTriHit> best(q.segments.size());
+        gpu_.per_a(pair_input(q), closest_kernel, sizeof(SegTriHit), best.data(), options);
+        std::erase_if(best, [](const SegTriHit& h) { return !is_hit(h.kind); });
+        return best;
+    }
+
+    std::vector<uint32_t> any(const SegTriQuery& q, const QueryOptions& options) override
+    {
+        detail::validate(q);
+        std::vector<uint32_t> found(q.segments.size(), 0);
+        gpu_.per_a(pair_input(q), any_kernel, sizeof(uint32_t), found.data(), options);
+        return found;
+    }
+
+    std::vector<uint32_t> count(const SegTriQuery& q, const QueryOptions& options) override
+    {
+        detail::validate(q);
+        std::vector<uint32_t> counts(q.segments.size(), 0);
+        gpu_.per_a(pair_input(q), count_kernel, sizeof(uint32_t), counts.data(), options);
+        return counts;
+    }
+
+    std::vector<SegTriKind> pairs(const SegTriQuery& q, const QueryOptions& options) override
+    {
+        detail::validate(q);
+        std::vector<SegTriKind> kinds(q.pair_count());
+        const uint64_t n_b = q.triangles.size();
+        gpu_.pairs(
+            pair_input(q), pairs_kernel,
+            [&](const PairTile& tile, const uint32_t* tile_kinds) {
+                for (uint64_t i = 0; i < tile.a_count; ++i) {
+                    std::memcpy(&kinds[(tile.a_begin + i) * n_b + tile.b_begin], tile_kinds + i * tile.b_count,
+                                tile.b_count * sizeof(uint32_t));
+                }
+            },
+            options);
+        return kinds;
+    }
+
+private:
+    detail::PairGpu gpu_;
+};
+
+} // namespace
+
+std::unique_ptr<SegTriBackend> make_gpu_segtri(Context& context)
+{
+    return std::make_unique<GpuSegTri>(context);
+}
+
+} // namespace vkisect

@@ -1,0 +1,25 @@
+// The intersection formulas of shaders/common/*.glsl compiled as C++ with GLM
+// (with -ffp-contract=off, the counterpart of `precise`), for the CPU
+// reference backends. Internal linkage: each including translation unit gets
+// its own inlinable copy.
+#pragma once
+
+#include "shared_types.hpp"
+
+#include <glm/glm.hpp>
+
+namespace vkisect::shared {
+using glm::abs;
+using glm::max;
+using glm::min;
+using glm::vec2;
+using glm::vec3;
+namespace {
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#define precise
+#include "common/segtri.glsl" // includes seg2d.glsl
+#undef precise
+#pragma GCC diagnostic pop
+} // namespace
+} // namespace vkisect::shared

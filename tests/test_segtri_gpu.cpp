@@ -1,0 +1,129 @@
+// 3D: GPU (on lavapipe in CI) against the C++ reference, pair for pair: the
+// same pairs with the same kinds and features, parameters within
+// test_support.hpp's ULP bound, in every query.
+#include "gpu_fixture.hpp"
+#include "scenes3d.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace vkisect::test {
+namespace {
+
+struct Set {
+    const char* name;
+    std::vector<Segment3D> segments;
+    std::vector<Triangle3D> triangles;
+    bool rays;
+};
+
+std::vector<Set> sets()
+{
+    std::vector<Set> out;
+    out.push_back({"uniform", tools::uniform_segments3d(1500, 1), tools::uniform_triangles(2000, 2), false});
+    out.push_back({"uniform rays", tools::uniform_segments3d(600, 3), tools::uniform_triangles(1500, 4), true});
+    out.push_back({"large triangles", tools::uniform_segments3d(800, 5, 0.5f), tools::uniform_triangles(700, 6, 0.4f), false});
+    tools::SegTriScene adversarial = tools::adversarial_segtri_scene(4, 7);
+    out.push_back({"adversarial lattice", adversarial.segments, adversarial.triangles, false});
+    out.push_back({"adversarial lattice rays", adversarial.segments, adversarial.triangles, true});
+    out.push_back({"aimed at a closed mesh", tools::aimed_segments(6, 2000, 8), tools::lattice_cube(6), false});
+    return out;
+}
+
+void expect_same_records(std::span<const SegTriHit> got, std::span<const SegTriHit> want, const Set& set,
+                         const char* what)
+{
+    std::string label = std::string(set.name) + ", " + what;
+    expect_same_segtri_hits(got, want, set.segments, set.triangles, label.c_str());
+}
+
+void expect_gpu_equals_cpu(Context& context, const Set& set, const QueryOptions& options)
+{
+    auto gpu = make_gpu_segtri(context);
+    auto cpu = make_cpu_segtri();
+    SegTriQuery q{set.segments, set.triangles, set.rays};
+    expect_same_elements<SegTriKind>(gpu->pairs(q, options), cpu->pairs(q), set.name);
+    std::vector<SegTriHit> cpu_hits = cpu->hits(q);
+    expect_same_records(gpu->hits(q, options), cpu_hits, set, "hits");
+    expect_same_records(gpu->closest(q, options), cpu->closest(q), set, "closest");
+    expect_same_elements<uint32_t>(gpu->count(q, options), cpu->count(q), set.name);
+    expect_same_elements<uint32_t>(gpu->any(q, options), cpu->any(q), set.name);
+    EXPECT_GT(cpu_hits.size(), 50u) << set.name << ": a set with few hits tests little";
+}
+
+class SegTriGpu : public GpuTest {};
+
+TEST_F(SegTriGpu, EqualsCpuOnEverySet)
+{
+    for (const Set& set : sets()) {
+        SCOPED_TRACE(set.name);
+        expect_gpu_equals_cpu(context(), set, {});
+    }
+}
+
+// Tiny limits force many segment tiles, many triangle tiles (closest and any
+// combining across them), and hit output split into several fills.
+TEST_F(SegTriGpu, EqualsCpuWhenTiledFinely)
+{
+    QueryOptions tiny;
+    tiny.max_pairs_per_dispatch = 4096;
+    tiny.max_binding_bytes = 18432; // 288 hits, 512 triangles, 768 segments per binding
+    tools::SegTriScene adversarial = tools::adversarial_segtri_scene(7, 9);
+    std::vector<Set> tiled;
+    tiled.push_back({"adversarial, tiled", adversarial.segments, adversarial.triangles, false});
+    tiled.push_back({"aimed, tiled", tools::aimed_segments(8, 900, 10), tools::lattice_cube(8), false});
+    tiled.push_back({"uniform rays, tiled", tools::uniform_segments3d(300, 11), tools::uniform_triangles(1700, 12, 0.2f), true});
+    for (const Set& set : tiled) {
+        SCOPED_TRACE(set.name);
+        ASSERT_GT(set.triangles.size(), 512u) << "must need several triangle tiles";
+        expect_gpu_equals_cpu(context(), set, tiny);
+    }
+}
+
+TEST_F(SegTriGpu, ProgressReachesTheTotal)
+{
+    std::vector<Segment3D> s = tools::uniform_segments3d(300, 13);
+    std::vector<Triangle3D> t = tools::uniform_triangles(700, 14);
+    QueryOptions options;
+    options.max_pairs_per_dispatch = 4096;
+    uint64_t last_done = 0, last_total = 0, calls = 0;
+    options.progress = [&](uint64_t done, uint64_t total) {
+        EXPECT_GE(done, last_done);
+        last_done = done;
+        last_total = total;
+        ++calls;
+    };
+    make_gpu_segtri(context())->count({s, t, false}, options);
+    EXPECT_GT(calls, 1u);
+    EXPECT_EQ(last_done, last_total);
+    EXPECT_GE(last_total, uint64_t(300) * 700);
+}
+
+TEST_F(SegTriGpu, RejectsNonFiniteInputBeforeDispatch)
+{
+    std::vector<Segment3D> s = {{0, 0, 0, 1, 1, 1}};
+    std::vector<Triangle3D> t = {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, NAN, 1, 0, 0, 0, 1, 0}};
+    try {
+        make_gpu_segtri(context())->closest({s, t, false});
+        FAIL() << "NaN accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::invalid_input);
+        EXPECT_NE(std::string(e.what()).find("triangles[1].z0 is NaN"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(SegTriGpu, EmptyInputs)
+{
+    auto gpu = make_gpu_segtri(context());
+    std::vector<Segment3D> s = {{0, 0, 0, 1, 1, 1}};
+    EXPECT_TRUE(gpu->hits({s, {}, false}).empty());
+    EXPECT_EQ(gpu->count({s, {}, false}), std::vector<uint32_t>{0});
+    EXPECT_EQ(gpu->any({s, {}, false}), std::vector<uint32_t>{0});
+    EXPECT_TRUE(gpu->closest({s, {}, false}).empty());
+    EXPECT_TRUE(gpu->pairs({{}, {}, false}).empty());
+}
+
+} // namespace
+} // namespace vkisect::test

@@ -1,0 +1,187 @@
+#include "scenes3d.hpp"
+
+#include <random>
+
+namespace vkisect::tools {
+namespace {
+
+using Rng = std::mt19937_64;
+
+float uniform(Rng& rng, float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
+int integer(Rng& rng, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
+
+struct P {
+    int x, y, z;
+};
+
+Segment3D seg(P a, P b)
+{
+    return {float(a.x), float(a.y), float(a.z), float(b.x), float(b.y), float(b.z)};
+}
+
+Triangle3D tri(P a, P b, P c)
+{
+    return {float(a.x), float(a.y), float(a.z), float(b.x), float(b.y), float(b.z),
+            float(c.x), float(c.y), float(c.z)};
+}
+
+// A point of face `face` (0..5: x = 0, x = max, y = 0, y = max, z = 0, z = max)
+// at in-face coordinates (a, b).
+P on_face(int face, int max, int a, int b)
+{
+    int fixed = face % 2 == 0 ? 0 : max;
+    switch (face / 2) {
+    case 0: return {fixed, a, b};
+    case 1: return {a, fixed, b};
+    default: return {a, b, fixed};
+    }
+}
+
+// A random target on the lattice cube's surface: a grid vertex, a grid-line
+// midpoint, or a diagonal midpoint (all integers, the grid spacing being 2).
+P surface_target(Rng& rng, int cells)
+{
+    const int max = 2 * cells;
+    int face = integer(rng, 0, 5);
+    int a = 2 * integer(rng, 0, cells);
+    int b = 2 * integer(rng, 0, cells);
+    switch (integer(rng, 0, 2)) {
+    case 0: break;                                   // vertex
+    case 1: if (a < max) { a += 1; } break;          // midpoint of a grid line
+    default: if (a < max && b < max) { a += 1; b += 1; } break; // centre of a cell: on its diagonal
+    }
+    return on_face(face, max, a, b);
+}
+
+} // namespace
+
+std::vector<Triangle3D> uniform_triangles(size_t n, uint64_t seed, float size)
+{
+    Rng rng(seed);
+    std::vector<Triangle3D> out(n);
+    for (Triangle3D& t : out) {
+        float c[3] = {uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1)};
+        float v[9];
+        for (int k = 0; k < 9; ++k) {
+            v[k] = c[k % 3] + uniform(rng, -size, size);
+        }
+        t = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]};
+    }
+    return out;
+}
+
+std::vector<Segment3D> uniform_segments3d(size_t n, uint64_t seed, float max_length)
+{
+    Rng rng(seed);
+    std::vector<Segment3D> out(n);
+    for (Segment3D& s : out) {
+        float p[3] = {uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1)};
+        float d[3] = {uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
+        float length = uniform(rng, 0, max_length);
+        s = {p[0], p[1], p[2], p[0] + length * d[0], p[1] + length * d[1], p[2] + length * d[2]};
+    }
+    return out;
+}
+
+std::vector<Triangle3D> lattice_cube(int cells)
+{
+    const int max = 2 * cells;
+    std::vector<Triangle3D> out;
+    for (int face = 0; face < 6; ++face) {
+        for (int i = 0; i < cells; ++i) {
+            for (int j = 0; j < cells; ++j) {
+                int a = 2 * i, b = 2 * j;
+                P p00 = on_face(face, max, a, b), p10 = on_face(face, max, a + 2, b);
+                P p01 = on_face(face, max, a, b + 2), p11 = on_face(face, max, a + 2, b + 2);
+                if ((i + j) % 2 == 0) {
+                    out.push_back(tri(p00, p10, p11));
+                    out.push_back(tri(p00, p11, p01));
+                } else {
+                    out.push_back(tri(p00, p10, p01));
+                    out.push_back(tri(p10, p11, p01));
+                }
+            }
+        }
+    }
+    return out;
+}
+
+std::vector<Segment3D> aimed_segments(int cells, size_t n, uint64_t seed)
+{
+    Rng rng(seed);
+    const int max = 2 * cells;
+    std::vector<Segment3D> out;
+    out.reserve(n);
+    while (out.size() < n) {
+        P t = surface_target(rng, cells);
+        P p0{integer(rng, 1, max - 1), integer(rng, 1, max - 1), integer(rng, 1, max - 1)};
+        int k = integer(rng, 3, 9);
+        P p1{p0.x + k * (t.x - p0.x), p0.y + k * (t.y - p0.y), p0.z + k * (t.z - p0.z)};
+        out.push_back(seg(p0, p1));
+    }
+    return out;
+}
+
+SegTriScene adversarial_segtri_scene(int cells, uint64_t seed)
+{
+    Rng rng(seed);
+    const int max = 2 * cells;
+    SegTriScene scene;
+    scene.triangles = lattice_cube(cells);
+    // Degenerate triangles: collinear (distinct, and with two equal vertices) and points.
+    for (int k = 0; k < 6; ++k) {
+        P a = surface_target(rng, cells);
+        P b = surface_target(rng, cells);
+        P mid{(a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2};
+        P twice{2 * b.x - a.x, 2 * b.y - a.y, 2 * b.z - a.z};
+        scene.triangles.push_back(tri(a, b, twice));
+        scene.triangles.push_back(tri(a, a, b));
+        scene.triangles.push_back(tri(mid, mid, mid));
+    }
+    // Small random lattice triangles around the cube.
+    for (int k = 0; k < 12; ++k) {
+        P a{integer(rng, -2, max + 2), integer(rng, -2, max + 2), integer(rng, -2, max + 2)};
+        P b{a.x + integer(rng, -3, 3), a.y + integer(rng, -3, 3), a.z + integer(rng, -3, 3)};
+        P c{a.x + integer(rng, -3, 3), a.y + integer(rng, -3, 3), a.z + integer(rng, -3, 3)};
+        scene.triangles.push_back(tri(a, b, c));
+    }
+
+    std::vector<Segment3D>& s = scene.segments;
+    for (const Segment3D& a : aimed_segments(cells, 96, seed + 1)) {
+        s.push_back(a);
+    }
+    for (int k = 0; k < 24; ++k) {
+        int face = integer(rng, 0, 5);
+        // Coplanar on a face: along a grid line, across a diagonal, through a
+        // vertex, partly outside the face, wholly outside it.
+        int a = 2 * integer(rng, 0, cells), b = 2 * integer(rng, 0, cells);
+        s.push_back(seg(on_face(face, max, a, -1), on_face(face, max, a, max + 3)));
+        s.push_back(seg(on_face(face, max, -2, -2), on_face(face, max, max + 2, max + 2)));
+        s.push_back(seg(on_face(face, max, a - 1, b + 1), on_face(face, max, a + 1, b - 1)));
+        s.push_back(seg(on_face(face, max, integer(rng, 0, max), integer(rng, 0, max)),
+                        on_face(face, max, integer(rng, -3, max + 3), integer(rng, -3, max + 3))));
+        s.push_back(seg(on_face(face, max, max + 1, 0), on_face(face, max, max + 4, max)));
+        // Zero-length: at a surface target, inside a face, off the surface.
+        P t = surface_target(rng, cells);
+        s.push_back(seg(t, t));
+        P f = on_face(face, max, integer(rng, 0, max), integer(rng, 0, max));
+        s.push_back(seg(f, f));
+        P off{integer(rng, 1, max - 1), integer(rng, 1, max - 1), integer(rng, 1, max - 1)};
+        s.push_back(seg(off, off));
+        // Ending on a face from outside, and starting on it going out.
+        P out{t.x + (t.x == 0 ? -3 : (t.x == max ? 3 : 0)), t.y + (t.y == 0 ? -3 : (t.y == max ? 3 : 0)),
+              t.z + (t.z == 0 ? -3 : (t.z == max ? 3 : 0))};
+        out.x += integer(rng, -1, 1);
+        s.push_back(seg(out, t));
+        s.push_back(seg(t, out));
+    }
+    // Random lattice segments crossing the cube.
+    for (int k = 0; k < 48; ++k) {
+        P a{integer(rng, -4, max + 4), integer(rng, -4, max + 4), integer(rng, -4, max + 4)};
+        P b{integer(rng, -4, max + 4), integer(rng, -4, max + 4), integer(rng, -4, max + 4)};
+        s.push_back(seg(a, b));
+    }
+    return scene;
+}
+
+} // namespace vkisect::tools

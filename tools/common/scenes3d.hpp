@@ -1,0 +1,45 @@
+// Generated 3D scenes: random sets, a closed lattice mesh and the adversarial
+// segments aimed at its edges and vertices. Deterministic for a seed.
+#pragma once
+
+#include <vkisect/segtri.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace vkisect::tools {
+
+// Triangles with vertices within `size` of a centre uniform in the unit cube.
+std::vector<Triangle3D> uniform_triangles(size_t n, uint64_t seed, float size = 0.05f);
+// Segments from a point uniform in the unit cube, lengths up to `max_length`.
+std::vector<Segment3D> uniform_segments3d(size_t n, uint64_t seed, float max_length = 0.2f);
+
+// The surface of the cube [0, 2 cells]^3: each face a grid of cells x cells
+// squares of side 2, each split into two triangles along alternating
+// diagonals (12 cells^2 triangles, integer coordinates). Closed: every edge
+// is shared by exactly two triangles.
+std::vector<Triangle3D> lattice_cube(int cells);
+
+// Segments aimed exactly at the lattice cube's vertices and at points of its
+// edges (grid lines and diagonals): each starts at an integer point strictly
+// inside the cube and ends at P0 + k (T - P0) for an integer k in 3..9, so the
+// plane hit r = 1/k does not round to a dyadic and the target T is exactly
+// on the segment. Every one of them meets the closed surface.
+std::vector<Segment3D> aimed_segments(int cells, size_t n, uint64_t seed);
+
+struct SegTriScene {
+    std::vector<Segment3D> segments;
+    std::vector<Triangle3D> triangles;
+};
+
+// Integer coordinates of magnitude <= 64, built to hit every case: the
+// lattice cube plus degenerate triangles (collinear, two equal vertices, a
+// point) and random small triangles; segments aimed at edges and vertices,
+// coplanar segments on the faces (along grid lines, across diagonals,
+// through vertices, outside), zero-length segments (at vertices, on edges,
+// inside faces, off the surface), segments starting or ending on a face, and
+// random lattice segments. Every product the method forms before its one
+// division is exact in float32.
+SegTriScene adversarial_segtri_scene(int cells, uint64_t seed);
+
+} // namespace vkisect::tools
