@@ -69,9 +69,9 @@ void write_hits(CsvWriter& out, std::span<const Hit2D> hits)
     }
 }
 
-void write_counts(CsvWriter& out, std::span<const uint32_t> counts)
+void write_counts(CsvWriter& out, std::span<const uint32_t> counts, std::string_view header)
 {
-    out.text("a,hits").end_row();
+    out.text(header).end_row();
     for (size_t i = 0; i < counts.size(); ++i) {
         out.number(uint64_t{i}).comma().number(uint64_t{counts[i]}).end_row();
     }
@@ -87,6 +87,30 @@ void write_pairs(CsvWriter& out, std::span<const Kind2D> kinds, const Seg2DQuery
         for (uint64_t j = query.self ? i + 1 : 0; j < n_b; ++j) {
             out.number(i).comma().number(j).comma().text(to_string(kinds[k++])).end_row();
         }
+    }
+}
+
+void write_segtri_hits(CsvWriter& out, std::span<const SegTriHit> hits)
+{
+    out.text("seg,tri,kind,feature,r,s,t,x,y,z,r_end,s_end,t_end,x_end,y_end,z_end").end_row();
+    for (const SegTriHit& h : hits) {
+        out.number(uint64_t{h.seg}).comma().number(uint64_t{h.tri}).comma().text(to_string(h.kind)).comma();
+        if (h.feature != no_feature) {
+            out.number(uint64_t{h.feature});
+        }
+        for (float v : {h.r, h.s, h.t, h.x, h.y, h.z, h.r_end, h.s_end, h.t_end, h.x_end, h.y_end, h.z_end}) {
+            out.comma().number(v);
+        }
+        out.end_row();
+    }
+}
+
+void write_segtri_pairs(CsvWriter& out, std::span<const SegTriKind> kinds, uint64_t n_triangles)
+{
+    out.text("seg,tri,kind").end_row();
+    for (size_t k = 0; k < kinds.size(); ++k) {
+        out.number(uint64_t{k / n_triangles}).comma().number(uint64_t{k % n_triangles}).comma().text(to_string(kinds[k]));
+        out.end_row();
     }
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <vkisect/seg2d.hpp>
+#include <vkisect/segtri.hpp>
 
 #include <cstdio>
 #include <span>
@@ -30,9 +31,16 @@ private:
 
 // hits: a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end
 void write_hits(CsvWriter& out, std::span<const Hit2D> hits);
-// count: a,hits
-void write_counts(CsvWriter& out, std::span<const uint32_t> counts);
+// One number per row of A: `header` is "a,hits" (2D count), "seg,hits" (3D
+// count) or "seg,hit" (3D any).
+void write_counts(CsvWriter& out, std::span<const uint32_t> counts, std::string_view header);
 // pairs: a,b,kind for every pair, in the order of Seg2DBackend::pairs()
 void write_pairs(CsvWriter& out, std::span<const Kind2D> kinds, const Seg2DQuery& query);
+
+// 3D hits and closest: seg,tri,kind,feature,r,s,t,x,y,z,r_end,s_end,t_end,x_end,y_end,z_end
+// (feature: the edge or vertex index, empty for other kinds)
+void write_segtri_hits(CsvWriter& out, std::span<const SegTriHit> hits);
+// 3D pairs: seg,tri,kind for every pair, row-major
+void write_segtri_pairs(CsvWriter& out, std::span<const SegTriKind> kinds, uint64_t n_triangles);
 
 } // namespace vkisect::tools

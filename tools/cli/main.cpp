@@ -1,13 +1,16 @@
 // vkisect: command-line front end.
 //
 //   vkisect seg2d A.csv [B.csv] [--rays] [--mode hits|count|pairs] [--backend gpu|cpu] [-o OUT.csv]
-//   vkisect demo [--mode ...] [--backend gpu|cpu|both] [-o OUT.csv]
+//   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend gpu|cpu] [-o OUT.csv]
+//   vkisect demo [--3d] [--uniform N] [--mode ...] [--backend gpu|cpu|both] [-o OUT.csv]
 //   vkisect info
 //
 // Exit status 0 on success, 1 on an error (message on stderr), 2 on bad usage.
 #include "csv_input.hpp"
 #include "csv_output.hpp"
+#include "mesh_input.hpp"
 #include "scenes.hpp"
+#include "scenes3d.hpp"
 
 #include <vkisect/vkisect.hpp>
 
@@ -42,10 +45,13 @@ struct CommonOptions {
 // Pairs mode lists every pair; beyond this the output is not useful as CSV.
 constexpr uint64_t max_listed_pairs = 100'000'000;
 
-void add_common(CLI::App& cmd, CommonOptions& o, bool allow_both)
+const std::vector<std::string> seg2d_modes = {"hits", "count", "pairs"};
+const std::vector<std::string> segtri_modes = {"hits", "closest", "any", "count", "pairs"};
+
+void add_common(CLI::App& cmd, CommonOptions& o, bool allow_both, const std::vector<std::string>& modes,
+                const char* mode_help)
 {
-    cmd.add_option("--mode", o.mode, "hits (every intersecting pair), count (hits per A row), pairs (kind of every pair)")
-        ->check(CLI::IsMember({"hits", "count", "pairs"}));
+    cmd.add_option("--mode", o.mode, mode_help)->check(CLI::IsMember(modes));
     cmd.add_option("--backend", o.backend, allow_both ? "gpu, cpu, or both (compared pair for pair)" : "gpu or cpu")
         ->check(allow_both ? CLI::IsMember({"gpu", "cpu", "both"}) : CLI::IsMember({"gpu", "cpu"}));
     cmd.add_option("-o,--output", o.output, "write the CSV here instead of stdout");
@@ -73,18 +79,33 @@ ProgressFn terminal_progress(const char* label)
     };
 }
 
+// The backends of one command, created on first use (one Vulkan context).
 class Backends {
 public:
     explicit Backends(const CommonOptions& o) : options_(o) {}
-    Seg2DBackend& get(const std::string& name)
+    Seg2DBackend& seg2d(const std::string& name)
     {
         if (name == "cpu") {
-            if (!cpu_) {
-                cpu_ = make_cpu_seg2d();
-            }
-            return *cpu_;
+            return cpu2d_ ? *cpu2d_ : *(cpu2d_ = make_cpu_seg2d());
         }
-        if (!gpu_) {
+        return gpu2d_ ? *gpu2d_ : *(gpu2d_ = make_gpu_seg2d(context()));
+    }
+    SegTriBackend& segtri(const std::string& name)
+    {
+        if (name == "cpu") {
+            return cpu3d_ ? *cpu3d_ : *(cpu3d_ = make_cpu_segtri());
+        }
+        return gpu3d_ ? *gpu3d_ : *(gpu3d_ = make_gpu_segtri(context()));
+    }
+    std::string device_name(const std::string& name) const
+    {
+        return name == "cpu" ? "C++ reference" : (context_ ? context_->device().name : "?");
+    }
+
+private:
+    Context& context()
+    {
+        if (!context_) {
             ContextOptions c;
             if (!options_.device.empty()) {
                 c.device_name = options_.device;
@@ -93,20 +114,14 @@ public:
                 c.validation = true;
             }
             context_ = std::make_unique<Context>(c);
-            gpu_ = make_gpu_seg2d(*context_);
         }
-        return *gpu_;
-    }
-    std::string device_name(const std::string& name) const
-    {
-        return name == "cpu" ? "C++ reference" : (context_ ? context_->device().name : "?");
+        return *context_;
     }
 
-private:
     const CommonOptions& options_;
     std::unique_ptr<Context> context_;
-    std::unique_ptr<Seg2DBackend> gpu_;
-    std::unique_ptr<Seg2DBackend> cpu_;
+    std::unique_ptr<Seg2DBackend> gpu2d_, cpu2d_;
+    std::unique_ptr<SegTriBackend> gpu3d_, cpu3d_;
 };
 
 struct Result {
@@ -133,7 +148,9 @@ Result run_query(Seg2DBackend& backend, const Seg2DQuery& q, const std::string& 
     return r;
 }
 
-void write_result(const Result& r, const Seg2DQuery& q, const CommonOptions& o)
+// Calls write(CsvWriter&) on -o's file, or stdout.
+template <class WriteFn>
+void with_output(const CommonOptions& o, WriteFn&& write)
 {
     std::FILE* file = stdout;
     if (!o.output.empty()) {
@@ -144,13 +161,7 @@ void write_result(const Result& r, const Seg2DQuery& q, const CommonOptions& o)
     }
     {
         tools::CsvWriter out(file, o.output.empty() ? "stdout" : o.output);
-        if (o.mode == "hits") {
-            tools::write_hits(out, r.hits);
-        } else if (o.mode == "count") {
-            tools::write_counts(out, r.counts);
-        } else {
-            tools::write_pairs(out, r.kinds, q);
-        }
+        write(out);
         out.flush();
     }
     if (file != stdout && std::fclose(file) != 0) {
@@ -158,18 +169,31 @@ void write_result(const Result& r, const Seg2DQuery& q, const CommonOptions& o)
     }
 }
 
-void report_timing(const std::string& backend, const std::string& device, const Seg2DQuery& q, const Result& r,
-                   const std::string& mode)
+void write_result(const Result& r, const Seg2DQuery& q, const CommonOptions& o)
 {
-    double pairs = double(q.pair_count());
-    std::fprintf(stderr, "vkisect: %s (%s) %s: %.4g pairs in %.3f s = %.3g pairs/s\n", backend.c_str(), device.c_str(),
-                 mode.c_str(), pairs, r.seconds, r.seconds > 0 ? pairs / r.seconds : 0.0);
+    with_output(o, [&](tools::CsvWriter& out) {
+        if (o.mode == "hits") {
+            tools::write_hits(out, r.hits);
+        } else if (o.mode == "count") {
+            tools::write_counts(out, r.counts, "a,hits");
+        } else {
+            tools::write_pairs(out, r.kinds, q);
+        }
+    });
 }
 
-void check_pair_limit(const Seg2DQuery& q, const std::string& mode)
+void report_timing(const std::string& backend, const std::string& device, uint64_t pair_count, double seconds,
+                   const std::string& mode)
 {
-    if (mode == "pairs" && q.pair_count() > max_listed_pairs) {
-        throw tools::InputError("--mode pairs lists every pair, and this query has " + std::to_string(q.pair_count()) +
+    double pairs = double(pair_count);
+    std::fprintf(stderr, "vkisect: %s (%s) %s: %.4g pairs in %.3f s = %.3g pairs/s\n", backend.c_str(), device.c_str(),
+                 mode.c_str(), pairs, seconds, seconds > 0 ? pairs / seconds : 0.0);
+}
+
+void check_pair_limit(uint64_t pair_count, const std::string& mode)
+{
+    if (mode == "pairs" && pair_count > max_listed_pairs) {
+        throw tools::InputError("--mode pairs lists every pair, and this query has " + std::to_string(pair_count) +
                                 " (limit " + std::to_string(max_listed_pairs) + "); use --mode hits or count");
     }
 }
@@ -182,11 +206,11 @@ int cmd_seg2d(const std::string& a_path, const std::string& b_path, const Common
         b = tools::read_segments2d(b_path);
     }
     Seg2DQuery q = b_path.empty() ? Seg2DQuery::within(a, o.rays) : Seg2DQuery::between(a, b, o.rays);
-    check_pair_limit(q, o.mode);
+    check_pair_limit(q.pair_count(), o.mode);
     Backends backends(o);
-    Result r = run_query(backends.get(o.backend), q, o.mode);
+    Result r = run_query(backends.seg2d(o.backend), q, o.mode);
     if (o.timing) {
-        report_timing(o.backend, backends.device_name(o.backend), q, r, o.mode);
+        report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), r.seconds, o.mode);
     }
     write_result(r, q, o);
     return 0;
@@ -194,8 +218,11 @@ int cmd_seg2d(const std::string& a_path, const std::string& b_path, const Common
 
 bool same_hit(const Hit2D& x, const Hit2D& y) { return x.a == y.a && x.b == y.b && x.kind == y.kind; }
 
-int cmd_demo(const CommonOptions& o, size_t uniform_n)
+int cmd_demo2d(const CommonOptions& o, size_t uniform_n)
 {
+    if (std::find(seg2d_modes.begin(), seg2d_modes.end(), o.mode) == seg2d_modes.end()) {
+        throw tools::InputError("--mode " + o.mode + " is a 3D mode: add --3d");
+    }
     std::vector<Segment2D> scene;
     std::vector<Segment2D> other;
     Seg2DQuery q;
@@ -211,15 +238,15 @@ int cmd_demo(const CommonOptions& o, size_t uniform_n)
         std::fprintf(stderr, "vkisect demo: %zu x %zu uniform segments (unit square, length <= 0.1), %llu pairs\n",
                      uniform_n, uniform_n, static_cast<unsigned long long>(q.pair_count()));
     }
-    check_pair_limit(q, o.mode);
+    check_pair_limit(q.pair_count(), o.mode);
     Backends backends(o);
     std::vector<std::string> names = o.backend == "both" ? std::vector<std::string>{"gpu", "cpu"}
                                                            : std::vector<std::string>{o.backend};
     std::vector<Result> results;
     for (const std::string& name : names) {
-        Seg2DBackend& backend = backends.get(name);
+        Seg2DBackend& backend = backends.seg2d(name);
         results.push_back(run_query(backend, q, o.mode));
-        report_timing(name, backends.device_name(name), q, results.back(), o.mode);
+        report_timing(name, backends.device_name(name), q.pair_count(), results.back().seconds, o.mode);
     }
     const Result& first = results.front();
     if (o.mode == "hits") {
@@ -245,6 +272,130 @@ int cmd_demo(const CommonOptions& o, size_t uniform_n)
     if (!o.output.empty()) {
         write_result(first, q, o);
         std::fprintf(stderr, "vkisect demo: wrote %s\n", o.output.c_str());
+    }
+    return 0;
+}
+
+// ---- 3D: segments x triangles ----
+
+struct SegTriResult {
+    std::vector<SegTriHit> hits; // hits or closest
+    std::vector<uint32_t> counts; // count or any
+    std::vector<SegTriKind> kinds;
+    double seconds = 0;
+};
+
+SegTriResult run_segtri(SegTriBackend& backend, const SegTriQuery& q, const std::string& mode)
+{
+    QueryOptions qo;
+    qo.progress = terminal_progress(backend.name() == "gpu" ? "vkisect gpu" : "vkisect cpu");
+    SegTriResult r;
+    auto t0 = std::chrono::steady_clock::now();
+    if (mode == "hits") {
+        r.hits = backend.hits(q, qo);
+    } else if (mode == "closest") {
+        r.hits = backend.closest(q, qo);
+    } else if (mode == "any") {
+        r.counts = backend.any(q, qo);
+    } else if (mode == "count") {
+        r.counts = backend.count(q, qo);
+    } else {
+        r.kinds = backend.pairs(q, qo);
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+}
+
+void write_segtri_result(const SegTriResult& r, const SegTriQuery& q, const CommonOptions& o)
+{
+    with_output(o, [&](tools::CsvWriter& out) {
+        if (o.mode == "hits" || o.mode == "closest") {
+            tools::write_segtri_hits(out, r.hits);
+        } else if (o.mode == "any") {
+            tools::write_counts(out, r.counts, "seg,hit");
+        } else if (o.mode == "count") {
+            tools::write_counts(out, r.counts, "seg,hits");
+        } else {
+            tools::write_segtri_pairs(out, r.kinds, q.triangles.size());
+        }
+    });
+}
+
+int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, const CommonOptions& o)
+{
+    std::vector<Segment3D> segments = tools::read_segments3d(segments_path);
+    std::vector<Triangle3D> triangles = tools::read_triangles(mesh_path);
+    SegTriQuery q{segments, triangles, o.rays};
+    check_pair_limit(q.pair_count(), o.mode);
+    Backends backends(o);
+    SegTriResult r = run_segtri(backends.segtri(o.backend), q, o.mode);
+    if (o.timing) {
+        report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), r.seconds, o.mode);
+    }
+    write_segtri_result(r, q, o);
+    return 0;
+}
+
+bool same_segtri_hit(const SegTriHit& x, const SegTriHit& y)
+{
+    return x.seg == y.seg && x.tri == y.tri && x.kind == y.kind && x.feature == y.feature;
+}
+
+int cmd_demo3d(const CommonOptions& o, size_t uniform_n)
+{
+    std::vector<Segment3D> segments;
+    std::vector<Triangle3D> triangles;
+    if (uniform_n == 0) {
+        tools::SegTriScene scene = tools::adversarial_segtri_scene(6, 1);
+        segments = std::move(scene.segments);
+        triangles = std::move(scene.triangles);
+        std::vector<Segment3D> aimed = tools::aimed_segments(6, 2000, 2);
+        segments.insert(segments.end(), aimed.begin(), aimed.end());
+        std::fprintf(stderr, "vkisect demo --3d: built-in scene of %zu segments (aimed at edges and vertices, coplanar, "
+                     "points) and %zu triangles (a closed lattice cube, degenerate ones)",
+                     segments.size(), triangles.size());
+    } else {
+        segments = tools::uniform_segments3d(uniform_n, 1);
+        triangles = tools::uniform_triangles(uniform_n, 2);
+        std::fprintf(stderr, "vkisect demo --3d: %zu uniform segments (unit cube, length <= 0.2) x %zu triangles (size 0.05)",
+                     uniform_n, uniform_n);
+    }
+    SegTriQuery q{segments, triangles, o.rays};
+    std::fprintf(stderr, "%s, %llu pairs\n", o.rays ? " as rays" : "", static_cast<unsigned long long>(q.pair_count()));
+    check_pair_limit(q.pair_count(), o.mode);
+    Backends backends(o);
+    std::vector<std::string> names = o.backend == "both" ? std::vector<std::string>{"gpu", "cpu"}
+                                                           : std::vector<std::string>{o.backend};
+    std::vector<SegTriResult> results;
+    for (const std::string& name : names) {
+        results.push_back(run_segtri(backends.segtri(name), q, o.mode));
+        report_timing(name, backends.device_name(name), q.pair_count(), results.back().seconds, o.mode);
+    }
+    const SegTriResult& first = results.front();
+    if (o.mode == "hits" || o.mode == "closest") {
+        std::map<SegTriKind, size_t> by_kind;
+        for (const SegTriHit& h : first.hits) {
+            ++by_kind[h.kind];
+        }
+        std::fprintf(stderr, "vkisect demo --3d: %zu %s:", first.hits.size(), o.mode == "hits" ? "hits" : "closest hits");
+        for (auto [kind, n] : by_kind) {
+            std::fprintf(stderr, " %zu %s", n, std::string(to_string(kind)).c_str());
+        }
+        std::fprintf(stderr, "\n");
+    }
+    if (results.size() == 2) {
+        const SegTriResult& second = results[1];
+        bool same = first.counts == second.counts && first.kinds == second.kinds &&
+                    std::equal(first.hits.begin(), first.hits.end(), second.hits.begin(), second.hits.end(),
+                               same_segtri_hit);
+        std::fprintf(stderr, "vkisect demo --3d: gpu and cpu results %s\n", same ? "agree pair for pair" : "DIFFER");
+        if (!same) {
+            return 1;
+        }
+    }
+    if (!o.output.empty()) {
+        write_segtri_result(first, q, o);
+        std::fprintf(stderr, "vkisect demo --3d: wrote %s\n", o.output.c_str());
     }
     return 0;
 }
@@ -286,15 +437,31 @@ int main(int argc, char** argv)
     seg2d->add_option("A", a_path, "CSV of segments (or rays with --rays)")->required();
     seg2d->add_option("B", b_path, "CSV of segments; without it, A against itself (pairs i < j)");
     seg2d->add_flag("--rays", seg2d_options.rays, "rows of A are rays: origin, then a point giving the direction");
-    add_common(*seg2d, seg2d_options, false);
+    add_common(*seg2d, seg2d_options, false, seg2d_modes,
+               "hits (every intersecting pair), count (hits per A row), pairs (kind of every pair)");
+
+    CommonOptions segtri_options;
+    std::string segments_path;
+    std::string mesh_path;
+    CLI::App* segtri = app.add_subcommand("segtri", "3D segments (rows x0,y0,z0,x1,y1,z1) against a triangle mesh");
+    segtri->add_option("SEGS", segments_path, "CSV of segments (or rays with --rays)")->required();
+    segtri->add_option("MESH", mesh_path, "Wavefront OBJ (.obj: v and f, polygons fan-triangulated) or CSV of triangles (9 numbers a row)")
+        ->required();
+    segtri->add_flag("--rays", segtri_options.rays, "rows are rays: origin, then a point giving the direction");
+    add_common(*segtri, segtri_options, false, segtri_modes,
+               "hits (every intersecting pair), closest (smallest r per segment), any (0 or 1 per segment), "
+               "count (hits per segment), pairs (kind of every pair)");
 
     CommonOptions demo_options;
     demo_options.backend = "both";
-    CLI::App* demo = app.add_subcommand("demo", "run the built-in default scene on GPU and CPU and compare them");
+    CLI::App* demo = app.add_subcommand("demo", "run a built-in default scene on GPU and CPU and compare them");
     demo->add_flag("--rays", demo_options.rays, "treat the scene's rows as rays");
+    bool demo_3d = false;
+    demo->add_flag("--3d", demo_3d, "the 3D scene (segments x triangles) instead of the 2D one");
     size_t uniform_n = 0;
-    demo->add_option("--uniform", uniform_n, "instead of the default scene: N uniform segments against N others (a benchmark)");
-    add_common(*demo, demo_options, true);
+    demo->add_option("--uniform", uniform_n, "instead of the default scene: N uniform segments against N others "
+                                             "(with --3d: N triangles) (a benchmark)");
+    add_common(*demo, demo_options, true, segtri_modes, "as for seg2d, or with --3d as for segtri");
 
     std::string info_device;
     CLI::App* info = app.add_subcommand("info", "list the Vulkan devices and which one is chosen");
@@ -310,8 +477,11 @@ int main(int argc, char** argv)
         if (seg2d->parsed()) {
             return cmd_seg2d(a_path, b_path, seg2d_options);
         }
+        if (segtri->parsed()) {
+            return cmd_segtri(segments_path, mesh_path, segtri_options);
+        }
         if (demo->parsed()) {
-            return cmd_demo(demo_options, uniform_n);
+            return demo_3d ? cmd_demo3d(demo_options, uniform_n) : cmd_demo2d(demo_options, uniform_n);
         }
         if (info->parsed()) {
             return cmd_info(info_device);
