@@ -180,4 +180,91 @@ TEST_F(Cli, DemoRunsBothBackendsAndTheyAgree)
     EXPECT_NE(r.err.find("agree pair for pair"), std::string::npos) << r.err;
 }
 
+// A 4 x 4 square in z = 0 as one OBJ quad: triangles (0,0)-(4,0)-(4,4) and
+// (0,0)-(4,4)-(0,4). Segment 0 pierces triangle 1's interior, segment 1 the
+// shared diagonal (an edge of both), segment 2 misses.
+const char* square_obj = "# a square\nv 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n";
+const char* square_csv = "0,0,0,4,0,0,4,4,0\n0,0,0,4,4,0,0,4,0\n";
+const char* three_segments = "x0,y0,z0,x1,y1,z1\n1,3,-1,1,3,1\n2,2,-1,2,2,3\n9,9,-1,9,9,1\n";
+const char* segtri_header = "seg,tri,kind,feature,r,s,t,x,y,z,r_end,s_end,t_end,x_end,y_end,z_end\n";
+
+TEST_F(Cli, SegTriOutputsForObjAndCsvMeshes)
+{
+    std::string segs = file("segs.csv", three_segments);
+    const std::string hit0 = "0,1,inside,,0.5,0.25,0.5,1,3,0,0.5,0.25,0.5,1,3,0\n";
+    const std::string hit1 = "1,0,edge,2,0.25,0,0.5,2,2,0,0.25,0,0.5,2,2,0\n";
+    const std::string hit2 = "1,1,edge,0,0.25,0.5,0,2,2,0,0.25,0.5,0,2,2,0\n";
+    for (const std::string& mesh : {file("square.obj", square_obj), file("square.csv", square_csv)}) {
+        for (const char* backend : {"gpu", "cpu"}) {
+            SCOPED_TRACE(mesh + " " + backend);
+            std::string common = "segtri " + segs + " " + mesh + " --backend " + backend;
+            Outcome hits = run(common);
+            EXPECT_EQ(hits.status, 0) << hits.err;
+            EXPECT_EQ(hits.out, segtri_header + hit0 + hit1 + hit2);
+            // Segment 1 meets both triangles at r = 0.25: the smaller index wins.
+            EXPECT_EQ(run(common + " --mode closest").out, segtri_header + hit0 + hit1);
+            EXPECT_EQ(run(common + " --mode any").out, "seg,hit\n0,1\n1,1\n2,0\n");
+            EXPECT_EQ(run(common + " --mode count").out, "seg,hits\n0,1\n1,2\n2,0\n");
+            EXPECT_EQ(run(common + " --mode pairs").out,
+                      "seg,tri,kind\n0,0,disjoint\n0,1,inside\n1,0,edge\n1,1,edge\n2,0,disjoint\n2,1,disjoint\n");
+        }
+    }
+}
+
+TEST_F(Cli, SegTriRaysAreUnbounded)
+{
+    std::string rays = file("rays.csv", "1,3,-1,1,3,-0.5\n1,3,-1,1,3,-2\n");
+    std::string mesh = file("square.obj", square_obj);
+    Outcome r = run("segtri " + rays + " " + mesh + " --rays --mode closest");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out, std::string(segtri_header) + "0,1,inside,,2,0.25,0.5,1,3,0,2,0.25,0.5,1,3,0\n");
+    EXPECT_EQ(run("segtri " + rays + " " + mesh + " --mode count").out, "seg,hits\n0,0\n1,0\n");
+}
+
+TEST_F(Cli, SegTriBadInputsNameFileAndLine)
+{
+    std::string segs = file("segs.csv", three_segments);
+    std::string range = file("range.obj", "v 0 0 0\nv 1 0 0\nf 1 2 5\n");
+    Outcome r = run("segtri " + segs + " " + range);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(range + ":3: face vertex 3 refers to vertex 5, but the file defines 2 vertices"),
+              std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+
+    std::string short_face = file("short.obj", "v 0 0 0\nv 1 0 0\n\nf 1 2\n");
+    r = run("segtri " + segs + " " + short_face + " --backend cpu");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(short_face + ":4: face has 2 vertices"), std::string::npos) << r.err;
+
+    std::string nan_obj = file("nan.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    r = run("segtri " + segs + " " + nan_obj);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(nan_obj + ":1: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("not a finite float"), std::string::npos) << r.err;
+
+    std::string tris = file("tris.csv", "0,0,0,1,0,0,0,1,0\n0,0,0,1,0,0,0,1\n");
+    r = run("segtri " + segs + " " + tris);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(tris + ":2: expected 9 columns"), std::string::npos) << r.err;
+
+    std::string five = file("five.csv", "0,0,0,1,1\n");
+    r = run("segtri " + five + " " + tris);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(five + ":1: expected 6 columns (x0,y0,z0,x1,y1,z1), found 5"), std::string::npos) << r.err;
+
+    r = run("segtri " + segs + " " + file("m.obj", square_obj) + " --mode overlap");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.err.find("overlap"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, Demo3dRunsBothBackendsAndTheyAgree)
+{
+    Outcome r = run("demo --3d --mode closest");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("agree pair for pair"), std::string::npos) << r.err;
+    r = run("demo --mode closest");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("--mode closest is a 3D mode: add --3d"), std::string::npos) << r.err;
+}
+
 } // namespace
