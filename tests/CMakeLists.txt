@@ -30,3 +30,7 @@ add_test(NAME hello_seg2d COMMAND hello_seg2d)
 set_tests_properties(hello_seg2d PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
   PASS_REGULAR_EXPRESSION "0 x 1: cross at \\(1, 1\\), t = 0.5, u = 0.5\n0 x 2: cross at \\(1, 1\\), t = 0.5, u = 0.5\n1 x 2: cross at \\(1, 1\\), t = 0.5, u = 0.5\nhits per A row against B: 1 1 1\n"
   FAIL_REGULAR_EXPRESSION "validation")
+add_test(NAME hello_segtri COMMAND hello_segtri)
+set_tests_properties(hello_segtri PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
+  PASS_REGULAR_EXPRESSION "segment 0 x triangle 0: edge 2 at \\(0.5, 0.5, 0\\), r = 0.5\nsegment 0 x triangle 1: edge 0 at \\(0.5, 0.5, 0\\), r = 0.5\nray 0: triangle 1, inside, r = 2, s = 0.25, t = 0.5\n"
+  FAIL_REGULAR_EXPRESSION "validation")

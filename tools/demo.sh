@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # The main job on the built-in default scene: installs and builds if needed,
 # then intersects the scene on the GPU (lavapipe without one) and on the CPU
-# reference, compares them pair for pair, and writes the hits to demo_hits.csv.
+# reference, compares them pair for pair, and writes the hits to demo_hits.csv;
+# then the same for the built-in 3D scene (segments x a closed lattice mesh),
+# hits in demo_segtri_hits.csv. Arguments go to the 2D run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh build
 build/bin/vkisect demo -o demo_hits.csv "$@"
+build/bin/vkisect demo --3d -o demo_segtri_hits.csv
