@@ -1,5 +1,7 @@
 // The vkisect command line: output formats, empty inputs, and every error
 // path (exit status and a message naming the file and line).
+#include "temp_dir_test.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -20,31 +22,8 @@ struct Outcome {
     std::string err;
 };
 
-class Cli : public ::testing::Test {
+class Cli : public vkisect::test::TempDirTest {
 protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() / ("vkisect_cli_" + std::to_string(::getpid()) + "_" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    std::string file(const std::string& name, const std::string& content)
-    {
-        fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << content;
-        return p.string();
-    }
-
-    static std::string slurp(const fs::path& p)
-    {
-        std::ifstream in(p, std::ios::binary);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    }
-
     Outcome run(const std::string& args)
     {
         fs::path out = dir_ / "stdout.txt";
@@ -53,8 +32,6 @@ protected:
         int raw = std::system(command.c_str());
         return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
     }
-
-    fs::path dir_;
 };
 
 const char* crossing_pair = "x0,y0,x1,y1\n0,0,2,2\n0,2,2,0\n";

@@ -2,6 +2,7 @@
 // fan triangulation, CSV rows, and every error path (file and line named).
 #include "csv_input.hpp"
 #include "mesh_input.hpp"
+#include "temp_dir_test.hpp"
 
 #include <gtest/gtest.h>
 
@@ -275,25 +276,7 @@ TEST(ObjInput, MalformedReferences)
     }
 }
 
-class MeshFiles : public ::testing::Test {
-protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() / ("vkisect_mesh_input_" + std::to_string(::getpid()) + "_" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    std::string file(const std::string& name, const std::string& content)
-    {
-        fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << content;
-        return p.string();
-    }
-
-    fs::path dir_;
-};
+using MeshFiles = vkisect::test::TempDirTest;
 
 const char* quad_obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
 const std::vector<std::vector<float>> quad_triangles = {{0, 0, 0, 1, 0, 0, 1, 1, 0}, {0, 0, 0, 1, 1, 0, 0, 1, 0}};

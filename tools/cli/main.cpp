@@ -198,6 +198,45 @@ void check_pair_limit(uint64_t pair_count, const std::string& mode)
     }
 }
 
+// Runs run(name) on each backend that --backend names (gpu, then cpu for
+// "both"), reporting each one's timing; with both, compares the results with
+// same(). Returns the first result, or nothing when the backends disagree.
+template <class Result, class RunFn, class SameFn>
+std::optional<Result> run_demo_backends(const CommonOptions& o, Backends& backends, uint64_t pair_count,
+                                        const char* label, RunFn&& run, SameFn&& same)
+{
+    std::vector<std::string> names = o.backend == "both" ? std::vector<std::string>{"gpu", "cpu"}
+                                                           : std::vector<std::string>{o.backend};
+    std::vector<Result> results;
+    for (const std::string& name : names) {
+        results.push_back(run(name));
+        report_timing(name, backends.device_name(name), pair_count, results.back().seconds, o.mode);
+    }
+    if (results.size() == 2) {
+        bool agree = same(results[0], results[1]);
+        std::fprintf(stderr, "%s: gpu and cpu results %s\n", label, agree ? "agree pair for pair" : "DIFFER");
+        if (!agree) {
+            return std::nullopt;
+        }
+    }
+    return std::move(results.front());
+}
+
+// "label: N what: n1 kind1 n2 kind2 ..." on stderr.
+template <class Hit>
+void print_hits_by_kind(const char* label, const char* what, const std::vector<Hit>& hits)
+{
+    std::map<decltype(Hit::kind), size_t> by_kind;
+    for (const Hit& h : hits) {
+        ++by_kind[h.kind];
+    }
+    std::fprintf(stderr, "%s: %zu %s:", label, hits.size(), what);
+    for (auto [kind, n] : by_kind) {
+        std::fprintf(stderr, " %zu %s", n, std::string(to_string(kind)).c_str());
+    }
+    std::fprintf(stderr, "\n");
+}
+
 int cmd_seg2d(const std::string& a_path, const std::string& b_path, const CommonOptions& o)
 {
     std::vector<Segment2D> a = tools::read_segments2d(a_path);
@@ -240,37 +279,20 @@ int cmd_demo2d(const CommonOptions& o, size_t uniform_n)
     }
     check_pair_limit(q.pair_count(), o.mode);
     Backends backends(o);
-    std::vector<std::string> names = o.backend == "both" ? std::vector<std::string>{"gpu", "cpu"}
-                                                           : std::vector<std::string>{o.backend};
-    std::vector<Result> results;
-    for (const std::string& name : names) {
-        Seg2DBackend& backend = backends.seg2d(name);
-        results.push_back(run_query(backend, q, o.mode));
-        report_timing(name, backends.device_name(name), q.pair_count(), results.back().seconds, o.mode);
+    std::optional<Result> first = run_demo_backends<Result>(
+        o, backends, q.pair_count(), "vkisect demo", [&](const std::string& name) { return run_query(backends.seg2d(name), q, o.mode); },
+        [](const Result& x, const Result& y) {
+            return x.counts == y.counts && x.kinds == y.kinds &&
+                   std::equal(x.hits.begin(), x.hits.end(), y.hits.begin(), y.hits.end(), same_hit);
+        });
+    if (!first) {
+        return 1;
     }
-    const Result& first = results.front();
     if (o.mode == "hits") {
-        std::map<Kind2D, size_t> by_kind;
-        for (const Hit2D& h : first.hits) {
-            ++by_kind[h.kind];
-        }
-        std::fprintf(stderr, "vkisect demo: %zu hits:", first.hits.size());
-        for (auto [kind, n] : by_kind) {
-            std::fprintf(stderr, " %zu %s", n, std::string(to_string(kind)).c_str());
-        }
-        std::fprintf(stderr, "\n");
-    }
-    if (results.size() == 2) {
-        const Result& second = results[1];
-        bool same = first.counts == second.counts && first.kinds == second.kinds &&
-                    std::equal(first.hits.begin(), first.hits.end(), second.hits.begin(), second.hits.end(), same_hit);
-        std::fprintf(stderr, "vkisect demo: gpu and cpu results %s\n", same ? "agree pair for pair" : "DIFFER");
-        if (!same) {
-            return 1;
-        }
+        print_hits_by_kind("vkisect demo", "hits", first->hits);
     }
     if (!o.output.empty()) {
-        write_result(first, q, o);
+        write_result(*first, q, o);
         std::fprintf(stderr, "vkisect demo: wrote %s\n", o.output.c_str());
     }
     return 0;
@@ -364,37 +386,21 @@ int cmd_demo3d(const CommonOptions& o, size_t uniform_n)
     std::fprintf(stderr, "%s, %llu pairs\n", o.rays ? " as rays" : "", static_cast<unsigned long long>(q.pair_count()));
     check_pair_limit(q.pair_count(), o.mode);
     Backends backends(o);
-    std::vector<std::string> names = o.backend == "both" ? std::vector<std::string>{"gpu", "cpu"}
-                                                           : std::vector<std::string>{o.backend};
-    std::vector<SegTriResult> results;
-    for (const std::string& name : names) {
-        results.push_back(run_segtri(backends.segtri(name), q, o.mode));
-        report_timing(name, backends.device_name(name), q.pair_count(), results.back().seconds, o.mode);
+    std::optional<SegTriResult> first = run_demo_backends<SegTriResult>(
+        o, backends, q.pair_count(), "vkisect demo --3d",
+        [&](const std::string& name) { return run_segtri(backends.segtri(name), q, o.mode); },
+        [](const SegTriResult& x, const SegTriResult& y) {
+            return x.counts == y.counts && x.kinds == y.kinds &&
+                   std::equal(x.hits.begin(), x.hits.end(), y.hits.begin(), y.hits.end(), same_segtri_hit);
+        });
+    if (!first) {
+        return 1;
     }
-    const SegTriResult& first = results.front();
     if (o.mode == "hits" || o.mode == "closest") {
-        std::map<SegTriKind, size_t> by_kind;
-        for (const SegTriHit& h : first.hits) {
-            ++by_kind[h.kind];
-        }
-        std::fprintf(stderr, "vkisect demo --3d: %zu %s:", first.hits.size(), o.mode == "hits" ? "hits" : "closest hits");
-        for (auto [kind, n] : by_kind) {
-            std::fprintf(stderr, " %zu %s", n, std::string(to_string(kind)).c_str());
-        }
-        std::fprintf(stderr, "\n");
-    }
-    if (results.size() == 2) {
-        const SegTriResult& second = results[1];
-        bool same = first.counts == second.counts && first.kinds == second.kinds &&
-                    std::equal(first.hits.begin(), first.hits.end(), second.hits.begin(), second.hits.end(),
-                               same_segtri_hit);
-        std::fprintf(stderr, "vkisect demo --3d: gpu and cpu results %s\n", same ? "agree pair for pair" : "DIFFER");
-        if (!same) {
-            return 1;
-        }
+        print_hits_by_kind("vkisect demo --3d", o.mode == "hits" ? "hits" : "closest hits", first->hits);
     }
     if (!o.output.empty()) {
-        write_segtri_result(first, q, o);
+        write_segtri_result(*first, q, o);
         std::fprintf(stderr, "vkisect demo --3d: wrote %s\n", o.output.c_str());
     }
     return 0;
