@@ -187,6 +187,18 @@ SegTriRecord segtri_no_hit(uint kind)
     return h;
 }
 
+// h with the end of its shared part set to (r, s, t, p).
+SegTriRecord segtri_with_end(SegTriRecord h, float r, float s, float t, vec3 p)
+{
+    h.r_end = r;
+    h.s_end = s;
+    h.t_end = t;
+    h.x_end = p.x;
+    h.y_end = p.y;
+    h.z_end = p.z;
+    return h;
+}
+
 // A one-point hit: the *_end fields repeat the point.
 SegTriRecord segtri_point_hit(uint kind, uint feature, float r, float s, float t, vec3 p)
 {
@@ -198,13 +210,7 @@ SegTriRecord segtri_point_hit(uint kind, uint feature, float r, float s, float t
     h.x = p.x;
     h.y = p.y;
     h.z = p.z;
-    h.r_end = r;
-    h.s_end = s;
-    h.t_end = t;
-    h.x_end = p.x;
-    h.y_end = p.y;
-    h.z_end = p.z;
-    return h;
+    return segtri_with_end(h, r, s, t, p);
 }
 
 // The 3D point of a 2D hit parameter pair (t along P0P1, u along QaQb):
@@ -299,13 +305,7 @@ SegTriRecord segtri_coplanar(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTri
     SegTriLocation lo = segtri_locate(f, v0, span.lo_point);
     SegTriLocation hi = segtri_locate(f, v0, span.hi_point);
     SegTriRecord h = segtri_point_hit(SEGTRI_KIND_COPLANAR, SEGTRI_NO_FEATURE, span.lo, lo.s, lo.t, span.lo_point);
-    h.r_end = span.hi;
-    h.s_end = hi.s;
-    h.t_end = hi.t;
-    h.x_end = span.hi_point.x;
-    h.y_end = span.hi_point.y;
-    h.z_end = span.hi_point.z;
-    return h;
+    return segtri_with_end(h, span.hi, hi.s, hi.t, span.hi_point);
 }
 
 // 3D segment (or ray, or point) [p0, p1] x segment (or point) [qa, qb],
@@ -362,14 +362,7 @@ SegTriRecord segtri_degenerate(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegT
     float t1 = edge == 0u ? 0.0f : e.u_end;
     SegTriRecord h = segtri_point_hit(SEGTRI_KIND_DEGENERATE, SEGTRI_NO_FEATURE, e.t, s0, t0,
                                       segtri_point_of(p0, p1, qa, qb, e.t, e.u));
-    vec3 end = segtri_point_of(p0, p1, qa, qb, e.t_end, e.u_end);
-    h.r_end = e.t_end;
-    h.s_end = s1;
-    h.t_end = t1;
-    h.x_end = end.x;
-    h.y_end = end.y;
-    h.z_end = end.z;
-    return h;
+    return segtri_with_end(h, e.t_end, s1, t1, segtri_point_of(p0, p1, qa, qb, e.t_end, e.u_end));
 }
 
 // Classifies S = [p0, p1] (when ray: from p0 through p1, r >= 0) against the

@@ -131,20 +131,29 @@ struct Result {
     double seconds = 0;
 };
 
-Result run_query(Seg2DBackend& backend, const Seg2DQuery& q, const std::string& mode)
+// Runs query(options) with progress on a terminal; returns its wall time in seconds.
+template <class QueryFn>
+double timed_query(std::string_view backend_name, QueryFn&& query)
 {
     QueryOptions qo;
-    qo.progress = terminal_progress(backend.name() == "gpu" ? "vkisect gpu" : "vkisect cpu");
-    Result r;
+    qo.progress = terminal_progress(backend_name == "gpu" ? "vkisect gpu" : "vkisect cpu");
     auto t0 = std::chrono::steady_clock::now();
-    if (mode == "hits") {
-        r.hits = backend.hits(q, qo);
-    } else if (mode == "count") {
-        r.counts = backend.count(q, qo);
-    } else {
-        r.kinds = backend.pairs(q, qo);
-    }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    query(qo);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Result run_query(Seg2DBackend& backend, const Seg2DQuery& q, const std::string& mode)
+{
+    Result r;
+    r.seconds = timed_query(backend.name(), [&](const QueryOptions& qo) {
+        if (mode == "hits") {
+            r.hits = backend.hits(q, qo);
+        } else if (mode == "count") {
+            r.counts = backend.count(q, qo);
+        } else {
+            r.kinds = backend.pairs(q, qo);
+        }
+    });
     return r;
 }
 
@@ -309,22 +318,20 @@ struct SegTriResult {
 
 SegTriResult run_segtri(SegTriBackend& backend, const SegTriQuery& q, const std::string& mode)
 {
-    QueryOptions qo;
-    qo.progress = terminal_progress(backend.name() == "gpu" ? "vkisect gpu" : "vkisect cpu");
     SegTriResult r;
-    auto t0 = std::chrono::steady_clock::now();
-    if (mode == "hits") {
-        r.hits = backend.hits(q, qo);
-    } else if (mode == "closest") {
-        r.hits = backend.closest(q, qo);
-    } else if (mode == "any") {
-        r.counts = backend.any(q, qo);
-    } else if (mode == "count") {
-        r.counts = backend.count(q, qo);
-    } else {
-        r.kinds = backend.pairs(q, qo);
-    }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = timed_query(backend.name(), [&](const QueryOptions& qo) {
+        if (mode == "hits") {
+            r.hits = backend.hits(q, qo);
+        } else if (mode == "closest") {
+            r.hits = backend.closest(q, qo);
+        } else if (mode == "any") {
+            r.counts = backend.any(q, qo);
+        } else if (mode == "count") {
+            r.counts = backend.count(q, qo);
+        } else {
+            r.kinds = backend.pairs(q, qo);
+        }
+    });
     return r;
 }
 
