@@ -11,6 +11,10 @@ add_executable(vkisect_cli cli/main.cpp cli/csv_output.cpp)
 set_target_properties(vkisect_cli PROPERTIES OUTPUT_NAME vkisect RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(vkisect_cli PRIVATE vkisect_tools_common CLI11::CLI11 vkisect_build_flags)
 
+add_executable(vkisect_accuracy accuracy/main.cpp)
+set_target_properties(vkisect_accuracy PROPERTIES OUTPUT_NAME vkisect-accuracy RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(vkisect_accuracy PRIVATE vkisect_tools_common CLI11::CLI11 vkisect_build_flags)
+
 foreach(example hello_seg2d hello_segtri)
   add_executable(${example} examples/${example}.cpp)
   set_target_properties(${example} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
