@@ -12,7 +12,7 @@
 #include "context_impl.hpp"
 #include "pair_tiling.hpp"
 
-#include <vkisect/seg2d.hpp> // QueryOptions
+#include <vkisect/query_options.hpp>
 
 #include <cstdint>
 #include <functional>

@@ -4,7 +4,7 @@
 // thread every 200 ms. For self queries row i tests j in [i + 1, n_b).
 #pragma once
 
-#include <vkisect/seg2d.hpp> // QueryOptions
+#include <vkisect/query_options.hpp>
 
 #include <algorithm>
 #include <atomic>

@@ -5,8 +5,9 @@
 // backends evaluate the same formula source and return identical kinds.
 #pragma once
 
+#include <vkisect/query_options.hpp>
+
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <span>
 #include <string_view>
@@ -62,17 +63,6 @@ struct Seg2DQuery {
 
     // Number of pairs the query tests: |A| |B|, or |A| (|A| - 1) / 2.
     uint64_t pair_count() const;
-};
-
-// Called from the calling thread while a query runs: pairs tested so far, of total.
-using ProgressFn = std::function<void(uint64_t done, uint64_t total)>;
-
-struct QueryOptions {
-    ProgressFn progress;
-    // GPU tiling limits; 0 = derived from the device. Tests lower them to
-    // exercise multi-tile paths on small inputs.
-    uint64_t max_pairs_per_dispatch = 0;
-    uint64_t max_binding_bytes = 0;
 };
 
 // A 2D backend. Results are deterministic and equal across backends:

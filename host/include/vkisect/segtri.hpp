@@ -8,7 +8,7 @@
 // backends evaluate the same formula source and return identical kinds.
 #pragma once
 
-#include <vkisect/seg2d.hpp> // ProgressFn, QueryOptions
+#include <vkisect/query_options.hpp>
 
 #include <cstdint>
 #include <memory>

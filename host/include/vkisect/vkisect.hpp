@@ -3,5 +3,6 @@
 
 #include <vkisect/context.hpp>
 #include <vkisect/error.hpp>
+#include <vkisect/query_options.hpp>
 #include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
