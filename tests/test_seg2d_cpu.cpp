@@ -8,7 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cctype>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -96,13 +95,7 @@ TEST_P(HandCases, KindAndParameters)
     EXPECT_EQ(h.y_end, c.y_end);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seg2D, HandCases, ::testing::ValuesIn(cases), [](const auto& param_info) {
-    std::string name;
-    for (char ch : std::string(param_info.param.name)) {
-        name += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
-    }
-    return name;
-});
+INSTANTIATE_TEST_SUITE_P(Seg2D, HandCases, ::testing::ValuesIn(cases), CaseName());
 
 TEST(Seg2DCpu, WithinEnumeratesPairsOnceInOrder)
 {

@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -126,13 +125,7 @@ TEST_P(HandCases, KindFeatureAndParameters)
     EXPECT_FLOAT_EQ(h.z_end, c.z_end);
 }
 
-INSTANTIATE_TEST_SUITE_P(SegTri, HandCases, ::testing::ValuesIn(cases), [](const auto& param_info) {
-    std::string name;
-    for (char ch : std::string(param_info.param.name)) {
-        name += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
-    }
-    return name;
-});
+INSTANTIATE_TEST_SUITE_P(SegTri, HandCases, ::testing::ValuesIn(cases), CaseName());
 
 TEST(SegTriCpu, EndpointsOnThePlaneAreReportedBitForBit)
 {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -20,6 +21,20 @@ namespace vkisect::test {
 // the segment. Vulkan's division is accurate to 2.5 ULP; the rest is exact
 // rounding of precise operations.
 constexpr float max_ulps = 4.0f;
+
+// Names parameterized cases after their `name` field, with every character
+// that is not a letter or digit replaced by '_' (gtest's rule for names).
+struct CaseName {
+    template <class ParamInfo>
+    std::string operator()(const ParamInfo& info) const
+    {
+        std::string name;
+        for (char ch : std::string(info.param.name)) {
+            name += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+        }
+        return name;
+    }
+};
 
 inline float ulp_at(float magnitude)
 {
