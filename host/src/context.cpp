@@ -179,6 +179,42 @@ std::string device_list(const std::vector<Candidate>& candidates)
     return text.empty() ? "none" : text;
 }
 
+// The objects vkisect creates on any device, lent or its own: command pool
+// and buffer, fence, descriptor pool.
+void create_own_objects(Context::Impl& m)
+{
+    VkCommandPoolCreateInfo pool_info{};
+    pool_info.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool_info.queueFamilyIndex = m.queue_family;
+    VK_CHECK(m.vk.vkCreateCommandPool(m.device, &pool_info, m.allocator, &m.command_pool));
+    VkCommandBufferAllocateInfo cb_info{};
+    cb_info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    cb_info.commandPool = m.command_pool;
+    cb_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cb_info.commandBufferCount = 1;
+    VK_CHECK(m.vk.vkAllocateCommandBuffers(m.device, &cb_info, &m.command_buffer));
+    VkFenceCreateInfo fence_info{};
+    fence_info.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+    VK_CHECK(m.vk.vkCreateFence(m.device, &fence_info, m.allocator, &m.fence));
+
+    constexpr uint32_t max_pipelines = 16;
+    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, max_pipelines * 8};
+    VkDescriptorPoolCreateInfo dp_info{};
+    dp_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+    dp_info.maxSets = max_pipelines;
+    dp_info.poolSizeCount = 1;
+    dp_info.pPoolSizes = &pool_size;
+    VK_CHECK(m.vk.vkCreateDescriptorPool(m.device, &dp_info, m.allocator, &m.descriptor_pool));
+}
+
+// Fills the device description from the chosen physical device.
+void read_device_properties(Context::Impl& m)
+{
+    m.vk.vkGetPhysicalDeviceProperties(m.physical_device, &m.properties);
+    m.vk.vkGetPhysicalDeviceMemoryProperties(m.physical_device, &m.memory_properties);
+}
+
 } // namespace
 
 const char* to_string(VkPhysicalDeviceType type)
@@ -242,8 +278,7 @@ Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>()
     m.physical_device = chosen->handle;
     m.info = chosen->info;
     m.queue_family = chosen->queue_family;
-    m.vk.vkGetPhysicalDeviceProperties(m.physical_device, &m.properties);
-    m.vk.vkGetPhysicalDeviceMemoryProperties(m.physical_device, &m.memory_properties);
+    read_device_properties(m);
 
     float priority = 1.0f;
     VkDeviceQueueCreateInfo queue_info{};
@@ -259,57 +294,98 @@ Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>()
     m.vk.load_device(m.device);
     m.vk.vkGetDeviceQueue(m.device, m.queue_family, 0, &m.queue);
 
-    VkCommandPoolCreateInfo pool_info{};
-    pool_info.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
-    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pool_info.queueFamilyIndex = m.queue_family;
-    VK_CHECK(m.vk.vkCreateCommandPool(m.device, &pool_info, nullptr, &m.command_pool));
-    VkCommandBufferAllocateInfo cb_info{};
-    cb_info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-    cb_info.commandPool = m.command_pool;
-    cb_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    cb_info.commandBufferCount = 1;
-    VK_CHECK(m.vk.vkAllocateCommandBuffers(m.device, &cb_info, &m.command_buffer));
-    VkFenceCreateInfo fence_info{};
-    fence_info.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-    VK_CHECK(m.vk.vkCreateFence(m.device, &fence_info, nullptr, &m.fence));
+    create_own_objects(m);
+}
 
-    constexpr uint32_t max_pipelines = 16;
-    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, max_pipelines * 8};
-    VkDescriptorPoolCreateInfo dp_info{};
-    dp_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-    dp_info.maxSets = max_pipelines;
-    dp_info.poolSizeCount = 1;
-    dp_info.pPoolSizes = &pool_size;
-    VK_CHECK(m.vk.vkCreateDescriptorPool(m.device, &dp_info, nullptr, &m.descriptor_pool));
+Context::Context(const BorrowedVulkan& b) : impl_(std::make_unique<Impl>())
+{
+    Impl& m = *impl_;
+    if (b.instance == VK_NULL_HANDLE || b.physical_device == VK_NULL_HANDLE || b.device == VK_NULL_HANDLE ||
+        b.queue == VK_NULL_HANDLE) {
+        throw Error(ErrorCode::invalid_input, std::string("BorrowedVulkan: ") +
+                                                  (b.instance == VK_NULL_HANDLE          ? "instance"
+                                                   : b.physical_device == VK_NULL_HANDLE ? "physical_device"
+                                                   : b.device == VK_NULL_HANDLE          ? "device"
+                                                                                         : "queue") +
+                                                  " is VK_NULL_HANDLE");
+    }
+    m.owns_device = false;
+    m.validation = false;
+    m.instance = b.instance;
+    m.physical_device = b.physical_device;
+    m.device = b.device;
+    m.queue_family = b.queue_family_index;
+    m.queue = b.queue;
+    m.pipeline_cache = b.pipeline_cache;
+    m.allocator = b.allocator;
+    m.queue_mutex = b.queue_mutex;
+    m.vk.load_global(b.get_instance_proc_addr);
+    m.vk.load_instance(m.instance, b.get_device_proc_addr);
+    read_device_properties(m);
+    if (m.properties.apiVersion < VK_API_VERSION_1_1) {
+        throw Error(ErrorCode::invalid_input, std::string("BorrowedVulkan: '") + m.properties.deviceName +
+                                                  "' supports Vulkan " +
+                                                  std::to_string(VK_API_VERSION_MAJOR(m.properties.apiVersion)) + "." +
+                                                  std::to_string(VK_API_VERSION_MINOR(m.properties.apiVersion)) +
+                                                  "; vkisect needs 1.1");
+    }
+    uint32_t family_count = 0;
+    m.vk.vkGetPhysicalDeviceQueueFamilyProperties(m.physical_device, &family_count, nullptr);
+    std::vector<VkQueueFamilyProperties> families(family_count);
+    m.vk.vkGetPhysicalDeviceQueueFamilyProperties(m.physical_device, &family_count, families.data());
+    if (m.queue_family >= family_count || (families[m.queue_family].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0) {
+        throw Error(ErrorCode::invalid_input, "BorrowedVulkan: queue family " + std::to_string(m.queue_family) +
+                                                  (m.queue_family >= family_count
+                                                       ? " does not exist (the device has " +
+                                                             std::to_string(family_count) + ")"
+                                                       : " has no compute"));
+    }
+    m.info.name = m.properties.deviceName;
+    m.info.type = m.properties.deviceType;
+    m.info.api_version = m.properties.apiVersion;
+    m.info.driver_version = m.properties.driverVersion;
+    m.info.usable = true;
+    m.info.chosen = true;
+    m.vk.load_device(m.device);
+    create_own_objects(m);
 }
 
 Context::~Context() = default;
 
 Context::Impl::~Impl()
 {
-    if (device != VK_NULL_HANDLE) {
-        vk.vkDeviceWaitIdle(device);
+    // Every submit is waited for before its query returns, so nothing of
+    // vkisect's is pending here; a lent device is not waited on (its other
+    // queues are the engine's).
+    if (device != VK_NULL_HANDLE && vk.vkDestroyPipeline != nullptr) { // device functions loaded
+        if (owns_device) {
+            vk.vkDeviceWaitIdle(device);
+        }
         for (ComputePipeline& p : pipelines) {
             if (p.pipeline != VK_NULL_HANDLE) {
-                vk.vkDestroyPipeline(device, p.pipeline, nullptr);
+                vk.vkDestroyPipeline(device, p.pipeline, allocator);
             }
             if (p.layout != VK_NULL_HANDLE) {
-                vk.vkDestroyPipelineLayout(device, p.layout, nullptr);
+                vk.vkDestroyPipelineLayout(device, p.layout, allocator);
             }
             if (p.set_layout != VK_NULL_HANDLE) {
-                vk.vkDestroyDescriptorSetLayout(device, p.set_layout, nullptr);
+                vk.vkDestroyDescriptorSetLayout(device, p.set_layout, allocator);
             }
         }
         if (descriptor_pool != VK_NULL_HANDLE) {
-            vk.vkDestroyDescriptorPool(device, descriptor_pool, nullptr);
+            vk.vkDestroyDescriptorPool(device, descriptor_pool, allocator);
         }
         if (fence != VK_NULL_HANDLE) {
-            vk.vkDestroyFence(device, fence, nullptr);
+            vk.vkDestroyFence(device, fence, allocator);
         }
         if (command_pool != VK_NULL_HANDLE) {
-            vk.vkDestroyCommandPool(device, command_pool, nullptr);
+            vk.vkDestroyCommandPool(device, command_pool, allocator);
         }
+    }
+    if (!owns_device) {
+        return;
+    }
+    if (device != VK_NULL_HANDLE && vk.vkDestroyDevice != nullptr) {
         vk.vkDestroyDevice(device, nullptr);
     }
     if (messenger != VK_NULL_HANDLE) {
@@ -321,6 +397,7 @@ Context::Impl::~Impl()
 }
 
 const DeviceInfo& Context::device() const { return impl_->info; }
+bool Context::owns_device() const { return impl_->owns_device; }
 bool Context::validation_enabled() const { return impl_->validation; }
 
 std::vector<std::string> Context::validation_messages() const
@@ -363,7 +440,7 @@ ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> 
     set_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
     set_info.bindingCount = binding_count;
     set_info.pBindings = bindings.data();
-    VK_CHECK(vk.vkCreateDescriptorSetLayout(device, &set_info, nullptr, &p.set_layout));
+    VK_CHECK(vk.vkCreateDescriptorSetLayout(device, &set_info, allocator, &p.set_layout));
 
     VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
     VkPipelineLayoutCreateInfo layout_info{};
@@ -372,14 +449,14 @@ ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> 
     layout_info.pSetLayouts = &p.set_layout;
     layout_info.pushConstantRangeCount = 1;
     layout_info.pPushConstantRanges = &push;
-    VK_CHECK(vk.vkCreatePipelineLayout(device, &layout_info, nullptr, &p.layout));
+    VK_CHECK(vk.vkCreatePipelineLayout(device, &layout_info, allocator, &p.layout));
 
     VkShaderModuleCreateInfo module_info{};
     module_info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
     module_info.codeSize = spirv.size_bytes();
     module_info.pCode = spirv.data();
     VkShaderModule module = VK_NULL_HANDLE;
-    VK_CHECK(vk.vkCreateShaderModule(device, &module_info, nullptr, &module));
+    VK_CHECK(vk.vkCreateShaderModule(device, &module_info, allocator, &module));
     VkComputePipelineCreateInfo pipeline_info{};
     pipeline_info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
     pipeline_info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -387,8 +464,8 @@ ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> 
     pipeline_info.stage.module = module;
     pipeline_info.stage.pName = "main";
     pipeline_info.layout = p.layout;
-    VkResult result = vk.vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipeline_info, nullptr, &p.pipeline);
-    vk.vkDestroyShaderModule(device, module, nullptr);
+    VkResult result = vk.vkCreateComputePipelines(device, pipeline_cache, 1, &pipeline_info, allocator, &p.pipeline);
+    vk.vkDestroyShaderModule(device, module, allocator);
     VK_CHECK(result);
 
     VkDescriptorSetAllocateInfo alloc{};
@@ -437,7 +514,13 @@ void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& 
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &command_buffer;
     VK_CHECK(vk.vkResetFences(device, 1, &fence));
-    VK_CHECK(vk.vkQueueSubmit(queue, 1, &submit, fence));
+    {
+        std::unique_lock<std::mutex> lock;
+        if (queue_mutex != nullptr) {
+            lock = std::unique_lock(*queue_mutex);
+        }
+        VK_CHECK(vk.vkQueueSubmit(queue, 1, &submit, fence));
+    }
     VK_CHECK(vk.vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
 }
 

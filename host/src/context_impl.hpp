@@ -36,6 +36,10 @@ struct Context::Impl {
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memory_properties{};
     DeviceInfo info;
+    bool owns_device = true; // false: instance, device and queue are lent (BorrowedVulkan)
+    VkPipelineCache pipeline_cache = VK_NULL_HANDLE;
+    const VkAllocationCallbacks* allocator = nullptr; // for every object vkisect creates
+    std::mutex* queue_mutex = nullptr;                // locked around vkQueueSubmit when lent
     bool validation = false;
     bool print_validation_messages = true;
 

@@ -38,14 +38,14 @@ GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&con
     info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     try {
-        VK_CHECK(vk.vkCreateBuffer(context.device, &info, nullptr, &buffer_));
+        VK_CHECK(vk.vkCreateBuffer(context.device, &info, context.allocator, &buffer_));
         VkMemoryRequirements req{};
         vk.vkGetBufferMemoryRequirements(context.device, buffer_, &req);
         VkMemoryAllocateInfo alloc{};
         alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
         alloc.allocationSize = req.size;
         alloc.memoryTypeIndex = find_memory_type(context.memory_properties, req.memoryTypeBits, req.size);
-        VK_CHECK(vk.vkAllocateMemory(context.device, &alloc, nullptr, &memory_));
+        VK_CHECK(vk.vkAllocateMemory(context.device, &alloc, context.allocator, &memory_));
         VK_CHECK(vk.vkBindBufferMemory(context.device, buffer_, memory_, 0));
         VK_CHECK(vk.vkMapMemory(context.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
     } catch (...) {
@@ -86,10 +86,10 @@ void GpuBuffer::release() noexcept
         vk.vkUnmapMemory(context_->device, memory_);
     }
     if (buffer_ != VK_NULL_HANDLE) {
-        vk.vkDestroyBuffer(context_->device, buffer_, nullptr);
+        vk.vkDestroyBuffer(context_->device, buffer_, context_->allocator);
     }
     if (memory_ != VK_NULL_HANDLE) {
-        vk.vkFreeMemory(context_->device, memory_, nullptr);
+        vk.vkFreeMemory(context_->device, memory_, context_->allocator);
     }
     context_ = nullptr;
     buffer_ = VK_NULL_HANDLE;

@@ -9,9 +9,9 @@ extern "C" VKAPI_ATTR PFN_vkVoidFunction VKAPI_CALL vkGetInstanceProcAddr(VkInst
 
 namespace vkisect::detail {
 
-void VulkanFunctions::load_global()
+void VulkanFunctions::load_global(PFN_vkGetInstanceProcAddr get_instance_proc_addr)
 {
-    vkGetInstanceProcAddr = ::vkGetInstanceProcAddr;
+    vkGetInstanceProcAddr = get_instance_proc_addr != nullptr ? get_instance_proc_addr : ::vkGetInstanceProcAddr;
 #define VKISECT_LOAD(name) name = reinterpret_cast<PFN_##name>(vkGetInstanceProcAddr(VK_NULL_HANDLE, #name));
     VKISECT_GLOBAL_FUNCTIONS(VKISECT_LOAD)
 #undef VKISECT_LOAD
@@ -21,11 +21,18 @@ void VulkanFunctions::load_global()
     }
 }
 
-void VulkanFunctions::load_instance(VkInstance instance)
+void VulkanFunctions::load_instance(VkInstance instance, PFN_vkGetDeviceProcAddr get_device_proc_addr)
 {
 #define VKISECT_LOAD(name) name = reinterpret_cast<PFN_##name>(vkGetInstanceProcAddr(instance, #name));
     VKISECT_INSTANCE_FUNCTIONS(VKISECT_LOAD)
 #undef VKISECT_LOAD
+    if (get_device_proc_addr != nullptr) {
+        vkGetDeviceProcAddr = get_device_proc_addr;
+    }
+    if (vkGetDeviceProcAddr == nullptr || vkGetPhysicalDeviceProperties == nullptr) {
+        throw Error(ErrorCode::vulkan_call_failed, "vkGetInstanceProcAddr does not provide the instance functions",
+                    VK_ERROR_INITIALIZATION_FAILED, "vkGetInstanceProcAddr");
+    }
 }
 
 void VulkanFunctions::load_device(VkDevice device)

@@ -72,10 +72,11 @@ struct VulkanFunctions {
     VKISECT_DEVICE_FUNCTIONS(VKISECT_DECLARE)
 #undef VKISECT_DECLARE
 
-    // The loader's vkGetInstanceProcAddr, then the global functions.
-    void load_global();
+    // `get_instance_proc_addr` (null: the loader's), then the global functions.
+    void load_global(PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr);
     // Instance functions; vkCreateDebugUtilsMessengerEXT may stay null.
-    void load_instance(VkInstance instance);
+    // `get_device_proc_addr`, if given, replaces the instance's.
+    void load_instance(VkInstance instance, PFN_vkGetDeviceProcAddr get_device_proc_addr = nullptr);
     // Device functions; throws Error if one is missing.
     void load_device(VkDevice device);
 };

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,14 +37,60 @@ struct DeviceInfo {
 
 const char* to_string(VkPhysicalDeviceType type);
 
-// A headless Vulkan instance and device (no window system, no surface
-// extension) with one compute queue.
+// Vulkan objects an engine already owns, lent to a Context. vkisect uses them
+// and never destroys them; they must outlive the Context.
 //
-// Thread safety: a Context may be shared between threads; queries on one
-// Context are serialized internally (they share its queue and command buffer).
+// Requirements: a Vulkan 1.1 (or later) instance and device; the queue
+// family must support compute; the device needs no feature or extension
+// beyond core 1.1 (storage buffers, push constants of 32 bytes, compute
+// shaders) and a host-visible, host-coherent memory type. vkisect reads
+// maxStorageBufferRange and maxComputeWorkGroupCount and tiles within them.
+//
+// The queue is shared: vkQueueSubmit needs external synchronization, so an
+// engine that submits to the same queue from other threads must either pass
+// `queue_mutex` (vkisect locks it around each of its submits) or not submit
+// while a vkisect query runs. vkisect waits on its own fence after each
+// submit; it never calls vkDeviceWaitIdle or vkQueueWaitIdle on lent objects.
+struct BorrowedVulkan {
+    VkInstance instance = VK_NULL_HANDLE;
+    VkPhysicalDevice physical_device = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    uint32_t queue_family_index = 0;
+    VkQueue queue = VK_NULL_HANDLE; // a queue of queue_family_index
+    // How vkisect reaches Vulkan. Null: the system loader's
+    // vkGetInstanceProcAddr, and vkGetDeviceProcAddr obtained through it.
+    // Engines that load Vulkan themselves (volk, a custom loader) pass theirs.
+    PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr;
+    PFN_vkGetDeviceProcAddr get_device_proc_addr = nullptr;
+    // Optional: every pipeline vkisect creates goes through it (on the first
+    // query that needs each kernel). A cache is internally synchronized
+    // unless created with VK_PIPELINE_CACHE_CREATE_EXTERNALLY_SYNCHRONIZED_BIT;
+    // then the engine must not use it while a query runs.
+    VkPipelineCache pipeline_cache = VK_NULL_HANDLE;
+    // Optional: the allocation callbacks for every object vkisect creates.
+    const VkAllocationCallbacks* allocator = nullptr;
+    // Optional: locked around each vkQueueSubmit vkisect makes on `queue`.
+    std::mutex* queue_mutex = nullptr;
+};
+
+// The Vulkan instance, device and compute queue that queries run on: either
+// created by vkisect (headless: no window system, no surface extension) or
+// lent by an engine (BorrowedVulkan).
+//
+// Thread safety: a Context and the backends made from it may be used from
+// several threads at once; queries on one Context are serialized internally
+// (they share its command buffer, fence and descriptor sets), so two threads
+// each get correct results and run one after the other on the device.
 class Context {
 public:
     explicit Context(const ContextOptions& options = {});
+    // Uses the engine's objects; creates only its own command pool, fence,
+    // descriptor pool, pipelines and buffers, and destroys only those.
+    // Validation is the engine's: its layers and messenger see vkisect's
+    // calls; validation_enabled() is false. Throws Error(invalid_input) when
+    // a handle is null, the device is older than Vulkan 1.1, or the queue
+    // family has no compute.
+    explicit Context(const BorrowedVulkan& borrowed);
     ~Context();
     Context(const Context&) = delete;
     Context& operator=(const Context&) = delete;
@@ -52,6 +99,8 @@ public:
     static std::vector<DeviceInfo> list_devices(const ContextOptions& options = {});
 
     const DeviceInfo& device() const;
+    // Whether vkisect created the instance and device (false for BorrowedVulkan).
+    bool owns_device() const;
     bool validation_enabled() const;
     // Every validation message (warnings and errors) reported so far.
     std::vector<std::string> validation_messages() const;
