@@ -14,12 +14,18 @@ add_library(vkisect
   src/vulkan_functions.cpp)
 add_library(vkisect::vkisect ALIAS vkisect)
 target_include_directories(vkisect
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${VKISECT_SHADER_DIR})
-target_link_libraries(vkisect PUBLIC Vulkan::Vulkan PRIVATE glm::glm Threads::Threads vkisect_build_flags)
+# GLM (header-only) and the warning flags only compile vkisect itself: as
+# BUILD_INTERFACE they stay out of the installed package, where a static
+# vkisect would otherwise list them as $<LINK_ONLY:...> link dependencies.
+# Threads is a real link dependency (vkisectConfig.cmake finds it).
+target_link_libraries(vkisect PUBLIC Vulkan::Vulkan
+  PRIVATE $<BUILD_INTERFACE:glm::glm> Threads::Threads $<BUILD_INTERFACE:vkisect_build_flags>)
 # Every Vulkan call goes through the context's function table.
 target_compile_definitions(vkisect PRIVATE VK_NO_PROTOTYPES)
-set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 foreach(mode COUNT FILL PAIRS)
   string(TOLOWER ${mode} lower)

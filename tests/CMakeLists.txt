@@ -40,3 +40,25 @@ set_tests_properties(hello_segtri PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
 # ACCURACY.md); it fails if the oracle finds an aimed segment missing the mesh.
 add_test(NAME accuracy_smoke COMMAND vkisect_accuracy --cells 3 --segments 500)
 set_tests_properties(accuracy_smoke PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}")
+
+# vkisect as a consumer gets it (tests/consumer): from this build installed
+# into a fresh prefix with find_package(vkisect), and via add_subdirectory of
+# the source tree (which builds the library again, in the test's folder).
+string(REPLACE ";" "|" vkisect_consumer_prefix_path "${CMAKE_PREFIX_PATH}")
+set(vkisect_consumer_args -DVKISECT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCONFIG=$<CONFIG>
+  -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+  -DEXTRA_PREFIX_PATH=${vkisect_consumer_prefix_path})
+if(VKISECT_INSTALL)
+  add_test(NAME consumer_find_package
+    COMMAND ${CMAKE_COMMAND} -DMODE=package -DVKISECT_BINARY_DIR=${PROJECT_BINARY_DIR} ${vkisect_consumer_args}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_package -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(consumer_find_package PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 900)
+endif()
+add_test(NAME consumer_add_subdirectory
+  COMMAND ${CMAKE_COMMAND} -DMODE=subdirectory ${vkisect_consumer_args}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_add_subdirectory PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 900)
+
+# The first-query latency probe runs and gets its results (no timing is asserted).
+add_test(NAME first_query COMMAND first_query)
+set_tests_properties(first_query PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" FAIL_REGULAR_EXPRESSION "validation")
