@@ -5,6 +5,7 @@ add_library(vkisect
   src/input_validation.cpp
   src/pair_gpu.cpp
   src/pair_tiling.cpp
+  src/record.cpp
   src/seg2d.cpp
   src/seg2d_cpu.cpp
   src/seg2d_gpu.cpp
@@ -38,3 +39,5 @@ foreach(mode COUNT FILL PAIRS CLOSEST ANY)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri.comp
                        NAME segtri_${lower}_spv DEFINES SEGTRI_MODE_${mode})
 endforeach()
+
+vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/hit_scan.comp NAME hit_scan_spv)

@@ -11,6 +11,7 @@
 // against 4.1e8 pairs/s for count at 16384 x 16384.)
 #extension GL_GOOGLE_include_directive : require
 
+#include "common/pair_kernel.glsl"
 #include "common/seg2d.glsl"
 
 #ifndef SEG2D_WORKGROUP_SIZE
@@ -34,12 +35,12 @@ layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; /
 #error "define one of SEG2D_MODE_COUNT, SEG2D_MODE_FILL, SEG2D_MODE_PAIRS"
 #endif
 
-layout(push_constant) uniform PushConstants { PairDispatch pc; };
 
 void main()
 {
     uint i = pc.a_begin + gl_GlobalInvocationID.x;
-    bool in_range = i < pc.a_count;
+    bool in_range = i < pair_a_end();
+    uint b_end = pair_b_end();
     vec4 a = in_range ? seg_a[i] : vec4(0.0f);
     uint a_global = pc.a_first + i;
     bool a_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
@@ -53,7 +54,7 @@ void main()
 
     // One loop iteration per pair: the host keeps b_count below the
     // loop-iteration cap of Mesa's llvmpipe (seg2d_tiling.hpp).
-    for (uint j = 0u; in_range && j < pc.b_count; ++j) {
+    for (uint j = 0u; in_range && j < b_end; ++j) {
         vec4 b = seg_b[j];
         bool wanted = !(self && pc.b_first + j <= a_global);
 #if defined(SEG2D_MODE_COUNT)
@@ -66,7 +67,9 @@ void main()
         if (wanted && seg2d_is_hit(h.kind)) {
             h.a = a_global;
             h.b = pc.b_first + j;
-            hits[out_index] = h;
+            if (out_index < pc.out_capacity) {
+                hits[out_index] = h;
+            }
             ++out_index;
         }
 #endif

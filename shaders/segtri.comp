@@ -15,6 +15,7 @@
 // invocation per segment, looping over the triangle range.
 #extension GL_GOOGLE_include_directive : require
 
+#include "common/pair_kernel.glsl"
 #include "common/segtri.glsl"
 
 #ifndef SEGTRI_WORKGROUP_SIZE
@@ -43,7 +44,6 @@ layout(std430, set = 0, binding = 2) buffer AnyHit { uint any_hit[]; };
 #error "define one of SEGTRI_MODE_COUNT, _FILL, _PAIRS, _CLOSEST, _ANY"
 #endif
 
-layout(push_constant) uniform PushConstants { PairDispatch pc; };
 
 vec3 tri_vertex(uint j, uint k)
 {
@@ -54,7 +54,7 @@ vec3 tri_vertex(uint j, uint k)
 void main()
 {
     uint i = pc.a_begin + gl_GlobalInvocationID.x;
-    if (i >= pc.a_count) {
+    if (i >= pair_a_end()) {
         return;
     }
     vec3 p0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
@@ -78,7 +78,8 @@ void main()
 
     // One loop iteration per pair: the host keeps b_count below the
     // loop-iteration cap of Mesa's llvmpipe (pair_tiling.hpp).
-    for (uint j = 0u; j < pc.b_count; ++j) {
+    uint b_end = pair_b_end();
+    for (uint j = 0u; j < b_end; ++j) {
 #if defined(SEGTRI_MODE_ANY)
         if (found) {
             break;
@@ -93,7 +94,9 @@ void main()
         if (segtri_is_hit(h.kind)) {
             h.seg = pc.a_first + i;
             h.tri = pc.b_first + j;
-            hits[out_index] = h;
+            if (out_index < pc.out_capacity) {
+                hits[out_index] = h;
+            }
             ++out_index;
         }
 #elif defined(SEGTRI_MODE_CLOSEST)

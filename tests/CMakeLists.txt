@@ -20,6 +20,7 @@ vkisect_test(test_seg2d_gpu)
 vkisect_test(test_segtri_cpu)
 vkisect_test(test_segtri_gpu)
 vkisect_test(test_context)
+vkisect_test(test_record)
 vkisect_test(test_seg2d_large LABELS large TIMEOUT 1200)
 vkisect_test(test_segtri_large LABELS large TIMEOUT 2400)
 vkisect_test(test_cli)
@@ -62,3 +63,10 @@ set_tests_properties(consumer_add_subdirectory PROPERTIES ENVIRONMENT "${VKISECT
 # The first-query latency probe runs and gets its results (no timing is asserted).
 add_test(NAME first_query COMMAND first_query)
 set_tests_properties(first_query PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" FAIL_REGULAR_EXPRESSION "validation")
+
+# The example engine: its own instance, device, buffers and command buffer,
+# a vkisect query recorded between two passes of its own, checked against the
+# C++ reference; the validation layer must stay silent.
+add_test(NAME engine_example COMMAND engine)
+set_tests_properties(engine_example PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
+  PASS_REGULAR_EXPRESSION "equal to the CPU reference" FAIL_REGULAR_EXPRESSION "validation|DIFFERENT")

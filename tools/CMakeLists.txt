@@ -15,7 +15,7 @@ add_executable(vkisect_accuracy accuracy/main.cpp)
 set_target_properties(vkisect_accuracy PROPERTIES OUTPUT_NAME vkisect-accuracy RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(vkisect_accuracy PRIVATE vkisect_tools_common CLI11::CLI11 vkisect_build_flags)
 
-foreach(example hello_seg2d hello_segtri first_query)
+foreach(example hello_seg2d hello_segtri first_query engine)
   add_executable(${example} examples/${example}.cpp)
   set_target_properties(${example} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   target_link_libraries(${example} PRIVATE vkisect::vkisect vkisect_build_flags)

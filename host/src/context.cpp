@@ -180,7 +180,7 @@ std::string device_list(const std::vector<Candidate>& candidates)
 }
 
 // The objects vkisect creates on any device, lent or its own: command pool
-// and buffer, fence, descriptor pool.
+// and buffer, fence.
 void create_own_objects(Context::Impl& m)
 {
     VkCommandPoolCreateInfo pool_info{};
@@ -197,15 +197,6 @@ void create_own_objects(Context::Impl& m)
     VkFenceCreateInfo fence_info{};
     fence_info.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
     VK_CHECK(m.vk.vkCreateFence(m.device, &fence_info, m.allocator, &m.fence));
-
-    constexpr uint32_t max_pipelines = 16;
-    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, max_pipelines * 8};
-    VkDescriptorPoolCreateInfo dp_info{};
-    dp_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-    dp_info.maxSets = max_pipelines;
-    dp_info.poolSizeCount = 1;
-    dp_info.pPoolSizes = &pool_size;
-    VK_CHECK(m.vk.vkCreateDescriptorPool(m.device, &dp_info, m.allocator, &m.descriptor_pool));
 }
 
 // Fills the device description from the chosen physical device.
@@ -372,9 +363,6 @@ Context::Impl::~Impl()
                 vk.vkDestroyDescriptorSetLayout(device, p.set_layout, allocator);
             }
         }
-        if (descriptor_pool != VK_NULL_HANDLE) {
-            vk.vkDestroyDescriptorPool(device, descriptor_pool, allocator);
-        }
         if (fence != VK_NULL_HANDLE) {
             vk.vkDestroyFence(device, fence, allocator);
         }
@@ -468,29 +456,8 @@ ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> 
     vk.vkDestroyShaderModule(device, module, allocator);
     VK_CHECK(result);
 
-    VkDescriptorSetAllocateInfo alloc{};
-    alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-    alloc.descriptorPool = descriptor_pool;
-    alloc.descriptorSetCount = 1;
-    alloc.pSetLayouts = &p.set_layout;
-    VK_CHECK(vk.vkAllocateDescriptorSets(device, &alloc, &p.set));
     p.binding_count = binding_count;
     return p;
-}
-
-void Context::Impl::bind(ComputePipeline& p, std::span<const VkDescriptorBufferInfo> buffers)
-{
-    std::vector<VkWriteDescriptorSet> writes(buffers.size());
-    for (size_t i = 0; i < buffers.size(); ++i) {
-        writes[i] = VkWriteDescriptorSet{};
-        writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-        writes[i].dstSet = p.set;
-        writes[i].dstBinding = static_cast<uint32_t>(i);
-        writes[i].descriptorCount = 1;
-        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[i].pBufferInfo = &buffers[i];
-    }
-    vk.vkUpdateDescriptorSets(device, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
 }
 
 void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& record)

@@ -21,7 +21,6 @@ struct ComputePipeline {
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
-    VkDescriptorSet set = VK_NULL_HANDLE; // reused: every submit is waited for before the next update
     uint32_t binding_count = 0;
 };
 
@@ -46,7 +45,6 @@ struct Context::Impl {
     VkCommandPool command_pool = VK_NULL_HANDLE;
     VkCommandBuffer command_buffer = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
-    VkDescriptorPool descriptor_pool = VK_NULL_HANDLE;
     std::vector<ComputePipeline> pipelines; // indexed by the backend's pipeline ids
 
     // Held for the whole of a query: queue, command buffer and descriptor
@@ -67,9 +65,6 @@ struct Context::Impl {
     // waits for completion (all device writes are then visible to the host:
     // a compute-to-host barrier is appended).
     void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
-
-    // Binds buffers (buffer, offset, range) to the pipeline's set.
-    void bind(ComputePipeline& p, std::span<const VkDescriptorBufferInfo> buffers);
 
     size_t message_count() const;
     // Throws Error(validation_message) if messages arrived after index `since`.

@@ -1,8 +1,5 @@
 #include "pair_gpu.hpp"
 
-#include "gpu_buffer.hpp"
-#include "shared_types.hpp"
-
 #include <algorithm>
 #include <cstring>
 #include <optional>
@@ -13,31 +10,7 @@ namespace {
 constexpr uint32_t workgroup_size = 64; // local_size_x of every pair kernel
 constexpr uint64_t default_pairs_per_dispatch = uint64_t(1) << 28;
 constexpr uint64_t count_bytes = sizeof(uint32_t);
-
-} // namespace
-
-// The buffers and state of one query.
-struct PairGpu::Run {
-    const PairInput* input = nullptr;
-    GpuBuffer a;
-    std::optional<GpuBuffer> b_own; // absent for self queries
-    GpuBuffer per_a;                // one record per A element of a tile
-    GpuBuffer output;               // hits or kinds of a tile (sub-range)
-    uint64_t max_binding = 0;
-    const GpuBuffer& b() const { return b_own ? *b_own : a; }
-
-    VkDescriptorBufferInfo a_range(const PairTile& t) const
-    {
-        return a.range(t.a_begin * input->a_bytes, t.a_count * input->a_bytes);
-    }
-    VkDescriptorBufferInfo b_range(const PairTile& t) const
-    {
-        const uint64_t b_bytes = input->self ? input->a_bytes : input->b_bytes;
-        return b().range(t.b_begin * b_bytes, t.b_count * b_bytes);
-    }
-};
-
-namespace {
+constexpr uint32_t sets_per_pool = 64;
 
 GpuBuffer upload(Context::Impl& ctx, const void* data, uint64_t bytes)
 {
@@ -48,7 +21,57 @@ GpuBuffer upload(Context::Impl& ctx, const void* data, uint64_t bytes)
     return buffer;
 }
 
-shared::PairDispatch push_constants(const PairInput& input, const PairTile& tile, uint32_t extra_flags)
+PairSpan whole(const GpuBuffer& b, VkDeviceSize offset, VkDeviceSize range) { return {b.handle(), offset, range}; }
+
+} // namespace
+
+DescriptorArena::~DescriptorArena()
+{
+    for (VkDescriptorPool pool : pools_) {
+        ctx_.vk.vkDestroyDescriptorPool(ctx_.device, pool, ctx_.allocator);
+    }
+}
+
+VkDescriptorSet DescriptorArena::allocate(VkDescriptorSetLayout layout)
+{
+    if (left_ == 0) {
+        if (!pools_.empty() && current_ + 1 < pools_.size()) {
+            ++current_;
+        } else {
+            VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets_per_pool * pair_binding_count};
+            VkDescriptorPoolCreateInfo info{};
+            info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+            info.maxSets = sets_per_pool;
+            info.poolSizeCount = 1;
+            info.pPoolSizes = &size;
+            VkDescriptorPool pool = VK_NULL_HANDLE;
+            VK_CHECK(ctx_.vk.vkCreateDescriptorPool(ctx_.device, &info, ctx_.allocator, &pool));
+            pools_.push_back(pool);
+            current_ = pools_.size() - 1;
+        }
+        left_ = sets_per_pool;
+    }
+    VkDescriptorSetAllocateInfo alloc{};
+    alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+    alloc.descriptorPool = pools_[current_];
+    alloc.descriptorSetCount = 1;
+    alloc.pSetLayouts = &layout;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    VK_CHECK(ctx_.vk.vkAllocateDescriptorSets(ctx_.device, &alloc, &set));
+    --left_;
+    return set;
+}
+
+void DescriptorArena::reset()
+{
+    for (VkDescriptorPool pool : pools_) {
+        VK_CHECK(ctx_.vk.vkResetDescriptorPool(ctx_.device, pool, 0));
+    }
+    current_ = 0;
+    left_ = pools_.empty() ? 0 : sets_per_pool;
+}
+
+shared::PairDispatch tile_push_constants(const PairSources& src, const PairTile& tile, uint32_t extra_flags)
 {
     shared::PairDispatch pc{};
     pc.a_first = static_cast<uint32_t>(tile.a_begin);
@@ -56,58 +79,128 @@ shared::PairDispatch push_constants(const PairInput& input, const PairTile& tile
     pc.a_count = static_cast<uint32_t>(tile.a_count);
     pc.b_first = static_cast<uint32_t>(tile.b_begin);
     pc.b_count = static_cast<uint32_t>(tile.b_count);
-    pc.flags = extra_flags | input.flags | (input.self ? shared::PAIR_FLAG_SELF : 0u);
+    pc.flags = extra_flags | src.flags;
     return pc;
 }
 
-void dispatch(Context::Impl& ctx, const PairKernel& kernel, std::span<const VkDescriptorBufferInfo> bindings,
-              const shared::PairDispatch& pc)
+void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
+                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc, bool single_group)
 {
-    ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, static_cast<uint32_t>(bindings.size()), sizeof pc);
-    ctx.bind(p, bindings);
-    uint32_t groups = (pc.a_count - pc.a_begin + workgroup_size - 1) / workgroup_size;
-    ctx.submit_and_wait([&](VkCommandBuffer cb) {
-        ctx.vk.vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-        ctx.vk.vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &p.set, 0, nullptr);
-        ctx.vk.vkCmdPushConstants(cb, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-        ctx.vk.vkCmdDispatch(cb, groups, 1, 1);
-    });
+    ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, pair_binding_count, sizeof pc);
+    std::array<VkDescriptorBufferInfo, pair_binding_count> info{};
+    auto set_range = [&](PairBinding b, const PairSpan& s, VkDeviceSize offset, VkDeviceSize range) {
+        info[b] = {s.buffer, s.offset + offset, range};
+    };
+    set_range(bind_a, src.a, tile.a_begin * src.a_bytes, tile.a_count * src.a_bytes);
+    set_range(bind_b, src.b, tile.b_begin * src.b_bytes, tile.b_count * src.b_bytes);
+    set_range(bind_per_a, src.per_a, src.per_a_tile_local ? 0 : tile.a_begin * src.per_a_bytes,
+              tile.a_count * src.per_a_bytes);
+    set_range(bind_out, src.out, 0, src.out.range);
+    set_range(bind_a_count, src.a_count, 0, sizeof(uint32_t));
+    set_range(bind_b_count, src.b_count, 0, sizeof(uint32_t));
+    set_range(bind_counter, src.counter, 0, sizeof(shared::HitCounter));
+
+    VkDescriptorSet set = arena.allocate(p.set_layout);
+    std::array<VkWriteDescriptorSet, pair_binding_count> writes{};
+    uint32_t n = 0;
+    for (uint32_t b = 0; b < pair_binding_count; ++b) {
+        if (info[b].buffer == VK_NULL_HANDLE) {
+            continue; // not used by this kernel
+        }
+        VkWriteDescriptorSet& w = writes[n++];
+        w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        w.dstSet = set;
+        w.dstBinding = b;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w.pBufferInfo = &info[b];
+    }
+    ctx.vk.vkUpdateDescriptorSets(ctx.device, n, writes.data(), 0, nullptr);
+
+    uint32_t groups = single_group ? 1u : (pc.a_count - pc.a_begin + workgroup_size - 1) / workgroup_size;
+    ctx.vk.vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+    ctx.vk.vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
+    ctx.vk.vkCmdPushConstants(cb, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
+    ctx.vk.vkCmdDispatch(cb, groups, 1, 1);
+    // The next dispatch may read what this one wrote (per-A results
+    // accumulated across B tiles, counts scanned into offsets) or overwrite
+    // what it read (the scratch counts of the next tile).
+    VkMemoryBarrier barrier{};
+    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT;
+    barrier.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT;
+    ctx.vk.vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                                &barrier, 0, nullptr, 0, nullptr);
 }
 
-} // namespace
+TilingLimits device_tiling_limits(const Context::Impl& ctx, const QueryOptions& options)
+{
+    const VkPhysicalDeviceLimits& limits = ctx.properties.limits;
+    TilingLimits t{};
+    t.max_binding_bytes = limits.maxStorageBufferRange;
+    if (options.max_binding_bytes != 0) {
+        t.max_binding_bytes = std::min<uint64_t>(t.max_binding_bytes, options.max_binding_bytes);
+    }
+    t.max_workgroups_x = limits.maxComputeWorkGroupCount[0];
+    t.max_pairs_per_dispatch =
+        options.max_pairs_per_dispatch != 0 ? options.max_pairs_per_dispatch : default_pairs_per_dispatch;
+    t.workgroup_size = workgroup_size;
+    t.max_b_per_dispatch = default_max_b_per_dispatch;
+    return t;
+}
+
+// The buffers and state of one host-API query.
+struct PairGpu::Run {
+    PairSources src;
+    GpuBuffer a;
+    std::optional<GpuBuffer> b_own; // absent for self queries
+    GpuBuffer sizes;                // uint n_a at 0, n_b at 256
+    GpuBuffer per_a;                // per-A results (all A) or a tile's scratch counts
+    GpuBuffer output;               // hits or kinds of a tile (sub-range)
+    uint64_t max_binding = 0;
+    std::optional<DescriptorArena> arena;
+};
 
 bool PairGpu::run(const PairInput& input, const PairShape& shape, const QueryOptions& options,
                   const std::function<void(Run&, const PairTile&)>& per_tile)
 {
     std::lock_guard lock(ctx_.query_mutex);
     const size_t messages_before = ctx_.message_count();
-    const VkPhysicalDeviceLimits& limits = ctx_.properties.limits;
-    TilingLimits tiling_limits{};
-    tiling_limits.max_binding_bytes = limits.maxStorageBufferRange;
-    if (options.max_binding_bytes != 0) {
-        tiling_limits.max_binding_bytes = std::min<uint64_t>(tiling_limits.max_binding_bytes, options.max_binding_bytes);
-    }
-    tiling_limits.max_workgroups_x = limits.maxComputeWorkGroupCount[0];
-    tiling_limits.max_pairs_per_dispatch =
-        options.max_pairs_per_dispatch != 0 ? options.max_pairs_per_dispatch : default_pairs_per_dispatch;
-    tiling_limits.workgroup_size = workgroup_size;
-    tiling_limits.max_b_per_dispatch = default_max_b_per_dispatch;
+    TilingLimits tiling_limits = device_tiling_limits(ctx_, options);
     PairTiling plan = plan_pair_tiles(input.n_a, input.n_b, input.self, shape, tiling_limits);
     if (plan.tiles.empty()) {
         return false;
     }
 
     Run r;
-    r.input = &input;
     r.max_binding = tiling_limits.max_binding_bytes;
+    r.arena.emplace(ctx_);
     r.a = upload(ctx_, input.a, input.n_a * input.a_bytes);
     if (!input.self) {
         r.b_own = upload(ctx_, input.b, input.n_b * input.b_bytes);
     }
-    r.per_a = GpuBuffer(ctx_, plan.a_tile * shape.per_a_bytes);
+    r.sizes = GpuBuffer(ctx_, 512);
+    const uint32_t n_b = static_cast<uint32_t>(input.self ? input.n_a : input.n_b);
+    r.sizes.as<uint32_t>()[0] = static_cast<uint32_t>(input.n_a);
+    r.sizes.as<uint32_t>()[64] = n_b;
+    // Per-A queries keep every A element's record (each tile binds its
+    // part); the others a tile's scratch counts.
+    const bool tile_local = shape.hit_bytes != 0 || shape.dense_pairs;
+    r.per_a = GpuBuffer(ctx_, (tile_local ? plan.a_tile : input.n_a) * shape.per_a_bytes);
     if (shape.dense_pairs) {
         r.output = GpuBuffer(ctx_, plan.a_tile * plan.b_tile * sizeof(uint32_t));
     }
+    const GpuBuffer& b = r.b_own ? *r.b_own : r.a;
+    r.src.a = whole(r.a, 0, r.a.size());
+    r.src.b = whole(b, 0, b.size());
+    r.src.per_a = whole(r.per_a, 0, r.per_a.size());
+    r.src.a_count = whole(r.sizes, 0, 4);
+    r.src.b_count = whole(r.sizes, 256, 4);
+    r.src.a_bytes = input.a_bytes;
+    r.src.b_bytes = input.self ? input.a_bytes : input.b_bytes;
+    r.src.per_a_bytes = shape.per_a_bytes;
+    r.src.per_a_tile_local = tile_local;
+    r.src.flags = input.flags | (input.self ? shared::PAIR_FLAG_SELF : 0u);
 
     uint64_t done = 0;
     for (const PairTile& tile : plan.tiles) {
@@ -126,13 +219,14 @@ void PairGpu::per_a(const PairInput& input, const PairKernel& kernel, uint64_t r
 {
     const PairShape shape{input.a_bytes, input.b_bytes, record_bytes, 0, false};
     run(input, shape, options, [&](Run& r, const PairTile& tile) {
-        const VkDescriptorBufferInfo bindings[] = {r.a_range(tile), r.b_range(tile),
-                                                   r.per_a.range(0, tile.a_count * record_bytes)};
         uint32_t flags = tile.first_b_tile ? 0u : shared::PAIR_FLAG_ACCUMULATE;
-        dispatch(ctx_, kernel, bindings, push_constants(input, tile, flags));
-        // The per-A buffer holds this A range's results so far.
-        std::memcpy(static_cast<std::byte*>(out) + tile.a_begin * record_bytes, r.per_a.data(),
-                    tile.a_count * record_bytes);
+        ctx_.submit_and_wait([&](VkCommandBuffer cb) {
+            record_pair_tile(ctx_, cb, *r.arena, kernel, r.src, tile, tile_push_constants(r.src, tile, flags));
+        });
+        r.arena->reset();
+        // The tile's A range holds its results so far (final after its last B tile).
+        std::memcpy(static_cast<std::byte*>(out) + tile.a_begin * record_bytes,
+                    r.per_a.as<const std::byte>() + tile.a_begin * record_bytes, tile.a_count * record_bytes);
     });
 }
 
@@ -142,9 +236,10 @@ bool PairGpu::hits(const PairInput& input, const PairKernel& count, const PairKe
 {
     const PairShape shape{input.a_bytes, input.b_bytes, count_bytes, record_bytes, false};
     return run(input, shape, options, [&](Run& r, const PairTile& tile) {
-        const VkDescriptorBufferInfo count_bindings[] = {r.a_range(tile), r.b_range(tile),
-                                                         r.per_a.range(0, tile.a_count * count_bytes)};
-        dispatch(ctx_, count, count_bindings, push_constants(input, tile, 0));
+        ctx_.submit_and_wait([&](VkCommandBuffer cb) {
+            record_pair_tile(ctx_, cb, *r.arena, count, r.src, tile, tile_push_constants(r.src, tile, 0));
+        });
+        r.arena->reset();
         // Exclusive offsets in place; a tile holds at most
         // max(max_pairs_per_dispatch, 64 * b_tile) < 2^32 hits.
         uint32_t* offsets = r.per_a.as<uint32_t>();
@@ -168,14 +263,16 @@ bool PairGpu::hits(const PairInput& input, const PairKernel& count, const PairKe
                     uint64_t grown = std::max<uint64_t>(n_hits, 2 * r.output.size() / record_bytes);
                     r.output = GpuBuffer(ctx_, std::min(capacity, grown) * record_bytes);
                 }
-                shared::PairDispatch pc = push_constants(input, tile, 0);
+                shared::PairDispatch pc = tile_push_constants(r.src, tile, 0);
                 pc.a_begin = static_cast<uint32_t>(begin);
                 pc.a_count = static_cast<uint32_t>(end);
                 pc.out_base = offsets[begin];
-                const VkDescriptorBufferInfo fill_bindings[] = {r.a_range(tile), r.b_range(tile),
-                                                                r.per_a.range(0, tile.a_count * count_bytes),
-                                                                r.output.range(0, n_hits * record_bytes)};
-                dispatch(ctx_, fill, fill_bindings, pc);
+                pc.out_capacity = static_cast<uint32_t>(n_hits);
+                PairSources src = r.src;
+                src.out = whole(r.output, 0, n_hits * record_bytes);
+                ctx_.submit_and_wait(
+                    [&](VkCommandBuffer cb) { record_pair_tile(ctx_, cb, *r.arena, fill, src, tile, pc); });
+                r.arena->reset();
                 on_records(r.output.data(), n_hits);
             }
             begin = end;
@@ -189,10 +286,12 @@ void PairGpu::pairs(const PairInput& input, const PairKernel& kernel,
 {
     const PairShape shape{input.a_bytes, input.b_bytes, count_bytes, 0, true};
     run(input, shape, options, [&](Run& r, const PairTile& tile) {
-        const VkDescriptorBufferInfo bindings[] = {
-            r.a_range(tile), r.b_range(tile), r.per_a.range(0, tile.a_count * count_bytes),
-            r.output.range(0, tile.a_count * tile.b_count * sizeof(uint32_t))};
-        dispatch(ctx_, kernel, bindings, push_constants(input, tile, 0));
+        PairSources src = r.src;
+        src.out = whole(r.output, 0, tile.a_count * tile.b_count * sizeof(uint32_t));
+        ctx_.submit_and_wait([&](VkCommandBuffer cb) {
+            record_pair_tile(ctx_, cb, *r.arena, kernel, src, tile, tile_push_constants(src, tile, 0));
+        });
+        r.arena->reset();
         on_tile(tile, r.output.as<const uint32_t>());
     });
 }

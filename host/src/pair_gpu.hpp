@@ -1,19 +1,21 @@
 // The GPU side shared by every pair query (2D segment x segment, 3D segment x
-// triangle): upload, tiling (pair_tiling.hpp), dispatch, and the three ways a
-// pair kernel family produces output.
+// triangle), for the host API (PairGpu: host arrays in, results out) and the
+// record API (vkisect::Recorder: the caller's command buffer and buffers).
+// Both record the same tiles with record_pair_tile().
 //
-// Kernel families follow one binding convention (see shaders/seg2d.comp and
-// shaders/segtri.comp): binding 0 = A elements, 1 = B elements, 2 = one
-// record per A element (counts, flags, closest hits; for fill kernels the
-// exclusive hit offsets), 3 = hit records or dense kinds; push constants are
-// a PairDispatch (shaders/common/pair_dispatch.glsl).
+// Kernel families follow one binding convention (shaders/seg2d.comp,
+// shaders/segtri.comp, shaders/hit_scan.comp): see PairBinding. Push
+// constants are a PairDispatch (shaders/common/pair_dispatch.glsl).
 #pragma once
 
 #include "context_impl.hpp"
+#include "gpu_buffer.hpp"
 #include "pair_tiling.hpp"
+#include "shared_types.hpp"
 
 #include <vkisect/query_options.hpp>
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -27,7 +29,67 @@ struct PairKernel {
     std::span<const uint32_t> spirv;
 };
 
-// The inputs of one query, as tightly packed element arrays, uploaded as they are.
+enum PairBinding : uint32_t {
+    bind_a = 0,       // A elements of the tile
+    bind_b = 1,       // B elements of the tile
+    bind_per_a = 2,   // one record per A element (counts, flags, closest hits; fill: hit offsets)
+    bind_out = 3,     // hit records or dense kinds
+    bind_a_count = 4, // uint: number of A elements of the query
+    bind_b_count = 5, // uint: number of B elements of the query
+    bind_counter = 6, // HitCounter (hit scan)
+    pair_binding_count = 7
+};
+
+// A buffer range a query reads or writes; elements of `stride` bytes.
+struct PairSpan {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceSize offset = 0;
+    VkDeviceSize range = 0;
+};
+
+// Where one query's data lives. a, b and per_a are indexed by global element
+// (a tile binds its part); per_a with per_a_tile_local is a scratch buffer
+// whose element 0 is the tile's first A element.
+struct PairSources {
+    PairSpan a, b, per_a, out, a_count, b_count, counter;
+    uint64_t a_bytes = 0, b_bytes = 0, per_a_bytes = 0;
+    bool per_a_tile_local = false;
+    uint32_t flags = 0; // PAIR_FLAG_A_RAYS, PAIR_FLAG_SELF
+};
+
+// Descriptor sets for recorded dispatches, one per dispatch, from pools that
+// grow as needed; reset() frees them all (after the commands completed).
+class DescriptorArena {
+public:
+    explicit DescriptorArena(Context::Impl& context) : ctx_(context) {}
+    ~DescriptorArena();
+    DescriptorArena(const DescriptorArena&) = delete;
+    DescriptorArena& operator=(const DescriptorArena&) = delete;
+    VkDescriptorSet allocate(VkDescriptorSetLayout layout);
+    void reset();
+
+private:
+    Context::Impl& ctx_;
+    std::vector<VkDescriptorPool> pools_;
+    size_t current_ = 0;    // pool allocated from
+    uint32_t left_ = 0;     // sets left in it
+};
+
+// Records one dispatch of `kernel` for the tile's A range (or, with
+// `single_group`, one workgroup), binding the tile's parts of `src`, followed
+// by a compute-to-compute barrier. Call with the context's query_mutex held
+// (pipelines are created on first use).
+void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
+                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc,
+                      bool single_group = false);
+
+// The push constants of a tile.
+shared::PairDispatch tile_push_constants(const PairSources& src, const PairTile& tile, uint32_t extra_flags);
+
+// The tiling limits of the context's device (lowered by options, if set).
+TilingLimits device_tiling_limits(const Context::Impl& ctx, const QueryOptions& options);
+
+// The inputs of one host-API query, as tightly packed element arrays.
 struct PairInput {
     const void* a = nullptr;
     uint64_t n_a = 0;
@@ -39,6 +101,7 @@ struct PairInput {
     uint32_t flags = 0; // PAIR_FLAG_A_RAYS
 };
 
+// The host API's runner: uploads, then records and submits tile by tile.
 class PairGpu {
 public:
     explicit PairGpu(Context::Impl& context) : ctx_(context) {}

@@ -38,6 +38,9 @@ PairTiling plan_pair_tiles(uint64_t n_a, uint64_t n_b, bool self, const PairShap
     plan.b_tile = std::min(b_limit, align_up(n_b));
 
     a_limit = std::min(a_limit, std::max(alignment_elements, limits.max_pairs_per_dispatch / plan.b_tile));
+    if (shape.hit_bytes != 0) {
+        a_limit = std::min(a_limit, max_hit_scan_elements);
+    }
     if (shape.dense_pairs) {
         a_limit = std::min(a_limit, binding / 4 / plan.b_tile);
     }

@@ -60,5 +60,9 @@ struct PairTiling {
 PairTiling plan_pair_tiles(uint64_t n_a, uint64_t n_b, bool self, const PairShape& shape, const TilingLimits& limits);
 
 constexpr uint64_t alignment_elements = 64;
+// Hits queries: at most this many A elements a tile, so that the device-side
+// scan of a tile's counts (shaders/hit_scan.comp, 9 loop iterations per 256
+// elements) stays inside llvmpipe's loop limit.
+constexpr uint64_t max_hit_scan_elements = uint64_t(1) << 19;
 
 } // namespace vkisect::detail

@@ -1,14 +1,12 @@
 // The GPU 2D backend: shaders/seg2d.comp in its three variants, run through
 // the shared pair machinery (pair_gpu.hpp).
 #include "context_impl.hpp"
+#include "kernels.hpp"
 #include "pair_gpu.hpp"
 #include "shared_types.hpp"
 
 #include <vkisect/seg2d.hpp>
 
-#include <seg2d_count_spv.h>
-#include <seg2d_fill_spv.h>
-#include <seg2d_pairs_spv.h>
 
 #include <algorithm>
 #include <cstring>
@@ -19,10 +17,9 @@ namespace {
 using detail::PairKernel;
 using detail::PairTile;
 
-// Context pipeline slots of the 2D kernels (the 3D backend uses others).
-const PairKernel count_kernel{0, seg2d_count_spv};
-const PairKernel fill_kernel{1, seg2d_fill_spv};
-const PairKernel pairs_kernel{2, seg2d_pairs_spv};
+using detail::seg2d_count_kernel;
+using detail::seg2d_fill_kernel;
+using detail::seg2d_pairs_kernel;
 
 detail::PairInput pair_input(const Seg2DQuery& query)
 {
@@ -48,7 +45,7 @@ public:
     {
         detail::validate(query);
         std::vector<Hit2D> out;
-        if (gpu_.hits(pair_input(query), count_kernel, fill_kernel, out, options)) {
+        if (gpu_.hits(pair_input(query), seg2d_count_kernel, seg2d_fill_kernel, out, options)) {
             std::sort(out.begin(), out.end(), [](const Hit2D& x, const Hit2D& y) {
                 return x.a != y.a ? x.a < y.a : x.b < y.b;
             });
@@ -60,7 +57,7 @@ public:
     {
         detail::validate(query);
         std::vector<uint32_t> counts(query.a.size(), 0);
-        gpu_.per_a(pair_input(query), count_kernel, sizeof(uint32_t), counts.data(), options);
+        gpu_.per_a(pair_input(query), seg2d_count_kernel, sizeof(uint32_t), counts.data(), options);
         return counts;
     }
 
@@ -87,7 +84,7 @@ public:
                 }
             }
         };
-        gpu_.pairs(pair_input(query), pairs_kernel, on_tile, options);
+        gpu_.pairs(pair_input(query), seg2d_pairs_kernel, on_tile, options);
         return kinds;
     }
 

@@ -1,16 +1,12 @@
 // The GPU 3D backend: shaders/segtri.comp in its five variants, run through
 // the shared pair machinery (pair_gpu.hpp).
 #include "context_impl.hpp"
+#include "kernels.hpp"
 #include "pair_gpu.hpp"
 #include "shared_types.hpp"
 
 #include <vkisect/segtri.hpp>
 
-#include <segtri_any_spv.h>
-#include <segtri_closest_spv.h>
-#include <segtri_count_spv.h>
-#include <segtri_fill_spv.h>
-#include <segtri_pairs_spv.h>
 
 #include <algorithm>
 #include <cstring>
@@ -21,12 +17,11 @@ namespace {
 using detail::PairKernel;
 using detail::PairTile;
 
-// Context pipeline slots of the 3D kernels (0-2 are the 2D kernels').
-const PairKernel count_kernel{3, segtri_count_spv};
-const PairKernel fill_kernel{4, segtri_fill_spv};
-const PairKernel pairs_kernel{5, segtri_pairs_spv};
-const PairKernel closest_kernel{6, segtri_closest_spv};
-const PairKernel any_kernel{7, segtri_any_spv};
+using detail::segtri_count_kernel;
+using detail::segtri_fill_kernel;
+using detail::segtri_pairs_kernel;
+using detail::segtri_closest_kernel;
+using detail::segtri_any_kernel;
 
 detail::PairInput pair_input(const SegTriQuery& q)
 {
@@ -51,7 +46,7 @@ public:
     {
         detail::validate(q);
         std::vector<SegTriHit> out;
-        if (gpu_.hits(pair_input(q), count_kernel, fill_kernel, out, options)) {
+        if (gpu_.hits(pair_input(q), segtri_count_kernel, segtri_fill_kernel, out, options)) {
             std::sort(out.begin(), out.end(), [](const SegTriHit& x, const SegTriHit& y) {
                 return x.seg != y.seg ? x.seg < y.seg : x.tri < y.tri;
             });
@@ -63,7 +58,7 @@ public:
     {
         detail::validate(q);
         std::vector<SegTriHit> best(q.segments.size());
-        gpu_.per_a(pair_input(q), closest_kernel, sizeof(SegTriHit), best.data(), options);
+        gpu_.per_a(pair_input(q), segtri_closest_kernel, sizeof(SegTriHit), best.data(), options);
         std::erase_if(best, [](const SegTriHit& h) { return !is_hit(h.kind); });
         return best;
     }
@@ -72,7 +67,7 @@ public:
     {
         detail::validate(q);
         std::vector<uint32_t> found(q.segments.size(), 0);
-        gpu_.per_a(pair_input(q), any_kernel, sizeof(uint32_t), found.data(), options);
+        gpu_.per_a(pair_input(q), segtri_any_kernel, sizeof(uint32_t), found.data(), options);
         return found;
     }
 
@@ -80,7 +75,7 @@ public:
     {
         detail::validate(q);
         std::vector<uint32_t> counts(q.segments.size(), 0);
-        gpu_.per_a(pair_input(q), count_kernel, sizeof(uint32_t), counts.data(), options);
+        gpu_.per_a(pair_input(q), segtri_count_kernel, sizeof(uint32_t), counts.data(), options);
         return counts;
     }
 
@@ -90,7 +85,7 @@ public:
         std::vector<SegTriKind> kinds(q.pair_count());
         const uint64_t n_b = q.triangles.size();
         gpu_.pairs(
-            pair_input(q), pairs_kernel,
+            pair_input(q), segtri_pairs_kernel,
             [&](const PairTile& tile, const uint32_t* tile_kinds) {
                 for (uint64_t i = 0; i < tile.a_count; ++i) {
                     std::memcpy(&kinds[(tile.a_begin + i) * n_b + tile.b_begin], tile_kinds + i * tile.b_count,

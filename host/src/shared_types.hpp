@@ -3,6 +3,7 @@
 #pragma once
 
 #include <vkisect/seg2d.hpp>
+#include <vkisect/record.hpp>
 #include <vkisect/segtri.hpp>
 
 #include <glm/glm.hpp>
@@ -22,6 +23,8 @@ namespace vkisect::detail {
 // std430 of a struct of 32-bit scalars is the C layout; the public Hit2D is
 // the same record with a typed kind, so results are copied bit for bit.
 static_assert(sizeof(shared::PairDispatch) == 32);
+static_assert(sizeof(shared::HitCounter) == 32 && sizeof(HitCounter) == 32);
+static_assert(offsetof(HitCounter, vertex_count) == 4 && offsetof(HitCounter, groups_x) == 20);
 static_assert(sizeof(shared::Hit2DRecord) == 44);
 static_assert(sizeof(Hit2D) == sizeof(shared::Hit2DRecord));
 static_assert(offsetof(Hit2D, a) == offsetof(shared::Hit2DRecord, a));

@@ -46,6 +46,7 @@ namespace vkisect::detail {
     X(vkCreateDescriptorPool)           \
     X(vkDestroyDescriptorPool)          \
     X(vkAllocateDescriptorSets)         \
+    X(vkResetDescriptorPool)            \
     X(vkUpdateDescriptorSets)           \
     X(vkCreateCommandPool)              \
     X(vkDestroyCommandPool)             \

@@ -13,6 +13,7 @@
 const uint PAIR_FLAG_A_RAYS = 1u;     // elements of A are rays: parameter >= 0, unbounded
 const uint PAIR_FLAG_SELF = 2u;       // A against itself: only pairs with b_index > a_index
 const uint PAIR_FLAG_ACCUMULATE = 4u; // per-A kernels combine with the existing per-A results (a later B tile)
+const uint PAIR_FLAG_FIRST_TILE = 8u; // hit scan: the query's first tile (its running total starts at 0)
 
 // Push constants of every pair kernel (std430, 32 bytes).
 struct PairDispatch {
@@ -22,8 +23,24 @@ struct PairDispatch {
     uint b_first;   // global index of B element 0 of the bound B range
     uint b_count;   // B elements in this dispatch
     uint flags;     // PAIR_FLAG_* bits
-    uint out_base;  // fill kernels: subtracted from each offset (hits of earlier sub-ranges)
-    uint pad0;
+    uint out_base;     // fill kernels: subtracted from each offset (hits of earlier sub-ranges)
+    uint out_capacity; // fill kernels: records the hit binding holds; a hit at or past it is not written
+};
+
+// The running total of a recorded hits query and two indirect commands
+// derived from it (std430, 32 bytes): `vertex_count` .. `first_instance` are
+// a VkDrawIndirectCommand at byte offset 4 (one vertex per stored hit), and
+// `groups_x` .. `groups_z` a VkDispatchIndirectCommand at byte offset 20 (one
+// invocation per stored hit in workgroups of 64).
+struct HitCounter {
+    uint hits;           // every hit of the query, also those past the capacity (overflow if > capacity)
+    uint vertex_count;   // min(hits, capacity)
+    uint instance_count; // 1
+    uint first_vertex;   // 0
+    uint first_instance; // 0
+    uint groups_x;       // ceil(min(hits, capacity) / 64)
+    uint groups_y;       // 1
+    uint groups_z;       // 1
 };
 
 #endif

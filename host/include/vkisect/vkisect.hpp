@@ -6,3 +6,4 @@
 #include <vkisect/query_options.hpp>
 #include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
+#include <vkisect/record.hpp>

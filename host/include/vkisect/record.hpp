@@ -1,0 +1,130 @@
+// vkisect: recording queries into an engine's command buffer, on the
+// engine's buffers.
+//
+// A Recorder records the same kernels the host API runs (the host API is
+// built from the same tile recording, host/src/pair_gpu.hpp) into a
+// VkCommandBuffer the caller owns, reading and writing VkBuffers the caller
+// owns. Nothing is submitted; the caller submits and synchronizes.
+//
+// Layouts (std430, tightly packed, little-endian, as the public structs):
+//   2D segments  Segment2D:   4 floats (x0, y0, x1, y1), 16 bytes
+//   3D segments  Segment3D:   6 floats, 24 bytes
+//   triangles    Triangle3D:  9 floats, 36 bytes
+//   counts, any  uint32 per A element
+//   closest      SegTriHit, 64 bytes per segment (kind disjoint: no hit)
+//   hits         Hit2D (44 bytes) or SegTriHit (64 bytes) per hit
+//   hit counter  HitCounter, 32 bytes (see below)
+// Every BufferSpan offset must be a multiple of the device's
+// minStorageBufferOffsetAlignment (256 is always enough), and the buffers
+// need VK_BUFFER_USAGE_STORAGE_BUFFER_BIT (the hit counter also
+// VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT to feed an indirect draw or dispatch).
+//
+// Barriers. Before: the caller makes its writes to the inputs (and to the
+// element counts, when they come from a buffer) visible to
+// VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT / VK_ACCESS_SHADER_READ_BIT, and
+// finishes any use of the outputs. During: vkisect records
+// compute-to-compute barriers between its own dispatches. After: the outputs
+// were written by VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT with
+// VK_ACCESS_SHADER_WRITE_BIT; the caller records the barrier from there to
+// its use (e.g. VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT /
+// VK_ACCESS_INDIRECT_COMMAND_READ_BIT for the hit counter's draw command).
+//
+// Threads: one Recorder per thread; a Recorder's methods lock its Context
+// while they create pipelines, so recorders on one Context may record at once.
+#pragma once
+
+#include <vulkan/vulkan_core.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+namespace vkisect {
+
+class Context;
+
+// A range of a caller's buffer: [offset, offset + range).
+struct BufferSpan {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceSize offset = 0;
+    VkDeviceSize range = 0; // bytes; must hold what the query reads or writes
+};
+
+// How many elements a recorded query reads: commands are recorded for `max`,
+// and when `count` is set, the uint32 it holds when the commands execute
+// (written by an earlier pass of the engine, no CPU round trip) cuts that
+// short; a value above `max` is treated as `max`. Per-A outputs of elements
+// at or past the count are left as they were.
+struct ElementCount {
+    uint32_t max = 0;
+    std::optional<BufferSpan> count; // 4 bytes
+};
+
+// The running total of a recorded hits query and two indirect commands
+// derived from it, written by the query (std430, 32 bytes).
+struct HitCounter {
+    uint32_t hits;           // every hit; more than the capacity means the output overflowed
+    uint32_t vertex_count;   // VkDrawIndirectCommand at byte offset 4: min(hits, capacity) vertices,
+    uint32_t instance_count; //   1 instance,
+    uint32_t first_vertex;   //   0,
+    uint32_t first_instance; //   0
+    uint32_t groups_x;       // VkDispatchIndirectCommand at byte offset 20: ceil(min(hits, capacity) / 64),
+    uint32_t groups_y;       //   1,
+    uint32_t groups_z;       //   1
+};
+
+// 3D: segments (or rays) x triangles.
+struct SegTriBuffers {
+    BufferSpan segments;
+    ElementCount segment_count;
+    BufferSpan triangles;
+    ElementCount triangle_count;
+    bool rays = false;
+};
+
+// 2D: A x B (or A against itself with self: pairs i < j; b is then unused).
+struct Seg2DBuffers {
+    BufferSpan a;
+    ElementCount a_count;
+    BufferSpan b;
+    ElementCount b_count;
+    bool self = false;
+    bool a_rays = false;
+};
+
+class Recorder {
+public:
+    // The context must outlive the recorder, and the recorder every command
+    // buffer it recorded into until that has completed.
+    explicit Recorder(Context& context);
+    ~Recorder();
+    Recorder(const Recorder&) = delete;
+    Recorder& operator=(const Recorder&) = delete;
+
+    // Per-A results, as the host API's count(), closest() and any().
+    void segtri_count(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan counts);
+    void segtri_closest(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan closest);
+    void segtri_any(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan any);
+    void seg2d_count(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan counts);
+
+    // Every hit, into `hits` (room for `capacity` records; the rest are
+    // counted, not stored), and the HitCounter into `counter`. Hits are
+    // grouped by tile (A range, then B range) and within a tile ordered by
+    // (a, b); the host API sorts, this does not.
+    void segtri_hits(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan hits, uint32_t capacity,
+                     BufferSpan counter);
+    void seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan hits, uint32_t capacity,
+                    BufferSpan counter);
+
+    // Releases the descriptor sets and scratch buffers of everything recorded
+    // so far. Call when those command buffers have completed (or were never
+    // submitted), before recording into them again.
+    void reset();
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace vkisect

@@ -1,0 +1,29 @@
+// Every compiled kernel and its context pipeline slot, for the host API
+// backends and the Recorder alike.
+#pragma once
+
+#include "pair_gpu.hpp"
+
+#include <hit_scan_spv.h>
+#include <seg2d_count_spv.h>
+#include <seg2d_fill_spv.h>
+#include <seg2d_pairs_spv.h>
+#include <segtri_any_spv.h>
+#include <segtri_closest_spv.h>
+#include <segtri_count_spv.h>
+#include <segtri_fill_spv.h>
+#include <segtri_pairs_spv.h>
+
+namespace vkisect::detail {
+
+inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv};
+inline const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv};
+inline const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
+inline const PairKernel segtri_count_kernel{3, segtri_count_spv};
+inline const PairKernel segtri_fill_kernel{4, segtri_fill_spv};
+inline const PairKernel segtri_pairs_kernel{5, segtri_pairs_spv};
+inline const PairKernel segtri_closest_kernel{6, segtri_closest_spv};
+inline const PairKernel segtri_any_kernel{7, segtri_any_spv};
+inline const PairKernel hit_scan_kernel{8, hit_scan_spv};
+
+} // namespace vkisect::detail

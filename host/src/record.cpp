@@ -1,0 +1,195 @@
+// vkisect::Recorder: the host API's tiles (pair_gpu.hpp), recorded into the
+// caller's command buffer on the caller's buffers; hits with the offsets
+// computed on the device (shaders/hit_scan.comp).
+#include "kernels.hpp"
+#include "pair_gpu.hpp"
+
+#include <vkisect/error.hpp>
+#include <vkisect/record.hpp>
+
+#include <string>
+
+namespace vkisect {
+
+using detail::PairKernel;
+using detail::PairSources;
+using detail::PairSpan;
+using detail::PairTile;
+
+struct Recorder::Impl {
+    Context::Impl& ctx;
+    detail::DescriptorArena arena;
+    std::vector<detail::GpuBuffer> scratch; // element counts given as numbers, hit counts of a tile
+
+    explicit Impl(Context::Impl& c) : ctx(c), arena(c) {}
+
+    // Checks a caller's span: a buffer, an aligned offset, at least `bytes`.
+    void check(const char* call, const char* what, const BufferSpan& s, uint64_t bytes) const
+    {
+        const uint64_t alignment = ctx.properties.limits.minStorageBufferOffsetAlignment;
+        std::string where = std::string("Recorder::") + call + ": " + what;
+        if (s.buffer == VK_NULL_HANDLE) {
+            throw Error(ErrorCode::invalid_input, where + ".buffer is VK_NULL_HANDLE");
+        }
+        if (alignment != 0 && s.offset % alignment != 0) {
+            throw Error(ErrorCode::invalid_input, where + ".offset " + std::to_string(s.offset) +
+                                                      " is not a multiple of minStorageBufferOffsetAlignment (" +
+                                                      std::to_string(alignment) + ")");
+        }
+        if (s.range < bytes) {
+            throw Error(ErrorCode::invalid_input, where + ".range is " + std::to_string(s.range) + " bytes; " +
+                                                      std::to_string(bytes) + " are needed");
+        }
+    }
+
+    // The element count's buffer: the caller's, or a scratch one holding `max`.
+    PairSpan count_span(const char* call, const char* what, const ElementCount& n)
+    {
+        if (n.count) {
+            check(call, what, *n.count, sizeof(uint32_t));
+            return {n.count->buffer, n.count->offset, sizeof(uint32_t)};
+        }
+        scratch.emplace_back(ctx, sizeof(uint32_t));
+        *scratch.back().as<uint32_t>() = n.max;
+        return {scratch.back().handle(), 0, sizeof(uint32_t)};
+    }
+
+    detail::PairTiling plan(uint64_t n_a, uint64_t n_b, bool self, const detail::PairShape& shape) const
+    {
+        return detail::plan_pair_tiles(n_a, n_b, self, shape, detail::device_tiling_limits(ctx, {}));
+    }
+
+    // Per-A results into `out` (record_bytes per A element).
+    void per_a(VkCommandBuffer cb, const PairKernel& kernel, PairSources src, uint64_t n_a, uint64_t n_b, bool self,
+               const BufferSpan& out, uint64_t record_bytes, const char* call)
+    {
+        check(call, "output", out, n_a * record_bytes);
+        src.per_a = {out.buffer, out.offset, out.range};
+        src.per_a_bytes = record_bytes;
+        std::lock_guard lock(ctx.query_mutex);
+        detail::PairTiling p = plan(n_a, n_b, self, {src.a_bytes, src.b_bytes, record_bytes, 0, false});
+        for (const PairTile& tile : p.tiles) {
+            uint32_t flags = tile.first_b_tile ? 0u : shared::PAIR_FLAG_ACCUMULATE;
+            detail::record_pair_tile(ctx, cb, arena, kernel, src, tile, detail::tile_push_constants(src, tile, flags));
+        }
+    }
+
+    // Every hit into `hits`: per tile count, scan (device offsets and running
+    // total in the counter), fill.
+    void hits(VkCommandBuffer cb, const PairKernel& count, const PairKernel& fill, PairSources src, uint64_t n_a,
+              uint64_t n_b, bool self, const BufferSpan& hits_span, uint32_t capacity, uint64_t record_bytes,
+              const BufferSpan& counter, const char* call)
+    {
+        check(call, "hits", hits_span, uint64_t(capacity) * record_bytes);
+        check(call, "counter", counter, sizeof(HitCounter));
+        src.out = {hits_span.buffer, hits_span.offset, std::max<uint64_t>(uint64_t(capacity) * record_bytes, 4)};
+        src.counter = {counter.buffer, counter.offset, sizeof(HitCounter)};
+        std::lock_guard lock(ctx.query_mutex);
+        detail::PairTiling p = plan(n_a, n_b, self, {src.a_bytes, src.b_bytes, 4, record_bytes, false});
+        scratch.emplace_back(ctx, std::max<uint64_t>(p.a_tile, 1) * sizeof(uint32_t));
+        src.per_a = {scratch.back().handle(), 0, scratch.back().size()};
+        src.per_a_bytes = sizeof(uint32_t);
+        src.per_a_tile_local = true;
+        bool first = true;
+        for (const PairTile& tile : p.tiles) {
+            detail::record_pair_tile(ctx, cb, arena, count, src, tile, detail::tile_push_constants(src, tile, 0));
+            shared::PairDispatch scan = detail::tile_push_constants(src, tile, first ? shared::PAIR_FLAG_FIRST_TILE : 0u);
+            scan.out_capacity = capacity;
+            detail::record_pair_tile(ctx, cb, arena, detail::hit_scan_kernel, src, tile, scan, true);
+            shared::PairDispatch pc = detail::tile_push_constants(src, tile, 0);
+            pc.out_capacity = capacity;
+            detail::record_pair_tile(ctx, cb, arena, fill, src, tile, pc);
+            first = false;
+        }
+        if (p.tiles.empty()) {
+            // No pair: the counter still says so.
+            PairTile none{0, 0, 0, 0, true};
+            shared::PairDispatch scan = detail::tile_push_constants(src, none, shared::PAIR_FLAG_FIRST_TILE);
+            scan.out_capacity = capacity;
+            detail::record_pair_tile(ctx, cb, arena, detail::hit_scan_kernel, src, none, scan, true);
+        }
+    }
+
+    PairSources segtri_sources(const SegTriBuffers& in, const char* call)
+    {
+        check(call, "segments", in.segments, uint64_t(in.segment_count.max) * sizeof(Segment3D));
+        check(call, "triangles", in.triangles, uint64_t(in.triangle_count.max) * sizeof(Triangle3D));
+        PairSources src;
+        src.a = {in.segments.buffer, in.segments.offset, in.segments.range};
+        src.b = {in.triangles.buffer, in.triangles.offset, in.triangles.range};
+        src.a_count = count_span(call, "segment_count.count", in.segment_count);
+        src.b_count = count_span(call, "triangle_count.count", in.triangle_count);
+        src.a_bytes = sizeof(Segment3D);
+        src.b_bytes = sizeof(Triangle3D);
+        src.flags = in.rays ? shared::PAIR_FLAG_A_RAYS : 0u;
+        return src;
+    }
+
+    PairSources seg2d_sources(const Seg2DBuffers& in, const char* call)
+    {
+        check(call, "a", in.a, uint64_t(in.a_count.max) * sizeof(Segment2D));
+        const BufferSpan& b = in.self ? in.a : in.b;
+        const ElementCount& nb = in.self ? in.a_count : in.b_count;
+        check(call, in.self ? "a" : "b", b, uint64_t(nb.max) * sizeof(Segment2D));
+        PairSources src;
+        src.a = {in.a.buffer, in.a.offset, in.a.range};
+        src.b = {b.buffer, b.offset, b.range};
+        src.a_count = count_span(call, "a_count.count", in.a_count);
+        src.b_count = in.self ? src.a_count : count_span(call, "b_count.count", in.b_count);
+        src.a_bytes = sizeof(Segment2D);
+        src.b_bytes = sizeof(Segment2D);
+        src.flags = (in.a_rays ? shared::PAIR_FLAG_A_RAYS : 0u) | (in.self ? shared::PAIR_FLAG_SELF : 0u);
+        return src;
+    }
+};
+
+Recorder::Recorder(Context& context) : impl_(std::make_unique<Impl>(context.impl())) {}
+Recorder::~Recorder() = default;
+
+void Recorder::segtri_count(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan counts)
+{
+    impl_->per_a(cb, detail::segtri_count_kernel, impl_->segtri_sources(in, "segtri_count"), in.segment_count.max,
+                 in.triangle_count.max, false, counts, sizeof(uint32_t), "segtri_count");
+}
+
+void Recorder::segtri_closest(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan closest)
+{
+    impl_->per_a(cb, detail::segtri_closest_kernel, impl_->segtri_sources(in, "segtri_closest"), in.segment_count.max,
+                 in.triangle_count.max, false, closest, sizeof(SegTriHit), "segtri_closest");
+}
+
+void Recorder::segtri_any(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan any)
+{
+    impl_->per_a(cb, detail::segtri_any_kernel, impl_->segtri_sources(in, "segtri_any"), in.segment_count.max,
+                 in.triangle_count.max, false, any, sizeof(uint32_t), "segtri_any");
+}
+
+void Recorder::seg2d_count(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan counts)
+{
+    impl_->per_a(cb, detail::seg2d_count_kernel, impl_->seg2d_sources(in, "seg2d_count"), in.a_count.max,
+                 in.self ? in.a_count.max : in.b_count.max, in.self, counts, sizeof(uint32_t), "seg2d_count");
+}
+
+void Recorder::segtri_hits(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan hits, uint32_t capacity,
+                           BufferSpan counter)
+{
+    impl_->hits(cb, detail::segtri_count_kernel, detail::segtri_fill_kernel, impl_->segtri_sources(in, "segtri_hits"),
+                in.segment_count.max, in.triangle_count.max, false, hits, capacity, sizeof(SegTriHit), counter,
+                "segtri_hits");
+}
+
+void Recorder::seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan hits, uint32_t capacity,
+                          BufferSpan counter)
+{
+    impl_->hits(cb, detail::seg2d_count_kernel, detail::seg2d_fill_kernel, impl_->seg2d_sources(in, "seg2d_hits"),
+                in.a_count.max, in.self ? in.a_count.max : in.b_count.max, in.self, hits, capacity, sizeof(Hit2D),
+                counter, "seg2d_hits");
+}
+
+void Recorder::reset()
+{
+    impl_->arena.reset();
+    impl_->scratch.clear();
+}
+
+} // namespace vkisect
