@@ -3,7 +3,7 @@
 // build time with -D (see CMakeLists.txt):
 //   SEG2D_MODE_COUNT  counts[i]  = hits of A element i (plus counts[i] with PAIR_FLAG_ACCUMULATE)
 //   SEG2D_MODE_FILL   hits[counts[i] - out_base + k] = k-th hit of A element i, in B order
-//   SEG2D_MODE_PAIRS  kinds[i * b_count + j] = kind of pair (i, j), every pair of the tile
+//   SEG2D_MODE_PAIRS  kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 // Bindings and push constants follow the pair-kernel convention of
 // host/src/pair_gpu.hpp; indices i, j are local to the bound ranges and
 // PairDispatch gives their global origins. One invocation per A element, looping over the B range.
@@ -62,7 +62,7 @@ void main()
 #else
         Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
 #if defined(SEG2D_MODE_PAIRS)
-        kinds[i * pc.b_count + j] = h.kind;
+        kinds[i * pc.out_base + ((pc.flags & PAIR_FLAG_GLOBAL_COLUMNS) != 0u ? pc.b_first : 0u) + j] = h.kind;
 #else
         if (wanted && seg2d_is_hit(h.kind)) {
             h.a = a_global;

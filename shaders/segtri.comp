@@ -3,7 +3,7 @@
 // build time with -D (see host/CMakeLists.txt):
 //   SEGTRI_MODE_COUNT    counts[i] = hits of segment i (plus counts[i] with PAIR_FLAG_ACCUMULATE)
 //   SEGTRI_MODE_FILL     hits[counts[i] - out_base + k] = k-th hit of segment i, in triangle order
-//   SEGTRI_MODE_PAIRS    kinds[i * b_count + j] = kind of pair (i, j), every pair of the tile
+//   SEGTRI_MODE_PAIRS    kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 //   SEGTRI_MODE_CLOSEST  closest[i] = hit of segment i with the smallest r, ties to the smaller
 //                        triangle index (kind disjoint if none); with PAIR_FLAG_ACCUMULATE the
 //                        existing record (from earlier, smaller triangle indices) competes
@@ -89,7 +89,7 @@ void main()
 #if defined(SEGTRI_MODE_COUNT)
         n += segtri_is_hit(h.kind) ? 1u : 0u;
 #elif defined(SEGTRI_MODE_PAIRS)
-        kinds[i * pc.b_count + j] = h.kind;
+        kinds[i * pc.out_base + ((pc.flags & PAIR_FLAG_GLOBAL_COLUMNS) != 0u ? pc.b_first : 0u) + j] = h.kind;
 #elif defined(SEGTRI_MODE_FILL)
         if (segtri_is_hit(h.kind)) {
             h.seg = pc.a_first + i;

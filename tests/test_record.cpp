@@ -104,6 +104,27 @@ TEST_F(RecordTest, SegTriQueriesEqualTheHostApi)
     }
 }
 
+TEST_F(RecordTest, PairsEqualTheHostApi)
+{
+    // Two triangle tiles: each writes its own columns of the whole matrix.
+    std::vector<Segment3D> s = tools::uniform_segments3d(150, 11, 0.5f);
+    std::vector<Triangle3D> t = tools::uniform_triangles(40000, 12, 0.05f);
+    GpuBuffer sb = buffer_of<Segment3D>(s), tb = buffer_of<Triangle3D>(t);
+    GpuBuffer kinds = filled(s.size() * t.size() * 4, 0xff);
+    SegTriBuffers in{span(sb), {uint32_t(s.size()), std::nullopt}, span(tb), {uint32_t(t.size()), std::nullopt}, false};
+    run([&](Recorder& r, VkCommandBuffer cb) { r.segtri_pairs(cb, in, span(kinds)); });
+    expect_same_elements<SegTriKind>(read<SegTriKind>(kinds, s.size() * t.size()),
+                                     make_gpu_segtri(context())->pairs({s, t, false}), "3D pairs");
+
+    std::vector<Segment2D> a = tools::uniform_segments(300, 13, 0.3f), b = tools::uniform_segments(500, 14, 0.3f);
+    GpuBuffer ab = buffer_of<Segment2D>(a), bb = buffer_of<Segment2D>(b);
+    GpuBuffer kinds2 = filled(a.size() * b.size() * 4, 0xff);
+    Seg2DBuffers in2{span(ab), {uint32_t(a.size()), std::nullopt}, span(bb), {uint32_t(b.size()), std::nullopt}, false, false};
+    run([&](Recorder& r, VkCommandBuffer cb) { r.seg2d_pairs(cb, in2, span(kinds2)); });
+    expect_same_elements<Kind2D>(read<Kind2D>(kinds2, a.size() * b.size()),
+                                 make_gpu_seg2d(context())->pairs(Seg2DQuery::between(a, b)), "2D pairs");
+}
+
 TEST_F(RecordTest, Seg2DCountAndHitsEqualTheHostApi)
 {
     std::vector<Segment2D> a = tools::clustered_segments(1500, 3);

@@ -288,9 +288,9 @@ void PairGpu::pairs(const PairInput& input, const PairKernel& kernel,
     run(input, shape, options, [&](Run& r, const PairTile& tile) {
         PairSources src = r.src;
         src.out = whole(r.output, 0, tile.a_count * tile.b_count * sizeof(uint32_t));
-        ctx_.submit_and_wait([&](VkCommandBuffer cb) {
-            record_pair_tile(ctx_, cb, *r.arena, kernel, src, tile, tile_push_constants(src, tile, 0));
-        });
+        shared::PairDispatch pc = tile_push_constants(src, tile, 0);
+        pc.out_base = static_cast<uint32_t>(tile.b_count); // the tile's kinds, row-major
+        ctx_.submit_and_wait([&](VkCommandBuffer cb) { record_pair_tile(ctx_, cb, *r.arena, kernel, src, tile, pc); });
         r.arena->reset();
         on_tile(tile, r.output.as<const uint32_t>());
     });

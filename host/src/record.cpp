@@ -110,6 +110,32 @@ struct Recorder::Impl {
         }
     }
 
+    // Dense kinds: each tile writes its rows' columns of the whole matrix.
+    void pairs(VkCommandBuffer cb, const PairKernel& kernel, PairSources src, uint64_t n_a, uint64_t n_b,
+               const BufferSpan& kinds, const char* call)
+    {
+        const uint64_t bytes = n_a * n_b * sizeof(uint32_t);
+        check(call, "kinds", kinds, bytes);
+        if (bytes > ctx.properties.limits.maxStorageBufferRange) {
+            throw Error(ErrorCode::invalid_input, std::string("Recorder::") + call + ": " + std::to_string(n_a) +
+                                                      " x " + std::to_string(n_b) +
+                                                      " kinds do not fit one storage binding (maxStorageBufferRange " +
+                                                      std::to_string(ctx.properties.limits.maxStorageBufferRange) +
+                                                      " bytes); record count or hits instead");
+        }
+        std::lock_guard lock(ctx.query_mutex);
+        detail::PairTiling p = plan(n_a, n_b, false, {src.a_bytes, src.b_bytes, 4, 0, false});
+        for (const PairTile& tile : p.tiles) {
+            // Rows a_begin.. of the matrix: a_begin is a multiple of 64, so
+            // the offset is a multiple of 256 bytes.
+            src.out = {kinds.buffer, kinds.offset + tile.a_begin * n_b * sizeof(uint32_t),
+                       tile.a_count * n_b * sizeof(uint32_t)};
+            shared::PairDispatch pc = detail::tile_push_constants(src, tile, shared::PAIR_FLAG_GLOBAL_COLUMNS);
+            pc.out_base = static_cast<uint32_t>(n_b);
+            detail::record_pair_tile(ctx, cb, arena, kernel, src, tile, pc);
+        }
+    }
+
     PairSources segtri_sources(const SegTriBuffers& in, const char* call)
     {
         check(call, "segments", in.segments, uint64_t(in.segment_count.max) * sizeof(Segment3D));
@@ -168,6 +194,22 @@ void Recorder::seg2d_count(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpa
 {
     impl_->per_a(cb, detail::seg2d_count_kernel, impl_->seg2d_sources(in, "seg2d_count"), in.a_count.max,
                  in.self ? in.a_count.max : in.b_count.max, in.self, counts, sizeof(uint32_t), "seg2d_count");
+}
+
+void Recorder::segtri_pairs(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan kinds)
+{
+    impl_->pairs(cb, detail::segtri_pairs_kernel, impl_->segtri_sources(in, "segtri_pairs"), in.segment_count.max,
+                 in.triangle_count.max, kinds, "segtri_pairs");
+}
+
+void Recorder::seg2d_pairs(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan kinds)
+{
+    if (in.self) {
+        throw Error(ErrorCode::invalid_input,
+                    "Recorder::seg2d_pairs: self queries are not supported; pass the same buffer as a and b");
+    }
+    impl_->pairs(cb, detail::seg2d_pairs_kernel, impl_->seg2d_sources(in, "seg2d_pairs"), in.a_count.max,
+                 in.b_count.max, kinds, "seg2d_pairs");
 }
 
 void Recorder::segtri_hits(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan hits, uint32_t capacity,

@@ -14,6 +14,7 @@ const uint PAIR_FLAG_A_RAYS = 1u;     // elements of A are rays: parameter >= 0,
 const uint PAIR_FLAG_SELF = 2u;       // A against itself: only pairs with b_index > a_index
 const uint PAIR_FLAG_ACCUMULATE = 4u; // per-A kernels combine with the existing per-A results (a later B tile)
 const uint PAIR_FLAG_FIRST_TILE = 8u; // hit scan: the query's first tile (its running total starts at 0)
+const uint PAIR_FLAG_GLOBAL_COLUMNS = 16u; // pairs kernels: column of pair (i, j) is b_first + j, not j
 
 // Push constants of every pair kernel (std430, 32 bytes).
 struct PairDispatch {
@@ -23,7 +24,8 @@ struct PairDispatch {
     uint b_first;   // global index of B element 0 of the bound B range
     uint b_count;   // B elements in this dispatch
     uint flags;     // PAIR_FLAG_* bits
-    uint out_base;     // fill kernels: subtracted from each offset (hits of earlier sub-ranges)
+    uint out_base;     // fill kernels: subtracted from each offset (hits of earlier sub-ranges);
+                       // pairs kernels: the row stride of the kinds binding
     uint out_capacity; // fill kernels: records the hit binding holds; a hit at or past it is not written
 };
 

@@ -11,6 +11,7 @@
 //   3D segments  Segment3D:   6 floats, 24 bytes
 //   triangles    Triangle3D:  9 floats, 36 bytes
 //   counts, any  uint32 per A element
+//   pairs        uint32 kind per pair, row-major |A| x |B|
 //   closest      SegTriHit, 64 bytes per segment (kind disjoint: no hit)
 //   hits         Hit2D (44 bytes) or SegTriHit (64 bytes) per hit
 //   hit counter  HitCounter, 32 bytes (see below)
@@ -106,6 +107,14 @@ public:
     void segtri_closest(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan closest);
     void segtri_any(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan any);
     void seg2d_count(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan counts);
+
+    // The 4-byte kind of every pair into `kinds`, row-major
+    // |A| x |B| for the `max` counts (pairs past the element counts are left
+    // as they were). The whole matrix must fit one binding
+    // (maxStorageBufferRange); dense output is for small inputs. seg2d_pairs
+    // takes no self query (pass the same buffer as a and b).
+    void segtri_pairs(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan kinds);
+    void seg2d_pairs(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan kinds);
 
     // Every hit, into `hits` (room for `capacity` records; the rest are
     // counted, not stored), and the HitCounter into `counter`. Hits are
