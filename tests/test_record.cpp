@@ -42,9 +42,9 @@ protected:
 
     // Records with `record` into the context's command buffer, submits, waits.
     template <class Fn>
-    void run(Fn&& record)
+    void run(Fn&& record, const QueryOptions& tiling = {})
     {
-        Recorder recorder(context());
+        Recorder recorder(context(), tiling);
         context().impl().submit_and_wait([&](VkCommandBuffer cb) { record(recorder, cb); });
         recorder.reset();
     }
@@ -102,6 +102,49 @@ TEST_F(RecordTest, SegTriQueriesEqualTheHostApi)
         EXPECT_EQ(c.groups_x, (want.size() + 63) / 64);
         expect_same_segtri_hits(sorted(read<SegTriHit>(hits, c.hits)), want, s, t, "hits");
     }
+}
+
+// Tiny limits: many segment tiles and many triangle tiles, so per-A results
+// combine across tiles, the hit scan carries its total across A and B tiles,
+// and pairs write many blocks of the matrix.
+TEST_F(RecordTest, FinelyTiledRecordingEqualsTheHostApi)
+{
+    QueryOptions tiny;
+    tiny.max_pairs_per_dispatch = 4096;
+    tiny.max_binding_bytes = 18432; // 288 hits, 512 triangles, 768 segments per binding
+    tools::SegTriScene scene = tools::adversarial_segtri_scene(7, 21);
+    const std::vector<Segment3D>& s = scene.segments;
+    const std::vector<Triangle3D>& t = scene.triangles;
+    ASSERT_GT(t.size(), 512u);
+    SegTriQuery q{s, t, false};
+    auto gpu = make_gpu_segtri(context());
+    std::vector<SegTriHit> want = gpu->hits(q);
+    const uint32_t capacity = static_cast<uint32_t>(want.size());
+    GpuBuffer sb = buffer_of<Segment3D>(s), tb = buffer_of<Triangle3D>(t);
+    GpuBuffer counts = filled(s.size() * 4, 0), closest = filled(s.size() * sizeof(SegTriHit), 0);
+    GpuBuffer hits = filled(std::max<size_t>(capacity, 1) * sizeof(SegTriHit), 0), counter = filled(sizeof(HitCounter), 0);
+    GpuBuffer kinds = filled(s.size() * t.size() * 4, 0xff);
+    SegTriBuffers in{span(sb), {uint32_t(s.size()), std::nullopt}, span(tb), {uint32_t(t.size()), std::nullopt}, false};
+    run(
+        [&](Recorder& r, VkCommandBuffer cb) {
+            r.segtri_count(cb, in, span(counts));
+            r.segtri_closest(cb, in, span(closest));
+            r.segtri_hits(cb, in, span(hits), capacity, span(counter));
+        },
+        tiny);
+    expect_same_elements<uint32_t>(read<uint32_t>(counts, s.size()), gpu->count(q), "tiled count");
+    std::vector<SegTriHit> per_segment = read<SegTriHit>(closest, s.size());
+    std::erase_if(per_segment, [](const SegTriHit& h) { return !is_hit(h.kind); });
+    expect_same_segtri_hits(per_segment, gpu->closest(q), s, t, "tiled closest");
+    HitCounter c = read<HitCounter>(counter, 1)[0];
+    ASSERT_EQ(c.hits, want.size());
+    expect_same_segtri_hits(sorted(read<SegTriHit>(hits, c.hits)), want, s, t, "tiled hits");
+    // Pairs: blocks of at most 4096 pairs need a binding per row block; one
+    // binding must still hold the rows of a tile (limit raised for them).
+    QueryOptions pairs_tiling = tiny;
+    pairs_tiling.max_binding_bytes = 0;
+    run([&](Recorder& r, VkCommandBuffer cb) { r.segtri_pairs(cb, in, span(kinds)); }, pairs_tiling);
+    expect_same_elements<SegTriKind>(read<SegTriKind>(kinds, s.size() * t.size()), gpu->pairs(q), "tiled pairs");
 }
 
 TEST_F(RecordTest, PairsEqualTheHostApi)

@@ -18,10 +18,11 @@ using detail::PairTile;
 
 struct Recorder::Impl {
     Context::Impl& ctx;
+    QueryOptions tiling;
     detail::DescriptorArena arena;
     std::vector<detail::GpuBuffer> scratch; // element counts given as numbers, hit counts of a tile
 
-    explicit Impl(Context::Impl& c) : ctx(c), arena(c) {}
+    Impl(Context::Impl& c, const QueryOptions& t) : ctx(c), tiling(t), arena(c) { tiling.progress = nullptr; }
 
     // Checks a caller's span: a buffer, an aligned offset, at least `bytes`.
     void check(const char* call, const char* what, const BufferSpan& s, uint64_t bytes) const
@@ -56,7 +57,7 @@ struct Recorder::Impl {
 
     detail::PairTiling plan(uint64_t n_a, uint64_t n_b, bool self, const detail::PairShape& shape) const
     {
-        return detail::plan_pair_tiles(n_a, n_b, self, shape, detail::device_tiling_limits(ctx, {}));
+        return detail::plan_pair_tiles(n_a, n_b, self, shape, detail::device_tiling_limits(ctx, tiling));
     }
 
     // Per-A results into `out` (record_bytes per A element).
@@ -169,7 +170,10 @@ struct Recorder::Impl {
     }
 };
 
-Recorder::Recorder(Context& context) : impl_(std::make_unique<Impl>(context.impl())) {}
+Recorder::Recorder(Context& context, const QueryOptions& tiling)
+    : impl_(std::make_unique<Impl>(context.impl(), tiling))
+{
+}
 Recorder::~Recorder() = default;
 
 void Recorder::segtri_count(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan counts)

@@ -34,6 +34,8 @@
 // while they create pipelines, so recorders on one Context may record at once.
 #pragma once
 
+#include <vkisect/query_options.hpp>
+
 #include <vulkan/vulkan_core.h>
 
 #include <cstdint>
@@ -96,8 +98,10 @@ struct Seg2DBuffers {
 class Recorder {
 public:
     // The context must outlive the recorder, and the recorder every command
-    // buffer it recorded into until that has completed.
-    explicit Recorder(Context& context);
+    // buffer it recorded into until that has completed. `tiling`: only its
+    // tiling limits are used (0: the device's); tests lower them to record
+    // many tiles on small inputs.
+    explicit Recorder(Context& context, const QueryOptions& tiling = {});
     ~Recorder();
     Recorder(const Recorder&) = delete;
     Recorder& operator=(const Recorder&) = delete;
