@@ -243,6 +243,29 @@ TEST_F(RecordTest, HitOverflowIsCountedNotWrittenPastTheCapacity)
         << "a hit was written past the capacity";
 }
 
+TEST_F(RecordTest, EmptyInputsGiveEmptyResults)
+{
+    std::vector<Segment3D> s = tools::uniform_segments3d(100, 15);
+    GpuBuffer sb = buffer_of<Segment3D>(s), tb = filled(64, 0);
+    GpuBuffer counts = filled(s.size() * 4, 0xff), closest = filled(s.size() * sizeof(SegTriHit), 0xff);
+    GpuBuffer hits = filled(sizeof(SegTriHit), 0), counter = filled(sizeof(HitCounter), 0xff);
+    // No triangle: every segment counts 0 and has no closest hit; the counter says 0.
+    SegTriBuffers in{span(sb), {uint32_t(s.size()), std::nullopt}, span(tb), {0, std::nullopt}, false};
+    run([&](Recorder& r, VkCommandBuffer cb) {
+        r.segtri_count(cb, in, span(counts));
+        r.segtri_closest(cb, in, span(closest));
+        r.segtri_hits(cb, in, span(hits), 1, span(counter));
+    });
+    std::vector<uint32_t> c = read<uint32_t>(counts, s.size());
+    EXPECT_TRUE(std::all_of(c.begin(), c.end(), [](uint32_t n) { return n == 0; }));
+    std::vector<SegTriHit> best = read<SegTriHit>(closest, s.size());
+    EXPECT_TRUE(std::none_of(best.begin(), best.end(), [](const SegTriHit& h) { return is_hit(h.kind); }));
+    HitCounter hc = read<HitCounter>(counter, 1)[0];
+    EXPECT_EQ(hc.hits, 0u);
+    EXPECT_EQ(hc.vertex_count, 0u);
+    EXPECT_EQ(hc.groups_x, 0u);
+}
+
 TEST_F(RecordTest, InvalidArgumentsAreNamed)
 {
     std::vector<Segment3D> s = tools::uniform_segments3d(64, 8);

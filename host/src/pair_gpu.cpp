@@ -99,6 +99,14 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
     set_range(bind_a_count, src.a_count, 0, sizeof(uint32_t));
     set_range(bind_b_count, src.b_count, 0, sizeof(uint32_t));
     set_range(bind_counter, src.counter, 0, sizeof(shared::HitCounter));
+    // An empty range (a query with no A or no B element) is not a valid
+    // descriptor: bind the 4-byte count instead, which the kernel then never
+    // indexes (its count is 0).
+    for (PairBinding b : {bind_a, bind_b, bind_per_a, bind_out}) {
+        if (info[b].range == 0) {
+            info[b] = info[bind_a_count];
+        }
+    }
 
     VkDescriptorSet set = arena.allocate(p.set_layout);
     std::array<VkWriteDescriptorSet, pair_binding_count> writes{};

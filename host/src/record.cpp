@@ -69,6 +69,13 @@ struct Recorder::Impl {
         src.per_a_bytes = record_bytes;
         std::lock_guard lock(ctx.query_mutex);
         detail::PairTiling p = plan(n_a, n_b, self, {src.a_bytes, src.b_bytes, record_bytes, 0, false});
+        if (p.tiles.empty() && n_a > 0) {
+            // No B element: every A element still gets its result (0, or no hit).
+            p = plan(n_a, 1, false, {src.a_bytes, src.b_bytes, record_bytes, 0, false});
+            for (PairTile& tile : p.tiles) {
+                tile.b_count = 0;
+            }
+        }
         for (const PairTile& tile : p.tiles) {
             uint32_t flags = tile.first_b_tile ? 0u : shared::PAIR_FLAG_ACCUMULATE;
             detail::record_pair_tile(ctx, cb, arena, kernel, src, tile, detail::tile_push_constants(src, tile, flags));
