@@ -53,7 +53,7 @@ void main()
 #endif
 
     // One loop iteration per pair: the host keeps b_count below the
-    // loop-iteration cap of Mesa's llvmpipe (seg2d_tiling.hpp).
+    // loop-iteration cap of Mesa's llvmpipe (pair_tiling.hpp).
     for (uint j = 0u; in_range && j < b_end; ++j) {
         vec4 b = seg_b[j];
         bool wanted = !(self && pc.b_first + j <= a_global);

@@ -456,7 +456,6 @@ ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> 
     vk.vkDestroyShaderModule(device, module, allocator);
     VK_CHECK(result);
 
-    p.binding_count = binding_count;
     return p;
 }
 

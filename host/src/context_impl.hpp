@@ -21,7 +21,6 @@ struct ComputePipeline {
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
-    uint32_t binding_count = 0;
 };
 
 struct Context::Impl {

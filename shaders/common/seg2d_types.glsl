@@ -1,10 +1,10 @@
 // vkisect: 2D segment x segment record layouts and constants.
 //
 // This file is compiled twice: by glslangValidator as part of the compute
-// shaders, and by the C++ host (host/src/shared_glsl.hpp) with GLM types, so
+// shaders, and by the C++ host (host/src/shared_types.hpp) with GLM types, so
 // the layouts and constants exist exactly once. It must stay in the subset of
 // GLSL 4.50 that is also valid C++20: plain structs of 32-bit scalars (std430
-// then equals the C layout, which host/src/shared_glsl.hpp checks with
+// then equals the C layout, which host/src/shared_types.hpp checks with
 // static_assert), `const uint` constants, no constructors, no out parameters.
 
 #ifndef VKISECT_SEG2D_TYPES_GLSL
