@@ -1,7 +1,8 @@
 // The record API: queries recorded into a command buffer on the caller's
 // buffers equal the host API (and so the C++ reference), element counts read
 // from a buffer, hit output overflow reported by the counter, and every
-// invalid argument named. Validation on and silent.
+// invalid argument named; the host API's query stats. Validation on and
+// silent.
 #include "context_impl.hpp"
 #include "gpu_buffer.hpp"
 #include "gpu_fixture.hpp"
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 
 namespace vkisect::test {
@@ -291,6 +293,69 @@ TEST_F(RecordTest, InvalidArgumentsAreNamed)
     expect_error(good, BufferSpan{out.handle(), 4, 64 * 4}, "output.offset 4 is not a multiple of minStorageBufferOffsetAlignment");
     expect_error(good, span(out, 10), "output.range is 10 bytes; 256 are needed");
     recorder.reset();
+}
+
+// QueryStats of the host API: submits and dispatches counted, device time
+// from the timestamps of each submit (lavapipe has them), reset by every
+// query that gets it; the CPU backends report no device work.
+using QueryStatsTest = GpuTest;
+
+TEST_F(QueryStatsTest, GpuQueriesCountTheirSubmitsAndTimeThemOnTheDevice)
+{
+    std::vector<Segment2D> a = tools::uniform_segments(3000, 21, 0.35f);
+    std::vector<Segment2D> b = tools::uniform_segments(3000, 22, 0.35f);
+    Seg2DQuery q = Seg2DQuery::between(a, b);
+    QueryStats stats;
+    QueryOptions options;
+    options.stats = &stats;
+    options.max_pairs_per_dispatch = q.pair_count() / 3; // several tiles, one submit each
+    auto gpu = make_gpu_seg2d(context());
+
+    auto t0 = std::chrono::steady_clock::now();
+    std::vector<uint32_t> counts = gpu->count(q, options);
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(counts, make_cpu_seg2d()->count(q));
+    EXPECT_GE(stats.submits, 3u);
+    EXPECT_EQ(stats.dispatches, stats.submits); // count: one dispatch a tile
+    EXPECT_TRUE(stats.device_timed);
+    EXPECT_GT(stats.device_seconds, 0.0);
+    EXPECT_LT(stats.device_seconds, wall);
+
+    // A second query starts from zero; hits submit a count and a fill per tile.
+    const QueryStats count_stats = stats;
+    gpu->hits(q, options);
+    EXPECT_GE(stats.submits, 2 * count_stats.submits);
+    EXPECT_EQ(stats.dispatches, stats.submits);
+    gpu->count(q, options);
+    EXPECT_EQ(stats.submits, count_stats.submits);
+
+    std::vector<Segment3D> segments = tools::uniform_segments3d(500, 23);
+    std::vector<Triangle3D> triangles = tools::uniform_triangles(500, 24);
+    make_gpu_segtri(context())->closest({segments, triangles, false}, options);
+    EXPECT_GE(stats.submits, 1u);
+    EXPECT_GE(stats.dispatches, 1u);
+    EXPECT_TRUE(stats.device_timed);
+    EXPECT_GT(stats.device_seconds, 0.0);
+}
+
+TEST_F(QueryStatsTest, CpuQueriesReportNoDeviceWork)
+{
+    std::vector<Segment2D> a = tools::uniform_segments(200, 25);
+    QueryStats stats{7, 7, true, 1.0}; // left over from an earlier query
+    QueryOptions options;
+    options.stats = &stats;
+    make_cpu_seg2d()->count(Seg2DQuery::within(a), options);
+    EXPECT_EQ(stats.submits, 0u);
+    EXPECT_EQ(stats.dispatches, 0u);
+    EXPECT_FALSE(stats.device_timed);
+    EXPECT_EQ(stats.device_seconds, 0.0);
+
+    std::vector<Segment3D> segments = tools::uniform_segments3d(100, 26);
+    std::vector<Triangle3D> triangles = tools::uniform_triangles(100, 27);
+    stats = QueryStats{7, 7, true, 1.0};
+    make_cpu_segtri()->any({segments, triangles, false}, options);
+    EXPECT_FALSE(stats.device_timed);
+    EXPECT_EQ(stats.submits, 0u);
 }
 
 } // namespace

@@ -199,11 +199,26 @@ void create_own_objects(Context::Impl& m)
     VK_CHECK(m.vk.vkCreateFence(m.device, &fence_info, m.allocator, &m.fence));
 }
 
-// Fills the device description from the chosen physical device.
+// Fills the device description from the chosen physical device and queue
+// family (an index past the families leaves timestamp_valid_bits 0; a lent
+// one is checked afterwards).
 void read_device_properties(Context::Impl& m)
 {
     m.vk.vkGetPhysicalDeviceProperties(m.physical_device, &m.properties);
     m.vk.vkGetPhysicalDeviceMemoryProperties(m.physical_device, &m.memory_properties);
+    uint32_t family_count = 0;
+    m.vk.vkGetPhysicalDeviceQueueFamilyProperties(m.physical_device, &family_count, nullptr);
+    std::vector<VkQueueFamilyProperties> families(family_count);
+    m.vk.vkGetPhysicalDeviceQueueFamilyProperties(m.physical_device, &family_count, families.data());
+    m.timestamp_valid_bits = m.queue_family < family_count ? families[m.queue_family].timestampValidBits : 0;
+}
+
+// Device ticks from `begin` to `end` of a timestamp with `valid_bits`
+// significant bits (the counter may wrap between them).
+uint64_t timestamp_ticks(uint64_t begin, uint64_t end, uint32_t valid_bits)
+{
+    const uint64_t mask = valid_bits >= 64 ? ~uint64_t(0) : (uint64_t(1) << valid_bits) - 1;
+    return ((end & mask) - (begin & mask)) & mask;
 }
 
 } // namespace
@@ -363,6 +378,9 @@ Context::Impl::~Impl()
                 vk.vkDestroyDescriptorSetLayout(device, p.set_layout, allocator);
             }
         }
+        if (timestamp_pool != VK_NULL_HANDLE) {
+            vk.vkDestroyQueryPool(device, timestamp_pool, allocator);
+        }
         if (fence != VK_NULL_HANDLE) {
             vk.vkDestroyFence(device, fence, allocator);
         }
@@ -459,13 +477,25 @@ ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> 
     return p;
 }
 
-void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& record)
+void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& record, QueryStats* stats)
 {
+    const bool timed = stats != nullptr && timestamp_valid_bits != 0;
+    if (timed && timestamp_pool == VK_NULL_HANDLE) {
+        VkQueryPoolCreateInfo pool_info{};
+        pool_info.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
+        pool_info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+        pool_info.queryCount = 2;
+        VK_CHECK(vk.vkCreateQueryPool(device, &pool_info, allocator, &timestamp_pool));
+    }
     VK_CHECK(vk.vkResetCommandBuffer(command_buffer, 0));
     VkCommandBufferBeginInfo begin{};
     begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vk.vkBeginCommandBuffer(command_buffer, &begin));
+    if (timed) {
+        vk.vkCmdResetQueryPool(command_buffer, timestamp_pool, 0, 2);
+        vk.vkCmdWriteTimestamp(command_buffer, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamp_pool, 0);
+    }
     record(command_buffer);
     // Shader writes become visible to host reads of the mapped memory.
     VkMemoryBarrier to_host{};
@@ -474,6 +504,9 @@ void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& 
     to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
     vk.vkCmdPipelineBarrier(command_buffer, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
                             &to_host, 0, nullptr, 0, nullptr);
+    if (timed) {
+        vk.vkCmdWriteTimestamp(command_buffer, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamp_pool, 1);
+    }
     VK_CHECK(vk.vkEndCommandBuffer(command_buffer));
     VkSubmitInfo submit{};
     submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
@@ -488,6 +521,18 @@ void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& 
         VK_CHECK(vk.vkQueueSubmit(queue, 1, &submit, fence));
     }
     VK_CHECK(vk.vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
+    if (stats == nullptr) {
+        return;
+    }
+    ++stats->submits;
+    if (timed) {
+        uint64_t ticks[2] = {};
+        VK_CHECK(vk.vkGetQueryPoolResults(device, timestamp_pool, 0, 2, sizeof ticks, ticks, sizeof(uint64_t),
+                                          VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+        stats->device_timed = true;
+        stats->device_seconds +=
+            double(timestamp_ticks(ticks[0], ticks[1], timestamp_valid_bits)) * properties.limits.timestampPeriod * 1e-9;
+    }
 }
 
 } // namespace vkisect

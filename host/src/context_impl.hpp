@@ -4,6 +4,7 @@
 #include "vulkan_functions.hpp"
 
 #include <vkisect/context.hpp>
+#include <vkisect/query_options.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -44,6 +45,8 @@ struct Context::Impl {
     VkCommandPool command_pool = VK_NULL_HANDLE;
     VkCommandBuffer command_buffer = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
+    uint32_t timestamp_valid_bits = 0;          // of queue_family; 0: no timestamps
+    VkQueryPool timestamp_pool = VK_NULL_HANDLE; // 2 timestamps, created on the first timed submit
     std::vector<ComputePipeline> pipelines; // indexed by the backend's pipeline ids
 
     // Held for the whole of a query: queue, command buffer and descriptor
@@ -62,8 +65,11 @@ struct Context::Impl {
 
     // Records with `record` into the context's command buffer, submits, and
     // waits for completion (all device writes are then visible to the host:
-    // a compute-to-host barrier is appended).
-    void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+    // a compute-to-host barrier is appended). With `stats`, counts the submit
+    // and, where the queue has timestamps, adds the device time from the
+    // command buffer's first command to its last to stats->device_seconds
+    // (device_timed set). The caller counts its dispatches.
+    void submit_and_wait(const std::function<void(VkCommandBuffer)>& record, QueryStats* stats = nullptr);
 
     size_t message_count() const;
     // Throws Error(validation_message) if messages arrived after index `since`.

@@ -169,9 +169,25 @@ struct PairGpu::Run {
     std::optional<DescriptorArena> arena;
 };
 
+namespace {
+
+// Counts one dispatch recorded into a submit of a query that wants its stats.
+void count_dispatch(const QueryOptions& options)
+{
+    if (options.stats != nullptr) {
+        ++options.stats->dispatches;
+    }
+}
+
+} // namespace
+
 bool PairGpu::run(const PairInput& input, const PairShape& shape, const QueryOptions& options,
                   const std::function<void(Run&, const PairTile&)>& per_tile)
 {
+    if (options.stats != nullptr) {
+        *options.stats = QueryStats{};
+        options.stats->device_timed = ctx_.timestamp_valid_bits != 0;
+    }
     std::lock_guard lock(ctx_.query_mutex);
     const size_t messages_before = ctx_.message_count();
     TilingLimits tiling_limits = device_tiling_limits(ctx_, options);
@@ -228,9 +244,12 @@ void PairGpu::per_a(const PairInput& input, const PairKernel& kernel, uint64_t r
     const PairShape shape{input.a_bytes, input.b_bytes, record_bytes, 0, false};
     run(input, shape, options, [&](Run& r, const PairTile& tile) {
         uint32_t flags = tile.first_b_tile ? 0u : shared::PAIR_FLAG_ACCUMULATE;
-        ctx_.submit_and_wait([&](VkCommandBuffer cb) {
-            record_pair_tile(ctx_, cb, *r.arena, kernel, r.src, tile, tile_push_constants(r.src, tile, flags));
-        });
+        ctx_.submit_and_wait(
+            [&](VkCommandBuffer cb) {
+                record_pair_tile(ctx_, cb, *r.arena, kernel, r.src, tile, tile_push_constants(r.src, tile, flags));
+                count_dispatch(options);
+            },
+            options.stats);
         r.arena->reset();
         // The tile's A range holds its results so far (final after its last B tile).
         std::memcpy(static_cast<std::byte*>(out) + tile.a_begin * record_bytes,
@@ -244,9 +263,12 @@ bool PairGpu::hits(const PairInput& input, const PairKernel& count, const PairKe
 {
     const PairShape shape{input.a_bytes, input.b_bytes, count_bytes, record_bytes, false};
     return run(input, shape, options, [&](Run& r, const PairTile& tile) {
-        ctx_.submit_and_wait([&](VkCommandBuffer cb) {
-            record_pair_tile(ctx_, cb, *r.arena, count, r.src, tile, tile_push_constants(r.src, tile, 0));
-        });
+        ctx_.submit_and_wait(
+            [&](VkCommandBuffer cb) {
+                record_pair_tile(ctx_, cb, *r.arena, count, r.src, tile, tile_push_constants(r.src, tile, 0));
+                count_dispatch(options);
+            },
+            options.stats);
         r.arena->reset();
         // Exclusive offsets in place; a tile holds at most
         // max(max_pairs_per_dispatch, 64 * b_tile) < 2^32 hits.
@@ -279,7 +301,11 @@ bool PairGpu::hits(const PairInput& input, const PairKernel& count, const PairKe
                 PairSources src = r.src;
                 src.out = whole(r.output, 0, n_hits * record_bytes);
                 ctx_.submit_and_wait(
-                    [&](VkCommandBuffer cb) { record_pair_tile(ctx_, cb, *r.arena, fill, src, tile, pc); });
+                    [&](VkCommandBuffer cb) {
+                        record_pair_tile(ctx_, cb, *r.arena, fill, src, tile, pc);
+                        count_dispatch(options);
+                    },
+                    options.stats);
                 r.arena->reset();
                 on_records(r.output.data(), n_hits);
             }
@@ -298,7 +324,12 @@ void PairGpu::pairs(const PairInput& input, const PairKernel& kernel,
         src.out = whole(r.output, 0, tile.a_count * tile.b_count * sizeof(uint32_t));
         shared::PairDispatch pc = tile_push_constants(src, tile, 0);
         pc.out_base = static_cast<uint32_t>(tile.b_count); // the tile's kinds, row-major
-        ctx_.submit_and_wait([&](VkCommandBuffer cb) { record_pair_tile(ctx_, cb, *r.arena, kernel, src, tile, pc); });
+        ctx_.submit_and_wait(
+            [&](VkCommandBuffer cb) {
+                record_pair_tile(ctx_, cb, *r.arena, kernel, src, tile, pc);
+                count_dispatch(options);
+            },
+            options.stats);
         r.arena->reset();
         on_tile(tile, r.output.as<const uint32_t>());
     });

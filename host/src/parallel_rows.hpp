@@ -1,7 +1,8 @@
 // The CPU backends' thread pool: runs row(chunk, i, j_begin, n_b) for every
 // A row i of a pair query on `threads` threads, rows handed out in chunks of
 // `chunk_rows` (chunk = i / chunk_rows), and reports progress from the calling
-// thread every 200 ms. For self queries row i tests j in [i + 1, n_b).
+// thread every 200 ms. For self queries row i tests j in [i + 1, n_b). The
+// query's QueryStats, if asked for, are zero.
 #pragma once
 
 #include <vkisect/query_options.hpp>
@@ -27,6 +28,9 @@ template <class RowFn>
 void for_each_row(size_t n_a, size_t n_b, bool self, unsigned threads, const QueryOptions& options, size_t chunk_rows,
                   RowFn&& row)
 {
+    if (options.stats != nullptr) {
+        *options.stats = QueryStats{}; // nothing runs on a device
+    }
     const uint64_t total = self ? (n_a == 0 ? 0 : uint64_t(n_a) * (n_a - 1) / 2) : uint64_t(n_a) * n_b;
     std::atomic<size_t> next_chunk{0};
     std::atomic<uint64_t> pairs_done{0};

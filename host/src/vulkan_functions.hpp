@@ -63,7 +63,12 @@ namespace vkisect::detail {
     X(vkCreateFence)                    \
     X(vkDestroyFence)                   \
     X(vkWaitForFences)                  \
-    X(vkResetFences)
+    X(vkResetFences)                    \
+    X(vkCreateQueryPool)                \
+    X(vkDestroyQueryPool)               \
+    X(vkCmdResetQueryPool)              \
+    X(vkCmdWriteTimestamp)              \
+    X(vkGetQueryPoolResults)
 
 struct VulkanFunctions {
     PFN_vkGetInstanceProcAddr vkGetInstanceProcAddr = nullptr;

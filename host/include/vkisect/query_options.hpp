@@ -9,8 +9,30 @@ namespace vkisect {
 // Called from the calling thread while a query runs: pairs tested so far, of total.
 using ProgressFn = std::function<void(uint64_t done, uint64_t total)>;
 
+// What a query did on the device. Every query given a QueryStats (through
+// QueryOptions::stats) resets it to zero first, then fills it in.
+struct QueryStats {
+    // Command buffers submitted (the GPU backends submit one per tile and
+    // pass; 0 for the CPU backends and for queries with nothing to test).
+    uint32_t submits = 0;
+    // Compute dispatches recorded into those submits.
+    uint32_t dispatches = 0;
+    // Whether device_seconds was measured: true for the GPU backends when the
+    // context's queue family has timestamps (timestampValidBits != 0); false,
+    // with device_seconds 0, otherwise and for the CPU backends.
+    bool device_timed = false;
+    // Sum over the query's submits of the GPU timestamp interval from the
+    // start of its command buffer to the end (top of pipe to bottom of pipe),
+    // in seconds: device time, without the host's upload, recording, waiting
+    // and read-back between submits.
+    double device_seconds = 0;
+};
+
 struct QueryOptions {
     ProgressFn progress;
+    // If set, receives the query's QueryStats (reset at its start). Asking for
+    // device time adds two timestamp writes to each submit.
+    QueryStats* stats = nullptr;
     // GPU tiling limits; 0 = derived from the device. Tests lower them to
     // exercise multi-tile paths on small inputs. The CPU backends ignore them.
     uint64_t max_pairs_per_dispatch = 0;
