@@ -28,16 +28,25 @@ target_compile_definitions(vkisect PRIVATE VK_NO_PROTOTYPES)
 set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
+# A elements each invocation of the count kernels holds in registers
+# (BENCHMARKS.md: the variants measured). Mesa 22.3's llvmpipe miscompiled
+# 40 or more; the tests check the kernels at the value built.
+set(VKISECT_SEG2D_COUNT_A_PER_INVOCATION 16 CACHE STRING "A segments per invocation of the 2D count kernel")
+set(VKISECT_SEGTRI_A_PER_INVOCATION 8 CACHE STRING "segments per invocation of the 3D count, closest and any kernels")
+target_compile_definitions(vkisect PRIVATE
+  VKISECT_SEG2D_COUNT_A_PER_INVOCATION=${VKISECT_SEG2D_COUNT_A_PER_INVOCATION}
+  VKISECT_SEGTRI_A_PER_INVOCATION=${VKISECT_SEGTRI_A_PER_INVOCATION})
+
 foreach(mode COUNT FILL PAIRS)
   string(TOLOWER ${mode} lower)
-  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp
-                       NAME seg2d_${lower}_spv DEFINES SEG2D_MODE_${mode})
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp NAME seg2d_${lower}_spv
+                       DEFINES SEG2D_MODE_${mode} SEG2D_A_PER_INVOCATION=${VKISECT_SEG2D_COUNT_A_PER_INVOCATION})
 endforeach()
 
 foreach(mode COUNT FILL PAIRS CLOSEST ANY)
   string(TOLOWER ${mode} lower)
-  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri.comp
-                       NAME segtri_${lower}_spv DEFINES SEGTRI_MODE_${mode})
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri.comp NAME segtri_${lower}_spv
+                       DEFINES SEGTRI_MODE_${mode} SEGTRI_A_PER_INVOCATION=${VKISECT_SEGTRI_A_PER_INVOCATION})
 endforeach()
 
 vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/hit_scan.comp NAME hit_scan_spv)

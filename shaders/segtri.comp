@@ -14,6 +14,7 @@
 // to the bound ranges and PairDispatch gives their global origins. One
 // invocation per segment, looping over the triangle range.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 
 #include "common/pair_kernel.glsl"
 #include "common/segtri.glsl"
@@ -51,6 +52,169 @@ vec3 tri_vertex(uint j, uint k)
     return vec3(tri_data[o], tri_data[o + 1u], tri_data[o + 2u]);
 }
 
+#if defined(SEGTRI_MODE_COUNT) || defined(SEGTRI_MODE_CLOSEST) || defined(SEGTRI_MODE_ANY)
+// Count, closest and any: each invocation holds SEGTRI_A_PER_INVOCATION (K)
+// segments in registers; each triangle it reads, and the triangle's frame
+// (edges, normal, the shared denominator D), serve K pairs. Workgroup g
+// covers the segment indices a_begin + g * 64 K + k * 64 + local id, k < K.
+// Loops over k have a constant trip count and are unrolled.
+//
+// Two passes over the triangles, each one loop iteration per triangle (the
+// host keeps two passes below llvmpipe's loop-iteration cap,
+// pair_tiling.hpp):
+//  1. every pair, branch-free: segtri_crosses_inside and, for closest, its r;
+//     a flag per segment that met a pair segtri_needs_full_test;
+//  2. only invocations with a flag (none on general-position input): those
+//     pairs, with segtri_intersect.
+// Branches inside the pass would cost every pair: llvmpipe evaluates both
+// sides of a divergent branch under a mask (BENCHMARKS.md). Closest records
+// the best triangle index and recomputes its record with segtri_intersect at
+// the end, so the record is the C++ reference's, bit for bit.
+#ifndef SEGTRI_A_PER_INVOCATION
+#define SEGTRI_A_PER_INVOCATION 8
+#endif
+const uint K = SEGTRI_A_PER_INVOCATION;
+const uint NO_TRIANGLE = 0xffffffffu;
+
+void main()
+{
+    uint a_end = pair_a_end();
+    uint b_end = pair_b_end();
+    bool ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
+    bool accumulate = (pc.flags & PAIR_FLAG_ACCUMULATE) != 0u;
+    uint first = pc.a_begin + gl_WorkGroupID.x * (SEGTRI_WORKGROUP_SIZE * K) + gl_LocalInvocationID.x;
+
+    vec3 p0[K];
+    vec3 p1[K];
+    vec3 dir[K];
+    bool special_seen[K];
+#if defined(SEGTRI_MODE_COUNT)
+    uint n[K];
+#elif defined(SEGTRI_MODE_CLOSEST)
+    uint best[K]; // local index of the closest triangle so far, NO_TRIANGLE if none
+    float best_r[K];
+#elif defined(SEGTRI_MODE_ANY)
+    bool found[K];
+#endif
+    [[unroll]] for (uint k = 0u; k < K; ++k) {
+        uint i = first + k * SEGTRI_WORKGROUP_SIZE;
+        // Segments past the end are NaN: they hit nothing and need no full test.
+        p0[k] = vec3(uintBitsToFloat(0x7fc00000u));
+        p1[k] = p0[k];
+        if (i < a_end) {
+            p0[k] = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
+            p1[k] = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
+        }
+        precise vec3 d = p1[k] - p0[k];
+        dir[k] = d;
+        special_seen[k] = false;
+#if defined(SEGTRI_MODE_COUNT)
+        n[k] = 0u;
+#elif defined(SEGTRI_MODE_CLOSEST)
+        best[k] = NO_TRIANGLE;
+        best_r[k] = 0.0f;
+#elif defined(SEGTRI_MODE_ANY)
+        // A segment already hit in an earlier triangle tile stays hit; one
+        // past the end counts as found, so that it does not hold up the early exit.
+        found[k] = i >= a_end || (accumulate && any_hit[i] != 0u);
+#endif
+    }
+
+#if defined(SEGTRI_MODE_ANY)
+    // Stops once every segment of the invocation is hit.
+    bool all_found = true;
+    [[unroll]] for (uint k = 0u; k < K; ++k) {
+        all_found = all_found && found[k];
+    }
+#else
+    const bool all_found = false;
+#endif
+    for (uint j = 0u; !all_found && j < b_end; ++j) {
+        vec3 v0 = tri_vertex(j, 0u);
+        SegTriFrame f = segtri_frame(v0, tri_vertex(j, 1u), tri_vertex(j, 2u));
+        [[unroll]] for (uint k = 0u; k < K; ++k) {
+            SegTriCrossing c = segtri_crossing(f, v0, p0[k], p1[k], dir[k]);
+            bool hit = segtri_crosses_inside(f, v0, c, ray);
+            special_seen[k] = special_seen[k] || segtri_needs_full_test(f, c);
+#if defined(SEGTRI_MODE_COUNT)
+            n[k] += hit ? 1u : 0u;
+#elif defined(SEGTRI_MODE_CLOSEST)
+            // Strictly closer: at equal r the earlier (smaller) index stays.
+            bool closer = hit && (best[k] == NO_TRIANGLE || c.r < best_r[k]);
+            best[k] = closer ? j : best[k];
+            best_r[k] = closer ? c.r : best_r[k];
+#elif defined(SEGTRI_MODE_ANY)
+            found[k] = found[k] || hit;
+#endif
+        }
+#if defined(SEGTRI_MODE_ANY)
+        all_found = true;
+        [[unroll]] for (uint k = 0u; k < K; ++k) {
+            all_found = all_found && found[k];
+        }
+#endif
+    }
+
+    bool any_special = false;
+    [[unroll]] for (uint k = 0u; k < K; ++k) {
+#if defined(SEGTRI_MODE_ANY)
+        special_seen[k] = special_seen[k] && !found[k];
+#endif
+        any_special = any_special || special_seen[k];
+    }
+    for (uint j = 0u; any_special && j < b_end; ++j) {
+        vec3 v0 = tri_vertex(j, 0u);
+        vec3 v1 = tri_vertex(j, 1u);
+        vec3 v2 = tri_vertex(j, 2u);
+        SegTriFrame f = segtri_frame(v0, v1, v2);
+        [[unroll]] for (uint k = 0u; k < K; ++k) {
+            SegTriCrossing c = segtri_crossing(f, v0, p0[k], p1[k], dir[k]);
+            if (special_seen[k] && segtri_needs_full_test(f, c)) {
+                SegTriRecord h = segtri_intersect(p0[k], p1[k], v0, v1, v2, ray);
+                bool hit = segtri_is_hit(h.kind);
+#if defined(SEGTRI_MODE_COUNT)
+                n[k] += hit ? 1u : 0u;
+#elif defined(SEGTRI_MODE_CLOSEST)
+                if (hit && (best[k] == NO_TRIANGLE || h.r < best_r[k] || (h.r == best_r[k] && j < best[k]))) {
+                    best[k] = j;
+                    best_r[k] = h.r;
+                }
+#elif defined(SEGTRI_MODE_ANY)
+                found[k] = found[k] || hit;
+#endif
+            }
+        }
+    }
+
+    [[unroll]] for (uint k = 0u; k < K; ++k) {
+        uint i = first + k * SEGTRI_WORKGROUP_SIZE;
+        if (i < a_end) {
+#if defined(SEGTRI_MODE_COUNT)
+            counts[i] = (accumulate ? counts[i] : 0u) + n[k];
+#elif defined(SEGTRI_MODE_CLOSEST)
+            // (An if, not ?:, which this glslang compiles to an invalid OpStore between the block and function struct types.)
+            SegTriRecord h = segtri_no_hit(SEGTRI_KIND_DISJOINT);
+            if (accumulate) {
+                h = closest[i];
+            }
+            if (best[k] != NO_TRIANGLE) {
+                uint j = best[k];
+                SegTriRecord mine = segtri_intersect(p0[k], p1[k], tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
+                mine.seg = pc.a_first + i;
+                mine.tri = pc.b_first + j;
+                // Earlier tiles hold smaller triangle indices: they keep ties.
+                if (segtri_is_closer(mine, h)) {
+                    h = mine;
+                }
+            }
+            closest[i] = h;
+#elif defined(SEGTRI_MODE_ANY)
+            any_hit[i] = found[k] ? 1u : 0u;
+#endif
+        }
+    }
+}
+#else
 void main()
 {
     uint i = pc.a_begin + gl_GlobalInvocationID.x;
@@ -62,33 +226,16 @@ void main()
     bool ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
     bool accumulate = (pc.flags & PAIR_FLAG_ACCUMULATE) != 0u;
 
-#if defined(SEGTRI_MODE_COUNT)
-    uint n = 0u;
-#elif defined(SEGTRI_MODE_FILL)
+#if defined(SEGTRI_MODE_FILL)
     uint out_index = counts[i] - pc.out_base;
-#elif defined(SEGTRI_MODE_CLOSEST)
-    // (An if, not ?:, which this glslang compiles to an invalid OpStore between the block and function struct types.)
-    SegTriRecord best = segtri_no_hit(SEGTRI_KIND_DISJOINT);
-    if (accumulate) {
-        best = closest[i];
-    }
-#elif defined(SEGTRI_MODE_ANY)
-    bool found = accumulate && any_hit[i] != 0u;
 #endif
 
     // One loop iteration per pair: the host keeps b_count below the
     // loop-iteration cap of Mesa's llvmpipe (pair_tiling.hpp).
     uint b_end = pair_b_end();
     for (uint j = 0u; j < b_end; ++j) {
-#if defined(SEGTRI_MODE_ANY)
-        if (found) {
-            break;
-        }
-#endif
         SegTriRecord h = segtri_intersect(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
-#if defined(SEGTRI_MODE_COUNT)
-        n += segtri_is_hit(h.kind) ? 1u : 0u;
-#elif defined(SEGTRI_MODE_PAIRS)
+#if defined(SEGTRI_MODE_PAIRS)
         kinds[i * pc.out_base + ((pc.flags & PAIR_FLAG_GLOBAL_COLUMNS) != 0u ? pc.b_first : 0u) + j] = h.kind;
 #elif defined(SEGTRI_MODE_FILL)
         if (segtri_is_hit(h.kind)) {
@@ -99,22 +246,7 @@ void main()
             }
             ++out_index;
         }
-#elif defined(SEGTRI_MODE_CLOSEST)
-        if (segtri_is_closer(h, best)) {
-            h.seg = pc.a_first + i;
-            h.tri = pc.b_first + j;
-            best = h;
-        }
-#elif defined(SEGTRI_MODE_ANY)
-        found = segtri_is_hit(h.kind);
 #endif
     }
-
-#if defined(SEGTRI_MODE_COUNT)
-    counts[i] = (accumulate ? counts[i] : 0u) + n;
-#elif defined(SEGTRI_MODE_CLOSEST)
-    closest[i] = best;
-#elif defined(SEGTRI_MODE_ANY)
-    any_hit[i] = found ? 1u : 0u;
-#endif
 }
+#endif

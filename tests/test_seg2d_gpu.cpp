@@ -220,13 +220,19 @@ namespace vkisect::test {
 namespace {
 
 // lavapipe stops an invocation's loops after 65535 iterations in all; a B
-// set longer than that must still be counted completely (it is tiled).
+// set longer than that must still be counted completely (it is tiled). Half
+// of B crosses A and half overlaps it (collinear), so the count kernel's
+// second pass (d == 0 pairs) runs over every B tile too. 1100 A elements:
+// more than one workgroup of the count kernel, the last one partly empty.
 TEST_F(Seg2DGpu, LongBSetsAreCountedCompletely)
 {
-    std::vector<Segment2D> a(64, Segment2D{0, 0, 2, 2});
-    std::vector<Segment2D> b(70000, Segment2D{0, 2, 2, 0});
+    std::vector<Segment2D> a(1100, Segment2D{0, 0, 2, 2});
+    std::vector<Segment2D> b(70000);
+    for (size_t j = 0; j < b.size(); ++j) {
+        b[j] = j % 2 == 0 ? Segment2D{0, 2, 2, 0} : Segment2D{1, 1, 3, 3};
+    }
     std::vector<uint32_t> counts = make_gpu_seg2d(context())->count(Seg2DQuery::between(a, b));
-    EXPECT_EQ(counts, std::vector<uint32_t>(64, 70000));
+    EXPECT_EQ(counts, std::vector<uint32_t>(a.size(), 70000));
 }
 
 } // namespace

@@ -114,6 +114,32 @@ TEST_F(SegTriGpu, RejectsNonFiniteInputBeforeDispatch)
     }
 }
 
+// As in 2D: a triangle set longer than lavapipe's loop-iteration cap is
+// processed completely, with both passes of the per-segment kernels (every
+// other triangle is degenerate, collinear with the segments, so it needs
+// the full test). 600 segments: more than one workgroup, the last partly empty.
+TEST_F(SegTriGpu, LongTriangleSetsAreProcessedCompletely)
+{
+    std::vector<Segment3D> segments(600, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1});
+    std::vector<Triangle3D> triangles(70000);
+    for (size_t j = 0; j < triangles.size(); ++j) {
+        triangles[j] = j % 2 == 0 ? Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0}
+                                  : Triangle3D{0.25f, 0.25f, -0.5f, 0.25f, 0.25f, 0.5f, 0.25f, 0.25f, 0};
+    }
+    SegTriQuery q{segments, triangles};
+    auto gpu = make_gpu_segtri(context());
+    EXPECT_EQ(gpu->count(q), std::vector<uint32_t>(segments.size(), 70000));
+    EXPECT_EQ(gpu->any(q), std::vector<uint32_t>(segments.size(), 1));
+    // The degenerate triangles meet the segment from r = 0.25; the first of them (index 1) is closest.
+    std::vector<SegTriHit> closest = gpu->closest(q);
+    ASSERT_EQ(closest.size(), segments.size());
+    for (const SegTriHit& h : closest) {
+        EXPECT_EQ(h.kind, SegTriKind::degenerate);
+        EXPECT_EQ(h.tri, 1u);
+        EXPECT_EQ(h.r, 0.25f);
+    }
+}
+
 TEST_F(SegTriGpu, EmptyInputs)
 {
     auto gpu = make_gpu_segtri(context());

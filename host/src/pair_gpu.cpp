@@ -7,7 +7,9 @@
 namespace vkisect::detail {
 namespace {
 
-constexpr uint32_t workgroup_size = 64; // local_size_x of every pair kernel
+// local_size_x of every pair kernel, and the fewest A elements a workgroup
+// processes (kernels holding several per invocation cover more).
+constexpr uint32_t workgroup_size = 64;
 constexpr uint64_t default_pairs_per_dispatch = uint64_t(1) << 28;
 constexpr uint64_t count_bytes = sizeof(uint32_t);
 constexpr uint32_t sets_per_pool = 64;
@@ -125,7 +127,8 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
     }
     ctx.vk.vkUpdateDescriptorSets(ctx.device, n, writes.data(), 0, nullptr);
 
-    uint32_t groups = single_group ? 1u : (pc.a_count - pc.a_begin + workgroup_size - 1) / workgroup_size;
+    const uint32_t per_group = kernel.a_per_workgroup;
+    uint32_t groups = single_group ? 1u : (pc.a_count - pc.a_begin + per_group - 1) / per_group;
     ctx.vk.vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     ctx.vk.vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
     ctx.vk.vkCmdPushConstants(cb, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);

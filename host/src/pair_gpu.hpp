@@ -27,6 +27,9 @@ namespace vkisect::detail {
 struct PairKernel {
     uint32_t pipeline_id;
     std::span<const uint32_t> spirv;
+    // A elements one workgroup processes: 64 invocations times the A
+    // elements each holds (the kernel's *_A_PER_INVOCATION).
+    uint32_t a_per_workgroup = 64;
 };
 
 enum PairBinding : uint32_t {

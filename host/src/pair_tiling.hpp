@@ -18,10 +18,10 @@ struct TilingLimits {
 // Mesa's llvmpipe (lavapipe) ends every loop of an invocation silently after
 // 65535 iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS in gallivm, "shared
 // between every loop in a shader"; measured here on Mesa 22.3.6: a B range
-// of 70000 counted only the first 63551). The kernels run one iteration per
-// B element and no loop inside a pair test, so B ranges are capped well
-// below it on every device.
-constexpr uint64_t default_max_b_per_dispatch = 32768;
+// of 70000 counted only the first 63551). The kernels run at most two
+// passes of one iteration per B element, and no loop inside a pair test, so
+// B ranges are capped below half of it on every device.
+constexpr uint64_t default_max_b_per_dispatch = 24576;
 
 // The buffers one query binds, in bytes per element.
 struct PairShape {

@@ -203,22 +203,59 @@ bool seg2d_is_hit(uint kind)
     return kind >= SEG2D_KIND_FIRST_HIT;
 }
 
+// The common case of seg2d_meets, branch-free: whether the lines of A and B
+// (d = cross(r, s) != 0) meet inside both, from the differences
+// r = p1 - p0, s = q1 - q0 and qp = q0 - p0. False where d == 0; those pairs
+// (parallel, collinear, points) are decided by seg2d_intersect.
+bool seg2d_lines_meet_inside(vec2 r, vec2 s, vec2 qp, bool a_ray)
+{
+    precise float d = seg2d_cross(r, s);
+    float sign_d = d < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
+    precise float tn = seg2d_cross(qp, s);
+    precise float un = seg2d_cross(qp, r);
+    return d != 0.0f && seg2d_meet_inside(d * sign_d, tn * sign_d, un * sign_d, a_ray);
+}
+
+// seg2d_is_hit(seg2d_intersect(...).kind) where d = cross(r, s) == 0
+// (parallel, collinear, points), branch-free: the same values and tests as
+// seg2d_intersect's d == 0 branches, from r = p1 - p0, s = q1 - q0,
+// qp = q0 - p0, rr = r.r and ss = s.s.
+bool seg2d_parallel_meet(vec2 p0, vec2 r, float rr, vec2 q1, vec2 s, float ss, vec2 qp, bool a_ray)
+{
+    bool a_point = r.x == 0.0f && r.y == 0.0f;
+    bool b_point = s.x == 0.0f && s.y == 0.0f;
+    precise float tn = seg2d_cross(qp, s);
+    precise float un = seg2d_cross(qp, r);
+    precise float e0 = seg2d_dot(qp, r);
+    precise vec2 q1p = q1 - p0;
+    precise float e1 = seg2d_dot(q1p, r);
+    precise float f = -seg2d_dot(qp, s);
+    // Both points: equal. A a point: on B's line, within B.
+    bool points_meet = qp.x == 0.0f && qp.y == 0.0f;
+    bool a_point_on_b = tn == 0.0f && f >= 0.0f && f <= ss;
+    // B a point: on A's line, within A.
+    bool b_point_on_a = un == 0.0f && e0 >= 0.0f && (a_ray || e0 <= rr);
+    // Collinear segments: B's span [lo, hi] along A (units of r.r) meets A's [0, rr].
+    float lo = min(e0, e1);
+    float hi = max(e0, e1);
+    float start = lo < 0.0f ? 0.0f : lo;
+    float end = (!a_ray && hi > rr) ? rr : hi;
+    bool collinear_meet = un == 0.0f && start <= end;
+    return a_point ? (b_point ? points_meet : a_point_on_b) : (b_point ? b_point_on_a : collinear_meet);
+}
+
 // seg2d_is_hit(seg2d_intersect(...).kind), for counting: the common case
-// (d != 0) decided without parameters or branches, the rest (parallel,
-// collinear, points) by seg2d_intersect itself.
+// (d != 0) decided without parameters or branches, the rest by
+// seg2d_parallel_meet.
 bool seg2d_meets(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
 {
     precise vec2 r = p1 - p0;
     precise vec2 s = q1 - q0;
     precise vec2 qp = q0 - p0;
-    precise float d = seg2d_cross(r, s);
-    if (d == 0.0f) {
-        return seg2d_is_hit(seg2d_intersect(p0, p1, q0, q1, a_ray).kind);
+    if (seg2d_cross(r, s) == 0.0f) {
+        return seg2d_parallel_meet(p0, r, seg2d_dot(r, r), q1, s, seg2d_dot(s, s), qp, a_ray);
     }
-    float sign_d = d < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
-    precise float tn = seg2d_cross(qp, s);
-    precise float un = seg2d_cross(qp, r);
-    return seg2d_meet_inside(d * sign_d, tn * sign_d, un * sign_d, a_ray);
+    return seg2d_lines_meet_inside(r, s, qp, a_ray);
 }
 
 #endif

@@ -117,6 +117,38 @@ bool segtri_frame_is_degenerate(SegTriFrame f)
     return segtri_is_zero(f.n) || f.D == 0.0f;
 }
 
+// The barycentric numerators of a point p of the plane (seed step 2), signs
+// normalised so that d = |D| >= 0: s = sn / d, t = tn / d, s + t = stn / d.
+struct SegTriCoords {
+    float sn;
+    float tn;
+    float stn;
+    float d;
+};
+
+SegTriCoords segtri_coords(SegTriFrame f, vec3 v0, vec3 p)
+{
+    precise vec3 w = p - v0;
+    precise float wu = segtri_dot(w, f.u);
+    precise float wv = segtri_dot(w, f.v);
+    precise float sn = f.uv * wv - f.vv * wu;
+    precise float tn = f.uv * wu - f.uu * wv;
+    float sign_d = f.D < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
+    SegTriCoords c;
+    c.sn = sn * sign_d;
+    c.tn = tn * sign_d;
+    precise float stn = c.sn + c.tn;
+    c.stn = stn;
+    c.d = f.D * sign_d;
+    return c;
+}
+
+// Whether the point lies in the closed triangle (seed step 3).
+bool segtri_coords_inside(SegTriCoords c)
+{
+    return c.sn >= 0.0f && c.tn >= 0.0f && c.stn <= c.d;
+}
+
 // Where a point of the triangle's plane lies (seed steps 2 and 3).
 struct SegTriLocation {
     uint kind;    // SEGTRI_KIND_INSIDE, _EDGE, _VERTEX, or _DISJOINT outside
@@ -127,24 +159,17 @@ struct SegTriLocation {
 
 SegTriLocation segtri_locate(SegTriFrame f, vec3 v0, vec3 p)
 {
-    precise vec3 w = p - v0;
-    precise float wu = segtri_dot(w, f.u);
-    precise float wv = segtri_dot(w, f.v);
-    precise float sn = f.uv * wv - f.vv * wu; // s = sn / D
-    precise float tn = f.uv * wu - f.uu * wv; // t = tn / D
-    precise float d = f.D;
-    if (d < 0.0f) {
-        d = -d;
-        sn = -sn;
-        tn = -tn;
-    }
-    precise float stn = sn + tn; // s + t = stn / D
+    SegTriCoords c = segtri_coords(f, v0, p);
+    float sn = c.sn;
+    float tn = c.tn;
+    float stn = c.stn;
+    float d = c.d;
     SegTriLocation loc;
     loc.kind = SEGTRI_KIND_DISJOINT;
     loc.feature = SEGTRI_NO_FEATURE;
     loc.s = seg2d_ratio(sn, d);
     loc.t = seg2d_ratio(tn, d);
-    if (sn < 0.0f || tn < 0.0f || stn > d) {
+    if (!segtri_coords_inside(c)) {
         return loc;
     }
     bool on_v2v0 = sn == 0.0f;
@@ -365,6 +390,56 @@ SegTriRecord segtri_degenerate(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegT
     return segtri_with_end(h, e.t_end, s1, t1, segtri_point_of(p0, p1, qa, qb, e.t_end, e.u_end));
 }
 
+// Seed step 1 for a non-degenerate triangle: the plane hit of S's line with
+// den = n.(P1 - P0) and num = n.(V0 - P0), signs normalised so that den >= 0
+// (den == 0: S is parallel to the plane, or a point), the parameter r and
+// the point P (an input endpoint where num is 0 or den).
+struct SegTriCrossing {
+    float num;
+    float den;
+    float r;
+    vec3 p;
+};
+
+SegTriCrossing segtri_crossing(SegTriFrame f, vec3 v0, vec3 p0, vec3 p1, vec3 d)
+{
+    precise vec3 pv = v0 - p0;
+    precise float num = segtri_dot(f.n, pv);
+    precise float den = segtri_dot(f.n, d);
+    float sign_den = den < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
+    SegTriCrossing c;
+    c.num = num * sign_den;
+    c.den = den * sign_den;
+    c.r = seg2d_ratio(c.num, c.den);
+    precise vec3 at = p0 + c.r * d;
+    c.p = c.num == 0.0f ? p0 : (c.num == c.den ? p1 : at);
+    return c;
+}
+
+// Whether the crossing lies on S (a ray: r >= 0); false where den == 0.
+bool segtri_crossing_on_segment(SegTriCrossing c, bool ray)
+{
+    return c.den != 0.0f && c.num >= 0.0f && (ray || c.num <= c.den);
+}
+
+// The hit decision without branches, for the kernels' first pass over every
+// pair: a non-degenerate triangle whose plane S's line crosses. Equal to
+// segtri_is_hit(segtri_intersect(...).kind) for every pair that is not
+// segtri_needs_full_test; false for those.
+bool segtri_crosses_inside(SegTriFrame f, vec3 v0, SegTriCrossing c, bool ray)
+{
+    return !segtri_frame_is_degenerate(f) && segtri_crossing_on_segment(c, ray) &&
+           segtri_coords_inside(segtri_coords(f, v0, c.p));
+}
+
+// The pairs segtri_crosses_inside does not decide: a degenerate triangle, or
+// a segment (or point) in the plane (den == 0 and num == 0). A segment
+// parallel to the plane and off it (den == 0, num != 0) misses.
+bool segtri_needs_full_test(SegTriFrame f, SegTriCrossing c)
+{
+    return segtri_frame_is_degenerate(f) || (c.den == 0.0f && c.num == 0.0f);
+}
+
 // Classifies S = [p0, p1] (when ray: from p0 through p1, r >= 0) against the
 // triangle (v0, v1, v2). seg and tri are left 0 for the caller. For kinds
 // below SEGTRI_KIND_FIRST_HIT every parameter is 0.
@@ -375,26 +450,18 @@ SegTriRecord segtri_intersect(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool 
         return segtri_degenerate(p0, p1, v0, v1, v2, f, ray);
     }
     precise vec3 d = p1 - p0;
-    precise vec3 pv = v0 - p0;
-    precise float num = segtri_dot(f.n, pv); // r = num / den
-    precise float den = segtri_dot(f.n, d);
-    if (den != 0.0f) {
+    SegTriCrossing c = segtri_crossing(f, v0, p0, p1, d);
+    float num = c.num;
+    if (c.den != 0.0f) {
         // Seed step 1: the segment's line crosses the plane.
-        if (den < 0.0f) {
-            den = -den;
-            num = -num;
-        }
-        if (num < 0.0f || (!ray && num > den)) {
+        if (!segtri_crossing_on_segment(c, ray)) {
             return segtri_no_hit(SEGTRI_KIND_DISJOINT);
         }
-        float r = seg2d_ratio(num, den);
-        precise vec3 at = p0 + r * d;
-        vec3 p = num == 0.0f ? p0 : (num == den ? p1 : at);
-        SegTriLocation loc = segtri_locate(f, v0, p);
+        SegTriLocation loc = segtri_locate(f, v0, c.p);
         if (loc.kind == SEGTRI_KIND_DISJOINT) {
             return segtri_no_hit(SEGTRI_KIND_DISJOINT);
         }
-        return segtri_point_hit(loc.kind, loc.feature, r, loc.s, loc.t, p);
+        return segtri_point_hit(loc.kind, loc.feature, c.r, loc.s, loc.t, c.p);
     }
     if (segtri_is_zero(d)) {
         // A point: off the plane it misses; in it, it is located like a plane hit.
