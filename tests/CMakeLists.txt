@@ -23,6 +23,8 @@ target_include_directories(test_context PRIVATE ${PROJECT_SOURCE_DIR}/tools/exam
 vkisect_test(test_record)
 vkisect_test(test_seg2d_large LABELS large TIMEOUT 1200)
 vkisect_test(test_segtri_large LABELS large TIMEOUT 2400)
+vkisect_test(test_bench_peers)
+target_link_libraries(test_bench_peers PRIVATE vkisect_bench_peers)
 vkisect_test(test_cli)
 target_compile_definitions(test_cli PRIVATE VKISECT_CLI="$<TARGET_FILE:vkisect_cli>")
 add_dependencies(test_cli vkisect_cli)

@@ -21,3 +21,5 @@ foreach(example hello_seg2d hello_segtri first_query engine)
   target_link_libraries(${example} PRIVATE vkisect::vkisect vkisect_build_flags)
   target_include_directories(${example} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/examples)
 endforeach()
+
+add_subdirectory(bench)
