@@ -31,16 +31,16 @@ set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON
 # A elements each invocation of the count kernels holds in registers
 # (BENCHMARKS.md: the variants measured). Mesa 22.3's llvmpipe miscompiled
 # 40 or more; the tests check the kernels at the value built.
-set(VKISECT_SEG2D_COUNT_A_PER_INVOCATION 16 CACHE STRING "A segments per invocation of the 2D count kernel")
+set(VKISECT_SEG2D_A_PER_INVOCATION 16 CACHE STRING "A segments per invocation of the 2D count and fill kernels")
 set(VKISECT_SEGTRI_A_PER_INVOCATION 8 CACHE STRING "segments per invocation of the 3D count, closest and any kernels")
 target_compile_definitions(vkisect PRIVATE
-  VKISECT_SEG2D_COUNT_A_PER_INVOCATION=${VKISECT_SEG2D_COUNT_A_PER_INVOCATION}
+  VKISECT_SEG2D_A_PER_INVOCATION=${VKISECT_SEG2D_A_PER_INVOCATION}
   VKISECT_SEGTRI_A_PER_INVOCATION=${VKISECT_SEGTRI_A_PER_INVOCATION})
 
 foreach(mode COUNT FILL PAIRS)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp NAME seg2d_${lower}_spv
-                       DEFINES SEG2D_MODE_${mode} SEG2D_A_PER_INVOCATION=${VKISECT_SEG2D_COUNT_A_PER_INVOCATION})
+                       DEFINES SEG2D_MODE_${mode} SEG2D_A_PER_INVOCATION=${VKISECT_SEG2D_A_PER_INVOCATION})
 endforeach()
 
 foreach(mode COUNT FILL PAIRS CLOSEST ANY)

@@ -6,9 +6,11 @@
 //   SEG2D_MODE_PAIRS  kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 // Bindings and push constants follow the pair-kernel convention of
 // host/src/pair_gpu.hpp; indices i, j are local to the bound ranges and
-// PairDispatch gives their global origins. One invocation per A element, looping over the B range.
-// (Staging B through shared memory was measured slower on lavapipe, 3.2e8
-// against 4.1e8 pairs/s for count at 16384 x 16384.)
+// PairDispatch gives their global origins. Count and fill hold several A
+// elements per invocation (below); pairs runs one invocation per A element.
+// B is read straight from its buffer: every invocation reads the same
+// element at once (staging B through shared memory measured slower on
+// lavapipe, BENCHMARKS.md).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 
@@ -37,24 +39,27 @@ layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; /
 #endif
 
 
-#if defined(SEG2D_MODE_COUNT)
-// Count: each invocation holds SEG2D_A_PER_INVOCATION (K) segments of A in
-// registers and tests each B segment it reads against all of them, so one
-// load of B serves K pairs. Workgroup g covers the A indices
+#if defined(SEG2D_MODE_COUNT) || defined(SEG2D_MODE_FILL)
+// Count and fill: each invocation holds SEG2D_A_PER_INVOCATION (K) segments
+// of A in registers and tests each B segment it reads against all of them,
+// so one load of B serves K pairs. Workgroup g covers the A indices
 // a_begin + g * 64 K + k * 64 + local id, k < K (consecutive invocations read
 // and write consecutive elements). Loops over k have a constant trip count
 // and are unrolled.
 //
 // Two passes over B, each one loop iteration per B element (the host keeps
 // two passes below llvmpipe's loop-iteration cap, pair_tiling.hpp):
-//  1. every pair, branch-free: the lines-meet case (d != 0), and a flag per
-//     A segment that saw a pair with d == 0;
-//  2. only invocations with a flag (none on general-position input): the
-//     d == 0 pairs of flagged segments, branch-free (seg2d_parallel_meet).
-// Branches inside the pass would cost every pair: llvmpipe evaluates both
-// sides of a divergent branch under a mask (BENCHMARKS.md). The differences
-// r, s, qp and the products rr, ss are the operations seg2d_meets performs,
-// so the counts equal the C++ reference's.
+//  1. every pair, without branches in the test: count the pairs whose lines
+//     meet (d != 0) and flag segments that saw a d == 0 pair; fill writes
+//     each hit's record in B order (for a d == 0 hit only its slot: the
+//     record needs seg2d_intersect);
+//  2. only invocations with a flag (none on general-position input): count
+//     the d == 0 pairs of flagged segments with seg2d_parallel_meet; fill
+//     walks the same hits again and writes the d == 0 records into their slots.
+// Branches with work inside the pass would cost every pair: llvmpipe
+// evaluates a divergent branch under a mask (BENCHMARKS.md). The values
+// tested are the operations seg2d_meets and seg2d_intersect perform, so
+// counts and records equal the C++ reference's.
 #ifndef SEG2D_A_PER_INVOCATION
 #define SEG2D_A_PER_INVOCATION 16
 #endif
@@ -68,11 +73,17 @@ void main()
     bool self = (pc.flags & PAIR_FLAG_SELF) != 0u;
     uint first = pc.a_begin + gl_WorkGroupID.x * (SEG2D_WORKGROUP_SIZE * K) + gl_LocalInvocationID.x;
 
-    vec2 p0[K];
+    vec4 seg[K]; // (p0, p1)
     vec2 r[K];
+    float rr[K];
     uint j_min[K]; // first local B index of a wanted pair (self queries: b > a)
-    uint n[K];
     bool parallel_seen[K];
+#if defined(SEG2D_MODE_COUNT)
+    uint n[K];
+#else
+    uint out_start[K]; // where the segment's hits of this dispatch begin in `hits`
+    uint out_index[K];
+#endif
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEG2D_WORKGROUP_SIZE;
         // Elements past the end are NaN: they meet nothing and see no d == 0.
@@ -80,43 +91,84 @@ void main()
         if (i < a_end) {
             a = seg_a[i];
         }
-        p0[k] = a.xy;
+        seg[k] = a;
         precise vec2 d = a.zw - a.xy;
         r[k] = d;
+        rr[k] = seg2d_dot(d, d);
         uint a_global = pc.a_first + i;
         j_min[k] = (self && a_global >= pc.b_first) ? a_global - pc.b_first + 1u : 0u;
-        n[k] = 0u;
         parallel_seen[k] = false;
+#if defined(SEG2D_MODE_COUNT)
+        n[k] = 0u;
+#else
+        out_start[k] = i < a_end ? counts[i] - pc.out_base : 0u;
+        out_index[k] = out_start[k];
+#endif
     }
 
     for (uint j = 0u; j < b_end; ++j) {
         vec4 b = seg_b[j];
         precise vec2 s = b.zw - b.xy;
+#if defined(SEG2D_MODE_FILL)
+        precise float ss = seg2d_dot(s, s);
+#endif
         [[unroll]] for (uint k = 0u; k < K; ++k) {
-            precise vec2 qp = b.xy - p0[k];
+            precise vec2 qp = b.xy - seg[k].xy;
             bool wanted = j >= j_min[k];
-            n[k] += (wanted && seg2d_lines_meet_inside(r[k], s, qp, a_ray)) ? 1u : 0u;
-            parallel_seen[k] = parallel_seen[k] || (wanted && seg2d_cross(r[k], s) == 0.0f);
+            Seg2DCrossing c = seg2d_crossing(r[k], s, qp);
+            bool meets = wanted && seg2d_crossing_meets(c, a_ray);
+#if defined(SEG2D_MODE_COUNT)
+            n[k] += meets ? 1u : 0u;
+            parallel_seen[k] = parallel_seen[k] || (wanted && c.d == 0.0f);
+#else
+            bool parallel_hit = wanted && c.d == 0.0f && seg2d_parallel_meet(seg[k].xy, r[k], rr[k], b.zw, s, ss, qp, a_ray);
+            parallel_seen[k] = parallel_seen[k] || parallel_hit;
+            if (meets || parallel_hit) {
+                Hit2DRecord h = seg2d_meeting_record(seg[k].xy, seg[k].zw, b.xy, b.zw, r[k], c.d, c.tn, c.un, a_ray);
+                h.a = pc.a_first + first + k * SEG2D_WORKGROUP_SIZE;
+                h.b = pc.b_first + j;
+                if (out_index[k] < pc.out_capacity) {
+                    hits[out_index[k]] = h;
+                }
+                ++out_index[k];
+            }
+#endif
         }
     }
 
     bool any_parallel = false;
-    precise float rr[K];
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         any_parallel = any_parallel || parallel_seen[k];
-        rr[k] = seg2d_dot(r[k], r[k]);
+#if defined(SEG2D_MODE_FILL)
+        out_index[k] = out_start[k];
+#endif
     }
     for (uint j = 0u; any_parallel && j < b_end; ++j) {
         vec4 b = seg_b[j];
         precise vec2 s = b.zw - b.xy;
         precise float ss = seg2d_dot(s, s);
         [[unroll]] for (uint k = 0u; k < K; ++k) {
-            precise vec2 qp = b.xy - p0[k];
-            bool parallel = parallel_seen[k] && j >= j_min[k] && seg2d_cross(r[k], s) == 0.0f;
-            n[k] += (parallel && seg2d_parallel_meet(p0[k], r[k], rr[k], b.zw, s, ss, qp, a_ray)) ? 1u : 0u;
+            precise vec2 qp = b.xy - seg[k].xy;
+            bool wanted = parallel_seen[k] && j >= j_min[k];
+            Seg2DCrossing c = seg2d_crossing(r[k], s, qp);
+            bool parallel_hit = wanted && c.d == 0.0f && seg2d_parallel_meet(seg[k].xy, r[k], rr[k], b.zw, s, ss, qp, a_ray);
+#if defined(SEG2D_MODE_COUNT)
+            n[k] += parallel_hit ? 1u : 0u;
+#else
+            if (parallel_hit) {
+                Hit2DRecord h = seg2d_intersect(seg[k].xy, seg[k].zw, b.xy, b.zw, a_ray);
+                h.a = pc.a_first + first + k * SEG2D_WORKGROUP_SIZE;
+                h.b = pc.b_first + j;
+                if (out_index[k] < pc.out_capacity) {
+                    hits[out_index[k]] = h;
+                }
+            }
+            out_index[k] += (parallel_hit || (wanted && seg2d_crossing_meets(c, a_ray))) ? 1u : 0u;
+#endif
         }
     }
 
+#if defined(SEG2D_MODE_COUNT)
     bool accumulate = (pc.flags & PAIR_FLAG_ACCUMULATE) != 0u;
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEG2D_WORKGROUP_SIZE;
@@ -124,6 +176,7 @@ void main()
             counts[i] = (accumulate ? counts[i] : 0u) + n[k];
         }
     }
+#endif
 }
 #else
 void main()
@@ -132,32 +185,14 @@ void main()
     bool in_range = i < pair_a_end();
     uint b_end = pair_b_end();
     vec4 a = in_range ? seg_a[i] : vec4(0.0f);
-    uint a_global = pc.a_first + i;
     bool a_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
-    bool self = (pc.flags & PAIR_FLAG_SELF) != 0u;
 
-#if defined(SEG2D_MODE_FILL)
-    uint out_index = in_range ? counts[i] - pc.out_base : 0u;
-#endif
-
-    // One loop iteration per pair: the host keeps b_count below the
+    // Pairs: one invocation per A element. One loop iteration per pair: the host keeps b_count below the
     // loop-iteration cap of Mesa's llvmpipe (pair_tiling.hpp).
     for (uint j = 0u; in_range && j < b_end; ++j) {
         vec4 b = seg_b[j];
-        bool wanted = !(self && pc.b_first + j <= a_global);
         Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
-#if defined(SEG2D_MODE_PAIRS)
         kinds[i * pc.out_base + ((pc.flags & PAIR_FLAG_GLOBAL_COLUMNS) != 0u ? pc.b_first : 0u) + j] = h.kind;
-#else
-        if (wanted && seg2d_is_hit(h.kind)) {
-            h.a = a_global;
-            h.b = pc.b_first + j;
-            if (out_index < pc.out_capacity) {
-                hits[out_index] = h;
-            }
-            ++out_index;
-        }
-#endif
     }
 }
 #endif

@@ -11,8 +11,9 @@
 //                        with PAIR_FLAG_ACCUMULATE a segment already at 1 is skipped)
 // Bindings and push constants follow the pair-kernel convention of
 // host/src/pair_gpu.hpp (A = segments, B = triangles); indices i, j are local
-// to the bound ranges and PairDispatch gives their global origins. One
-// invocation per segment, looping over the triangle range.
+// to the bound ranges and PairDispatch gives their global origins. Count,
+// closest and any hold several segments per invocation (below); fill and
+// pairs run one invocation per segment, looping over the triangle range.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 

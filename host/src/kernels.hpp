@@ -18,11 +18,11 @@ namespace vkisect::detail {
 
 // A elements per invocation of the kernels that hold several
 // (SEG2D_A_PER_INVOCATION, SEGTRI_A_PER_INVOCATION; set in host/CMakeLists.txt).
-inline constexpr uint32_t seg2d_count_a_per_invocation = VKISECT_SEG2D_COUNT_A_PER_INVOCATION;
+inline constexpr uint32_t seg2d_a_per_invocation = VKISECT_SEG2D_A_PER_INVOCATION;
 inline constexpr uint32_t segtri_a_per_invocation = VKISECT_SEGTRI_A_PER_INVOCATION;
 
-inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation};
-inline const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv};
+inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_a_per_invocation};
+inline const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
 inline const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
 inline const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_a_per_invocation};
 inline const PairKernel segtri_fill_kernel{4, segtri_fill_spv};

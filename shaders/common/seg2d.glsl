@@ -57,6 +57,31 @@ bool seg2d_meet_inside(float d, float tn, float un, bool a_ray)
     return tn >= 0.0f && (a_ray || tn <= d) && un >= 0.0f && un <= d;
 }
 
+// The record of a pair whose lines meet inside both (seed cases 3 and 4:
+// seg2d_meet_inside with d > 0), without branches: kind cross, or touch at an
+// endpoint, where the point is that endpoint's input coordinates.
+Hit2DRecord seg2d_meeting_record(vec2 p0, vec2 p1, vec2 q0, vec2 q1, vec2 r, float d, float tn, float un, bool a_ray)
+{
+    Hit2DRecord h;
+    h.a = 0u;
+    h.b = 0u;
+    bool a_end = tn == 0.0f || (!a_ray && tn == d);
+    bool b_end = un == 0.0f || un == d;
+    h.kind = (a_end || b_end) ? SEG2D_KIND_TOUCH : SEG2D_KIND_CROSS;
+    h.t = seg2d_ratio(tn, d);
+    h.u = seg2d_ratio(un, d);
+    vec2 x = seg2d_point_at(p0, r, h.t);
+    x = a_end ? (tn == 0.0f ? p0 : p1) : x;
+    x = b_end ? (un == 0.0f ? q0 : q1) : x;
+    h.x = x.x;
+    h.y = x.y;
+    h.t_end = h.t;
+    h.u_end = h.u;
+    h.x_end = h.x;
+    h.y_end = h.y;
+    return h;
+}
+
 // Classifies A = [p0, p1] (when a_ray: the ray from p0 through p1, t >= 0)
 // against B = [q0, q1]. Fills kind, t, u, x, y and the *_end fields; a and b
 // are left 0 for the caller. For kinds below SEG2D_KIND_FIRST_HIT every
@@ -89,20 +114,7 @@ Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
             un = -un;
         }
         if (seg2d_meet_inside(d, tn, un, a_ray)) {
-            bool a_end = tn == 0.0f || (!a_ray && tn == d);
-            bool b_end = un == 0.0f || un == d;
-            h.kind = (a_end || b_end) ? SEG2D_KIND_TOUCH : SEG2D_KIND_CROSS;
-            h.t = seg2d_ratio(tn, d);
-            h.u = seg2d_ratio(un, d);
-            vec2 x = seg2d_point_at(p0, r, h.t);
-            if (a_end) {
-                x = tn == 0.0f ? p0 : p1;
-            }
-            if (b_end) {
-                x = un == 0.0f ? q0 : q1;
-            }
-            h.x = x.x;
-            h.y = x.y;
+            h = seg2d_meeting_record(p0, p1, q0, q1, r, d, tn, un, a_ray);
         }
     } else if (a_point && b_point) {
         if (p0.x == q0.x && p0.y == q0.y) {
@@ -203,17 +215,34 @@ bool seg2d_is_hit(uint kind)
     return kind >= SEG2D_KIND_FIRST_HIT;
 }
 
-// The common case of seg2d_meets, branch-free: whether the lines of A and B
-// (d = cross(r, s) != 0) meet inside both, from the differences
-// r = p1 - p0, s = q1 - q0 and qp = q0 - p0. False where d == 0; those pairs
-// (parallel, collinear, points) are decided by seg2d_intersect.
-bool seg2d_lines_meet_inside(vec2 r, vec2 s, vec2 qp, bool a_ray)
+// The cross products of seed case 3 from the differences r = p1 - p0,
+// s = q1 - q0 and qp = q0 - p0, signs normalised so that d = |cross(r, s)|:
+// t = tn / d, u = un / d.
+struct Seg2DCrossing {
+    float d;
+    float tn;
+    float un;
+};
+
+Seg2DCrossing seg2d_crossing(vec2 r, vec2 s, vec2 qp)
 {
     precise float d = seg2d_cross(r, s);
     float sign_d = d < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
     precise float tn = seg2d_cross(qp, s);
     precise float un = seg2d_cross(qp, r);
-    return d != 0.0f && seg2d_meet_inside(d * sign_d, tn * sign_d, un * sign_d, a_ray);
+    Seg2DCrossing c;
+    c.d = d * sign_d;
+    c.tn = tn * sign_d;
+    c.un = un * sign_d;
+    return c;
+}
+
+// The common case of seg2d_meets, branch-free: whether the lines of A and B
+// (d != 0) meet inside both. False where d == 0; those pairs (parallel,
+// collinear, points) are decided by seg2d_parallel_meet.
+bool seg2d_crossing_meets(Seg2DCrossing c, bool a_ray)
+{
+    return c.d != 0.0f && seg2d_meet_inside(c.d, c.tn, c.un, a_ray);
 }
 
 // seg2d_is_hit(seg2d_intersect(...).kind) where d = cross(r, s) == 0
@@ -255,7 +284,7 @@ bool seg2d_meets(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
     if (seg2d_cross(r, s) == 0.0f) {
         return seg2d_parallel_meet(p0, r, seg2d_dot(r, r), q1, s, seg2d_dot(s, s), qp, a_ray);
     }
-    return seg2d_lines_meet_inside(r, s, qp, a_ray);
+    return seg2d_crossing_meets(seg2d_crossing(r, s, qp), a_ray);
 }
 
 #endif
