@@ -11,6 +11,7 @@
 #include "mesh_input.hpp"
 #include "scenes.hpp"
 #include "scenes3d.hpp"
+#include "vulkan_version.hpp"
 
 #include <vkisect/vkisect.hpp>
 
@@ -423,10 +424,9 @@ int cmd_info(const std::string& device)
     std::printf("Vulkan devices (%zu):\n", devices.size());
     for (size_t i = 0; i < devices.size(); ++i) {
         const DeviceInfo& d = devices[i];
-        std::printf("  %zu: %s [%s] Vulkan %u.%u.%u%s%s\n", i, d.name.c_str(), to_string(d.type),
-                    VK_API_VERSION_MAJOR(d.api_version), VK_API_VERSION_MINOR(d.api_version),
-                    VK_API_VERSION_PATCH(d.api_version), d.usable ? "" : " (unusable: needs Vulkan 1.1 and a compute queue)",
-                    d.chosen ? "  <- chosen" : "");
+        std::printf("  %zu: %s [%s] Vulkan %s%s%s\n", i, d.name.c_str(), to_string(d.type),
+                    tools::vulkan_version_string(d.api_version).c_str(),
+                    d.usable ? "" : " (unusable: needs Vulkan 1.1 and a compute queue)", d.chosen ? "  <- chosen" : "");
     }
     bool any = std::any_of(devices.begin(), devices.end(), [](const DeviceInfo& d) { return d.chosen; });
     if (!any) {
