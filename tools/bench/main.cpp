@@ -1,0 +1,186 @@
+// vkisect-bench: throughput of vkisect's kernels on the GPU backend (the
+// context's device) and the CPU backend, against plain C++ loops and, where
+// built in, CGAL and Embree (peers.hpp); every result checked against the
+// CPU reference (benchmark_suite.hpp). Output: a table on stdout, optionally
+// Google Benchmark JSON (gbench_json.hpp) and a gnuplot chart
+// (throughput_plot.hpp).
+//
+//   vkisect-bench [--sizes 1024,4096,16384] [--repeat R] [--filter REGEX] [--device NAME]
+//                 [--json OUT.json] [--plot OUT.png] [--latency] [--list]
+//
+// Exit status 0 when every vkisect result equals the reference, 1 when one
+// differs or a query fails (validation messages included), 2 on bad usage.
+#include "benchmark_suite.hpp"
+#include "first_query_latency.hpp"
+#include "gbench_json.hpp"
+#include "machine_info.hpp"
+#include "report_table.hpp"
+#include "throughput_plot.hpp"
+
+#include <vkisect/vkisect.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <regex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace vkisect;
+using namespace vkisect::bench;
+
+std::string command_line(int argc, char** argv)
+{
+    std::string text;
+    for (int i = 0; i < argc; ++i) {
+        std::string arg = argv[i];
+        if (arg.empty() || arg.find_first_of(" \t'\"\\$") != std::string::npos) {
+            std::string quoted = "'";
+            for (char c : arg) {
+                quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+            }
+            arg = quoted + "'";
+        }
+        text += (i == 0 ? "" : " ") + arg;
+    }
+    return text;
+}
+
+void print_latency(const std::vector<FirstQueryLatency>& latencies)
+{
+    std::printf("\nFirst-query latency (fresh Context, 64 x 64, GPU backend; Mesa disk shader cache via "
+                "MESA_SHADER_CACHE_DISABLE):\n");
+    for (const FirstQueryLatency& l : latencies) {
+        std::printf("  %-15s first query, cache off: %.1f ms, cache on: %.1f ms, later queries: %.2f ms\n",
+                    l.kernel.c_str(), 1e3 * l.first_cache_off, 1e3 * l.first_cache_on, 1e3 * l.later);
+    }
+}
+
+const char* const json_help =
+    "--json writes Google Benchmark 1.7's JSON format (compare.py reads it): \"context\" (date, host_name, "
+    "executable, num_cpus, mhz_per_cpu, cpu_scaling_enabled, caches, load_avg, library_build_type, vkisect_device, "
+    "vkisect_driver) and \"benchmarks\": one entry per timed repetition (run_type \"iteration\", real_time = wall "
+    "and cpu_time = process CPU time in ms, items_per_second = pairs/s, pairs, hits for hit kernels, "
+    "device_time_ms for gpu), then the aggregates NAME_median, NAME_min and NAME_max (run_type \"aggregate\", each "
+    "number aggregated on its own). A failed benchmark has error_occurred and error_message instead of figures "
+    "(tools/bench/gbench_json.hpp).";
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"vkisect-bench: pairs/s of vkisect's kernels (2D segment x segment, 3D segment x triangle) on the "
+                 "GPU and CPU backends, against plain C++ loops, CGAL and Embree, every result verified"};
+    std::vector<size_t> sizes = {1024, 4096, 16384};
+    int repeat = 0;
+    std::string filter;
+    std::string device;
+    std::string json_path;
+    std::string plot_path;
+    bool latency = false;
+    bool list = false;
+    app.add_option("--sizes", sizes, "N for N x N pairs, comma-separated")
+        ->delimiter(',')
+        ->check(CLI::Range(size_t(1), size_t(1) << 20))
+        ->capture_default_str();
+    app.add_option("--repeat", repeat,
+                   "timed repetitions per benchmark, after one untimed warm-up (none for cpu, whose first timed run "
+                   "is the reference); default: 5, fewer (at least 1) where the first timed run takes over 0.2 s, "
+                   "so that the timed runs take about 1 s")
+        ->check(CLI::Range(1, 10000));
+    app.add_option("--filter", filter, "run only the benchmarks whose name (kernel/backend/N) matches this regex "
+                                       "(std::regex_search), e.g. 'seg2d_count/(gpu|loop)'");
+    app.add_option("--device", device, "Vulkan device name substring (default: $VKISECT_DEVICE, then the best GPU, "
+                                       "then lavapipe)");
+    app.add_option("--json", json_path, "also write the results as Google Benchmark JSON to this file");
+    app.add_option("--plot", plot_path, "also draw throughput against N (log-log) into this PNG with gnuplot "
+                                        "(its .dat and .gp are written next to it)");
+    app.add_flag("--latency", latency, "also measure the first query of a fresh context, Mesa's shader cache off "
+                                       "and on (seg2d_count and segtri_closest, 64 x 64)");
+    app.add_flag("--list", list, "list the selected benchmarks' names and exit");
+    app.footer(std::string("Kernels: seg2d_count, seg2d_hits, segtri_count, segtri_closest, segtri_any; "
+                           "backends: gpu, cpu, loop, cgal (seg2d_count), embree (segtri_closest, segtri_any) where "
+                           "built in.\n\n") +
+               verification_policy + "\n\n" + json_help);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+
+    SuiteOptions options;
+    options.sizes = sizes;
+    if (repeat > 0) {
+        options.repetitions = repeat;
+    }
+    if (!filter.empty()) {
+        try {
+            options.filter = std::regex(filter);
+        } catch (const std::regex_error& e) {
+            std::fprintf(stderr, "vkisect-bench: --filter '%s' is not a regular expression: %s\n", filter.c_str(),
+                         e.what());
+            return 2;
+        }
+    }
+    if (list) {
+        for (const std::string& name : benchmark_names(options)) {
+            std::printf("%s\n", name.c_str());
+        }
+        return 0;
+    }
+
+    try {
+        const auto start = std::chrono::steady_clock::now();
+        ContextOptions context_options;
+        if (!device.empty()) {
+            context_options.device_name = device;
+        }
+        Context context(context_options);
+        const MachineInfo machine = describe_machine();
+        print_header(stdout, context.device(), machine, command_line(argc, argv));
+        std::fflush(stdout);
+
+        const SuiteResults results = run_suite(context, options, stderr);
+        print_table(stdout, results.records);
+        print_notes(stdout, results.scene_notes);
+        if (!json_path.empty()) {
+            write_gbench_json(json_path, results.records, machine, context.device(), argv[0]);
+            std::printf("\nwrote %s\n", json_path.c_str());
+        }
+        if (!plot_path.empty()) {
+            const std::string title = "vkisect-bench on " + context.device().name + " (median pairs/s)";
+            std::printf("\n%s\n", write_throughput_plot(plot_path, results.records, title).c_str());
+        }
+        if (latency) {
+            print_latency(measure_first_query_latency(context_options));
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("\n%zu benchmarks in %.1f s\n", results.records.size(), seconds);
+
+        if (std::vector<std::string> messages = context.validation_messages(); !messages.empty()) {
+            std::fprintf(stderr, "vkisect-bench: the validation layer reported %zu message(s); first: %s\n",
+                         messages.size(), messages.front().c_str());
+            return 1;
+        }
+        size_t failed = 0;
+        for (const BenchmarkRecord& r : results.records) {
+            failed += r.failed() ? 1 : 0;
+        }
+        if (failed > 0) {
+            std::fprintf(stderr, "vkisect-bench: FAILED: %zu benchmark(s) differ from the CPU reference; their figures "
+                                 "are withheld\n", failed);
+            return 1;
+        }
+    } catch (const Error& e) {
+        std::fprintf(stderr, "vkisect-bench: FAILED: %s\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "vkisect-bench: FAILED: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
