@@ -72,3 +72,14 @@ set_tests_properties(first_query PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" FA
 add_test(NAME engine_example COMMAND engine)
 set_tests_properties(engine_example PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
   PASS_REGULAR_EXPRESSION "equal to the CPU reference" FAIL_REGULAR_EXPRESSION "validation|DIFFERENT")
+
+# vkisect-bench end to end on a small size: every vkisect result must equal
+# the CPU reference and the validation layer stay silent (no timing is
+# asserted); then its Google Benchmark JSON must parse with the fields
+# compare.py reads.
+add_test(NAME bench_smoke COMMAND vkisect_bench --sizes 256 --repeat 2 --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
+set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" FAIL_REGULAR_EXPRESSION "FAILED|validation"
+  FIXTURES_SETUP bench_json)
+add_test(NAME bench_smoke_json
+  COMMAND ${CMAKE_COMMAND} -DJSON=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_json.cmake)
+set_tests_properties(bench_smoke_json PROPERTIES FIXTURES_REQUIRED bench_json)

@@ -10,6 +10,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers   # loader, lavapipe, validation layer
   glslang-tools spirv-tools                                   # shader compiler (build time)
   libglm-dev libcli11-dev libfast-float-dev libgtest-dev
+  gnuplot-nox                                                 # vkisect-bench --plot
   libcgal-dev libembree-dev                                   # optional: vkisect-bench's CGAL and Embree baselines
 )
 missing=()
