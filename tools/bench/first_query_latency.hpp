@@ -1,12 +1,14 @@
 // --latency: what the first query of a fresh Context costs, with Mesa's disk
 // shader cache off and on.
 //
-// Mesa (22.3 and later) reads MESA_SHADER_CACHE_DISABLE (MESA_GLSL_CACHE_DISABLE
-// is its deprecated alias) when a driver creates its disk cache; llvmpipe, which
-// lavapipe runs on, does that when its screen is first initialized for a
-// context, i.e. in vkCreateDevice, not at physical-device enumeration. A new
-// Context creates its own instance and device, so setting the variable just
-// before creating it takes effect. Other drivers ignore the variable.
+// Mesa 22.3 reads MESA_SHADER_CACHE_DISABLE (MESA_GLSL_CACHE_DISABLE is its
+// deprecated alias, and says so) when a driver creates its disk cache;
+// llvmpipe, which lavapipe runs on, does that when its screen is first
+// initialized for a context, i.e. in vkCreateDevice, not at physical-device
+// enumeration (on Mesa 22.3.6, setting it between vkEnumeratePhysicalDevices
+// and vkCreateDevice still turns the cache off). A new Context creates its own
+// instance and device, so setting the variable just before creating it takes
+// effect. Other drivers ignore the variable.
 #pragma once
 
 #include <vkisect/context.hpp>
