@@ -37,13 +37,13 @@ target_compile_definitions(vkisect PRIVATE
   VKISECT_SEG2D_A_PER_INVOCATION=${VKISECT_SEG2D_A_PER_INVOCATION}
   VKISECT_SEGTRI_A_PER_INVOCATION=${VKISECT_SEGTRI_A_PER_INVOCATION})
 
-foreach(mode COUNT FILL PAIRS)
+foreach(mode COUNT FILL FINISH PAIRS)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp NAME seg2d_${lower}_spv
                        DEFINES SEG2D_MODE_${mode} SEG2D_A_PER_INVOCATION=${VKISECT_SEG2D_A_PER_INVOCATION})
 endforeach()
 
-foreach(mode COUNT FILL PAIRS CLOSEST ANY)
+foreach(mode COUNT FILL FINISH PAIRS CLOSEST ANY)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri.comp NAME segtri_${lower}_spv
                        DEFINES SEGTRI_MODE_${mode} SEGTRI_A_PER_INVOCATION=${VKISECT_SEGTRI_A_PER_INVOCATION})

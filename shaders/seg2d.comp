@@ -1,13 +1,15 @@
 #version 450
-// vkisect: 2D segment x segment kernels. One source, three variants chosen at
-// build time with -D (see CMakeLists.txt):
+// vkisect: 2D segment x segment kernels. One source, four variants chosen at
+// build time with -D (see host/CMakeLists.txt):
 //   SEG2D_MODE_COUNT  counts[i]  = hits of A element i (plus counts[i] with PAIR_FLAG_ACCUMULATE)
-//   SEG2D_MODE_FILL   hits[counts[i] - out_base + k] = k-th hit of A element i, in B order
+//   SEG2D_MODE_FILL   hits[counts[i] - out_base + k].b = B index of the k-th hit of A element i, in B order
+//   SEG2D_MODE_FINISH the whole record of each hit stored by fill (common/hit_finish.glsl)
 //   SEG2D_MODE_PAIRS  kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 // Bindings and push constants follow the pair-kernel convention of
 // host/src/pair_gpu.hpp; indices i, j are local to the bound ranges and
 // PairDispatch gives their global origins. Count and fill hold several A
-// elements per invocation (below); pairs runs one invocation per A element.
+// elements per invocation (below); finish steps through the stored hits;
+// pairs runs one invocation per A element.
 // B is read straight from its buffer: every invocation reads the same
 // element at once (staging B through shared memory measured slower on
 // lavapipe, BENCHMARKS.md).
@@ -32,10 +34,15 @@ layout(std430, set = 0, binding = 2) buffer Counts { uint counts[]; };
 #elif defined(SEG2D_MODE_FILL)
 layout(std430, set = 0, binding = 2) readonly buffer Offsets { uint counts[]; };
 layout(std430, set = 0, binding = 3) writeonly buffer Hits { Hit2DRecord hits[]; };
+#elif defined(SEG2D_MODE_FINISH)
+layout(std430, set = 0, binding = 2) readonly buffer Offsets { uint counts[]; };
+layout(std430, set = 0, binding = 3) buffer Hits { Hit2DRecord hits[]; };
+layout(std430, set = 0, binding = 6) readonly buffer Counter { HitCounter counter; };
+#include "common/hit_finish.glsl"
 #elif defined(SEG2D_MODE_PAIRS)
 layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; // binding 2 unused
 #else
-#error "define one of SEG2D_MODE_COUNT, SEG2D_MODE_FILL, SEG2D_MODE_PAIRS"
+#error "define one of SEG2D_MODE_COUNT, SEG2D_MODE_FILL, SEG2D_MODE_FINISH, SEG2D_MODE_PAIRS"
 #endif
 
 
@@ -49,17 +56,17 @@ layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; /
 //
 // Two passes over B, each one loop iteration per B element (the host keeps
 // two passes below llvmpipe's loop-iteration cap, pair_tiling.hpp):
-//  1. every pair, without branches in the test: count the pairs whose lines
-//     meet (d != 0) and flag segments that saw a d == 0 pair; fill writes
-//     each hit's record in B order (for a d == 0 hit only its slot: the
-//     record needs seg2d_intersect);
+//  1. every pair, without branches in the test: the pairs whose lines meet
+//     (d != 0) are counted, or their B index stored in B order; segments that
+//     saw a d == 0 pair are flagged;
 //  2. only invocations with a flag (none on general-position input): count
-//     the d == 0 pairs of flagged segments with seg2d_parallel_meet; fill
-//     walks the same hits again and writes the d == 0 records into their slots.
+//     adds the d == 0 hits of flagged segments (seg2d_parallel_meet); fill
+//     stores a flagged segment's whole list again, d == 0 hits included, over
+//     what pass 1 stored.
 // Branches with work inside the pass would cost every pair: llvmpipe
 // evaluates a divergent branch under a mask (BENCHMARKS.md). The values
-// tested are the operations seg2d_meets and seg2d_intersect perform, so
-// counts and records equal the C++ reference's.
+// tested are the operations seg2d_meets performs, so the counts and the hits
+// equal the C++ reference's.
 #ifndef SEG2D_A_PER_INVOCATION
 #define SEG2D_A_PER_INVOCATION 16
 #endif
@@ -109,9 +116,6 @@ void main()
     for (uint j = 0u; j < b_end; ++j) {
         vec4 b = seg_b[j];
         precise vec2 s = b.zw - b.xy;
-#if defined(SEG2D_MODE_FILL)
-        precise float ss = seg2d_dot(s, s);
-#endif
         [[unroll]] for (uint k = 0u; k < K; ++k) {
             precise vec2 qp = b.xy - seg[k].xy;
             bool wanted = j >= j_min[k];
@@ -119,16 +123,12 @@ void main()
             bool meets = wanted && seg2d_crossing_meets(c, a_ray);
 #if defined(SEG2D_MODE_COUNT)
             n[k] += meets ? 1u : 0u;
+#endif
             parallel_seen[k] = parallel_seen[k] || (wanted && c.d == 0.0f);
-#else
-            bool parallel_hit = wanted && c.d == 0.0f && seg2d_parallel_meet(seg[k].xy, r[k], rr[k], b.zw, s, ss, qp, a_ray);
-            parallel_seen[k] = parallel_seen[k] || parallel_hit;
-            if (meets || parallel_hit) {
-                Hit2DRecord h = seg2d_meeting_record(seg[k].xy, seg[k].zw, b.xy, b.zw, r[k], c.d, c.tn, c.un, a_ray);
-                h.a = pc.a_first + first + k * SEG2D_WORKGROUP_SIZE;
-                h.b = pc.b_first + j;
+#if defined(SEG2D_MODE_FILL)
+            if (meets) {
                 if (out_index[k] < pc.out_capacity) {
-                    hits[out_index[k]] = h;
+                    hits[out_index[k]].b = pc.b_first + j;
                 }
                 ++out_index[k];
             }
@@ -155,15 +155,12 @@ void main()
 #if defined(SEG2D_MODE_COUNT)
             n[k] += parallel_hit ? 1u : 0u;
 #else
-            if (parallel_hit) {
-                Hit2DRecord h = seg2d_intersect(seg[k].xy, seg[k].zw, b.xy, b.zw, a_ray);
-                h.a = pc.a_first + first + k * SEG2D_WORKGROUP_SIZE;
-                h.b = pc.b_first + j;
+            if (parallel_hit || (wanted && seg2d_crossing_meets(c, a_ray))) {
                 if (out_index[k] < pc.out_capacity) {
-                    hits[out_index[k]] = h;
+                    hits[out_index[k]].b = pc.b_first + j;
                 }
+                ++out_index[k];
             }
-            out_index[k] += (parallel_hit || (wanted && seg2d_crossing_meets(c, a_ray))) ? 1u : 0u;
 #endif
         }
     }
@@ -177,6 +174,23 @@ void main()
         }
     }
 #endif
+}
+#elif defined(SEG2D_MODE_FINISH)
+void main()
+{
+    bool a_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
+    uint end = hit_range_end();
+    uint stride = gl_NumWorkGroups.x * SEG2D_WORKGROUP_SIZE;
+    for (uint index = hit_range_begin() + gl_GlobalInvocationID.x; index < end; index += stride) {
+        uint i = hit_owner(index);
+        uint j = hits[index].b - pc.b_first;
+        vec4 a = seg_a[i];
+        vec4 b = seg_b[j];
+        Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
+        h.a = pc.a_first + i;
+        h.b = pc.b_first + j;
+        hits[index] = h;
+    }
 }
 #else
 void main()

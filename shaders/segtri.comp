@@ -2,7 +2,9 @@
 // vkisect: 3D segment x triangle kernels. One source, five variants chosen at
 // build time with -D (see host/CMakeLists.txt):
 //   SEGTRI_MODE_COUNT    counts[i] = hits of segment i (plus counts[i] with PAIR_FLAG_ACCUMULATE)
-//   SEGTRI_MODE_FILL     hits[counts[i] - out_base + k] = k-th hit of segment i, in triangle order
+//   SEGTRI_MODE_FILL     hits[counts[i] - out_base + k].tri = triangle index of the k-th hit of
+//                        segment i, in triangle order
+//   SEGTRI_MODE_FINISH   the whole record of each hit stored by fill (common/hit_finish.glsl)
 //   SEGTRI_MODE_PAIRS    kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 //   SEGTRI_MODE_CLOSEST  closest[i] = hit of segment i with the smallest r, ties to the smaller
 //                        triangle index (kind disjoint if none); with PAIR_FLAG_ACCUMULATE the
@@ -12,8 +14,9 @@
 // Bindings and push constants follow the pair-kernel convention of
 // host/src/pair_gpu.hpp (A = segments, B = triangles); indices i, j are local
 // to the bound ranges and PairDispatch gives their global origins. Count,
-// closest and any hold several segments per invocation (below); fill and
-// pairs run one invocation per segment, looping over the triangle range.
+// fill, closest and any hold several segments per invocation (below);
+// finish steps through the stored hits; pairs runs one invocation per
+// segment, looping over the triangle range.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 
@@ -36,6 +39,11 @@ layout(std430, set = 0, binding = 2) buffer Counts { uint counts[]; };
 #elif defined(SEGTRI_MODE_FILL)
 layout(std430, set = 0, binding = 2) readonly buffer Offsets { uint counts[]; };
 layout(std430, set = 0, binding = 3) writeonly buffer Hits { SegTriRecord hits[]; };
+#elif defined(SEGTRI_MODE_FINISH)
+layout(std430, set = 0, binding = 2) readonly buffer Offsets { uint counts[]; };
+layout(std430, set = 0, binding = 3) buffer Hits { SegTriRecord hits[]; };
+layout(std430, set = 0, binding = 6) readonly buffer Counter { HitCounter counter; };
+#include "common/hit_finish.glsl"
 #elif defined(SEGTRI_MODE_PAIRS)
 layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; // binding 2 unused
 #elif defined(SEGTRI_MODE_CLOSEST)
@@ -43,7 +51,7 @@ layout(std430, set = 0, binding = 2) buffer Closest { SegTriRecord closest[]; };
 #elif defined(SEGTRI_MODE_ANY)
 layout(std430, set = 0, binding = 2) buffer AnyHit { uint any_hit[]; };
 #else
-#error "define one of SEGTRI_MODE_COUNT, _FILL, _PAIRS, _CLOSEST, _ANY"
+#error "define one of SEGTRI_MODE_COUNT, _FILL, _FINISH, _PAIRS, _CLOSEST, _ANY"
 #endif
 
 
@@ -53,8 +61,8 @@ vec3 tri_vertex(uint j, uint k)
     return vec3(tri_data[o], tri_data[o + 1u], tri_data[o + 2u]);
 }
 
-#if defined(SEGTRI_MODE_COUNT) || defined(SEGTRI_MODE_CLOSEST) || defined(SEGTRI_MODE_ANY)
-// Count, closest and any: each invocation holds SEGTRI_A_PER_INVOCATION (K)
+#if defined(SEGTRI_MODE_COUNT) || defined(SEGTRI_MODE_FILL) || defined(SEGTRI_MODE_CLOSEST) || defined(SEGTRI_MODE_ANY)
+// Count, fill, closest and any: each invocation holds SEGTRI_A_PER_INVOCATION (K)
 // segments in registers; each triangle it reads, and the triangle's frame
 // (edges, normal, the shared denominator D), serve K pairs. Workgroup g
 // covers the segment indices a_begin + g * 64 K + k * 64 + local id, k < K.
@@ -63,10 +71,12 @@ vec3 tri_vertex(uint j, uint k)
 // Two passes over the triangles, each one loop iteration per triangle (the
 // host keeps two passes below llvmpipe's loop-iteration cap,
 // pair_tiling.hpp):
-//  1. every pair, branch-free: segtri_crosses_inside and, for closest, its r;
-//     a flag per segment that met a pair segtri_needs_full_test;
+//  1. every pair, branch-free: segtri_crosses_inside and, for closest, its r
+//     (fill stores each hit's triangle index in triangle order); a flag per
+//     segment that met a pair segtri_needs_full_test;
 //  2. only invocations with a flag (none on general-position input): those
-//     pairs, with segtri_intersect.
+//     pairs, with segtri_intersect (fill stores a flagged segment's whole
+//     list again, those hits included, over what pass 1 stored).
 // Branches inside the pass would cost every pair: llvmpipe evaluates both
 // sides of a divergent branch under a mask (BENCHMARKS.md). Closest records
 // the best triangle index and recomputes its record with segtri_intersect at
@@ -91,6 +101,9 @@ void main()
     bool special_seen[K];
 #if defined(SEGTRI_MODE_COUNT)
     uint n[K];
+#elif defined(SEGTRI_MODE_FILL)
+    uint out_start[K]; // where the segment's hits of this dispatch begin in `hits`
+    uint out_index[K];
 #elif defined(SEGTRI_MODE_CLOSEST)
     uint best[K]; // local index of the closest triangle so far, NO_TRIANGLE if none
     float best_r[K];
@@ -111,6 +124,9 @@ void main()
         special_seen[k] = false;
 #if defined(SEGTRI_MODE_COUNT)
         n[k] = 0u;
+#elif defined(SEGTRI_MODE_FILL)
+        out_start[k] = i < a_end ? counts[i] - pc.out_base : 0u;
+        out_index[k] = out_start[k];
 #elif defined(SEGTRI_MODE_CLOSEST)
         best[k] = NO_TRIANGLE;
         best_r[k] = 0.0f;
@@ -139,6 +155,13 @@ void main()
             special_seen[k] = special_seen[k] || segtri_needs_full_test(f, c);
 #if defined(SEGTRI_MODE_COUNT)
             n[k] += hit ? 1u : 0u;
+#elif defined(SEGTRI_MODE_FILL)
+            if (hit) {
+                if (out_index[k] < pc.out_capacity) {
+                    hits[out_index[k]].tri = pc.b_first + j;
+                }
+                ++out_index[k];
+            }
 #elif defined(SEGTRI_MODE_CLOSEST)
             // Strictly closer: at equal r the earlier (smaller) index stays.
             bool closer = hit && (best[k] == NO_TRIANGLE || c.r < best_r[k]);
@@ -160,6 +183,8 @@ void main()
     [[unroll]] for (uint k = 0u; k < K; ++k) {
 #if defined(SEGTRI_MODE_ANY)
         special_seen[k] = special_seen[k] && !found[k];
+#elif defined(SEGTRI_MODE_FILL)
+        out_index[k] = out_start[k];
 #endif
         any_special = any_special || special_seen[k];
     }
@@ -170,23 +195,36 @@ void main()
         SegTriFrame f = segtri_frame(v0, v1, v2);
         [[unroll]] for (uint k = 0u; k < K; ++k) {
             SegTriCrossing c = segtri_crossing(f, v0, p0[k], p1[k], dir[k]);
+#if defined(SEGTRI_MODE_FILL)
+            bool hit = special_seen[k] && segtri_crosses_inside(f, v0, c, ray);
+#endif
             if (special_seen[k] && segtri_needs_full_test(f, c)) {
                 SegTriRecord h = segtri_intersect(p0[k], p1[k], v0, v1, v2, ray);
-                bool hit = segtri_is_hit(h.kind);
 #if defined(SEGTRI_MODE_COUNT)
-                n[k] += hit ? 1u : 0u;
+                n[k] += segtri_is_hit(h.kind) ? 1u : 0u;
+#elif defined(SEGTRI_MODE_FILL)
+                hit = segtri_is_hit(h.kind);
 #elif defined(SEGTRI_MODE_CLOSEST)
-                if (hit && (best[k] == NO_TRIANGLE || h.r < best_r[k] || (h.r == best_r[k] && j < best[k]))) {
+                if (segtri_is_hit(h.kind) && (best[k] == NO_TRIANGLE || h.r < best_r[k] || (h.r == best_r[k] && j < best[k]))) {
                     best[k] = j;
                     best_r[k] = h.r;
                 }
 #elif defined(SEGTRI_MODE_ANY)
-                found[k] = found[k] || hit;
+                found[k] = found[k] || segtri_is_hit(h.kind);
 #endif
             }
+#if defined(SEGTRI_MODE_FILL)
+            if (hit) {
+                if (out_index[k] < pc.out_capacity) {
+                    hits[out_index[k]].tri = pc.b_first + j;
+                }
+                ++out_index[k];
+            }
+#endif
         }
     }
 
+#if !defined(SEGTRI_MODE_FILL)
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEGTRI_WORKGROUP_SIZE;
         if (i < a_end) {
@@ -214,6 +252,24 @@ void main()
 #endif
         }
     }
+#endif
+}
+#elif defined(SEGTRI_MODE_FINISH)
+void main()
+{
+    bool ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
+    uint end = hit_range_end();
+    uint stride = gl_NumWorkGroups.x * SEGTRI_WORKGROUP_SIZE;
+    for (uint index = hit_range_begin() + gl_GlobalInvocationID.x; index < end; index += stride) {
+        uint i = hit_owner(index);
+        uint j = hits[index].tri - pc.b_first;
+        vec3 p0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
+        vec3 p1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
+        SegTriRecord h = segtri_intersect(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
+        h.seg = pc.a_first + i;
+        h.tri = pc.b_first + j;
+        hits[index] = h;
+    }
 }
 #else
 void main()
@@ -225,29 +281,13 @@ void main()
     vec3 p0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
     vec3 p1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
     bool ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
-    bool accumulate = (pc.flags & PAIR_FLAG_ACCUMULATE) != 0u;
 
-#if defined(SEGTRI_MODE_FILL)
-    uint out_index = counts[i] - pc.out_base;
-#endif
-
-    // One loop iteration per pair: the host keeps b_count below the
+    // Pairs: one invocation per segment. One loop iteration per pair: the host keeps b_count below the
     // loop-iteration cap of Mesa's llvmpipe (pair_tiling.hpp).
     uint b_end = pair_b_end();
     for (uint j = 0u; j < b_end; ++j) {
         SegTriRecord h = segtri_intersect(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
-#if defined(SEGTRI_MODE_PAIRS)
         kinds[i * pc.out_base + ((pc.flags & PAIR_FLAG_GLOBAL_COLUMNS) != 0u ? pc.b_first : 0u) + j] = h.kind;
-#elif defined(SEGTRI_MODE_FILL)
-        if (segtri_is_hit(h.kind)) {
-            h.seg = pc.a_first + i;
-            h.tri = pc.b_first + j;
-            if (out_index < pc.out_capacity) {
-                hits[out_index] = h;
-            }
-            ++out_index;
-        }
-#endif
     }
 }
 #endif

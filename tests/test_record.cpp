@@ -321,11 +321,12 @@ TEST_F(QueryStatsTest, GpuQueriesCountTheirSubmitsAndTimeThemOnTheDevice)
     EXPECT_GT(stats.device_seconds, 0.0);
     EXPECT_LT(stats.device_seconds, wall);
 
-    // A second query starts from zero; hits submit a count and a fill per tile.
+    // A second query starts from zero; hits submit per tile a count, then a
+    // fill and a finish (one submit, two dispatches).
     const QueryStats count_stats = stats;
     gpu->hits(q, options);
     EXPECT_GE(stats.submits, 2 * count_stats.submits);
-    EXPECT_EQ(stats.dispatches, stats.submits);
+    EXPECT_EQ(2 * stats.dispatches, 3 * stats.submits);
     gpu->count(q, options);
     EXPECT_EQ(stats.submits, count_stats.submits);
 

@@ -7,11 +7,13 @@
 #include <hit_scan_spv.h>
 #include <seg2d_count_spv.h>
 #include <seg2d_fill_spv.h>
+#include <seg2d_finish_spv.h>
 #include <seg2d_pairs_spv.h>
 #include <segtri_any_spv.h>
 #include <segtri_closest_spv.h>
 #include <segtri_count_spv.h>
 #include <segtri_fill_spv.h>
+#include <segtri_finish_spv.h>
 #include <segtri_pairs_spv.h>
 
 namespace vkisect::detail {
@@ -21,14 +23,23 @@ namespace vkisect::detail {
 inline constexpr uint32_t seg2d_a_per_invocation = VKISECT_SEG2D_A_PER_INVOCATION;
 inline constexpr uint32_t segtri_a_per_invocation = VKISECT_SEGTRI_A_PER_INVOCATION;
 
+// Workgroups of the finish kernels: a grid of 65536 invocations that steps
+// through the stored hits (shaders/common/hit_finish.glsl).
+inline constexpr uint32_t finish_groups = 1024;
+
 inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_a_per_invocation};
 inline const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
 inline const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
 inline const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_a_per_invocation};
-inline const PairKernel segtri_fill_kernel{4, segtri_fill_spv};
+inline const PairKernel segtri_fill_kernel{4, segtri_fill_spv, 64 * segtri_a_per_invocation};
 inline const PairKernel segtri_pairs_kernel{5, segtri_pairs_spv};
 inline const PairKernel segtri_closest_kernel{6, segtri_closest_spv, 64 * segtri_a_per_invocation};
 inline const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_invocation};
-inline const PairKernel hit_scan_kernel{8, hit_scan_spv};
+inline const PairKernel hit_scan_kernel{8, hit_scan_spv, 64, 1};
+inline const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_groups};
+inline const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
+
+inline const HitKernels seg2d_hit_kernels{seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel};
+inline const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, segtri_finish_kernel};
 
 } // namespace vkisect::detail

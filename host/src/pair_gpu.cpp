@@ -86,7 +86,7 @@ shared::PairDispatch tile_push_constants(const PairSources& src, const PairTile&
 }
 
 void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
-                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc, bool single_group)
+                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc)
 {
     ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, pair_binding_count, sizeof pc);
     std::array<VkDescriptorBufferInfo, pair_binding_count> info{};
@@ -128,7 +128,8 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
     ctx.vk.vkUpdateDescriptorSets(ctx.device, n, writes.data(), 0, nullptr);
 
     const uint32_t per_group = kernel.a_per_workgroup;
-    uint32_t groups = single_group ? 1u : (pc.a_count - pc.a_begin + per_group - 1) / per_group;
+    uint32_t groups =
+        kernel.fixed_groups != 0 ? kernel.fixed_groups : (pc.a_count - pc.a_begin + per_group - 1) / per_group;
     ctx.vk.vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     ctx.vk.vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
     ctx.vk.vkCmdPushConstants(cb, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
@@ -165,7 +166,7 @@ struct PairGpu::Run {
     PairSources src;
     GpuBuffer a;
     std::optional<GpuBuffer> b_own; // absent for self queries
-    GpuBuffer sizes;                // uint n_a at 0, n_b at 256
+    GpuBuffer sizes;                // uint n_a at 0, n_b at 256, a HitCounter at 512 (the finish kernels bind it; unread)
     GpuBuffer per_a;                // per-A results (all A) or a tile's scratch counts
     GpuBuffer output;               // hits or kinds of a tile (sub-range)
     uint64_t max_binding = 0;
@@ -206,7 +207,7 @@ bool PairGpu::run(const PairInput& input, const PairShape& shape, const QueryOpt
     if (!input.self) {
         r.b_own = upload(ctx_, input.b, input.n_b * input.b_bytes);
     }
-    r.sizes = GpuBuffer(ctx_, 512);
+    r.sizes = GpuBuffer(ctx_, 512 + sizeof(shared::HitCounter));
     const uint32_t n_b = static_cast<uint32_t>(input.self ? input.n_a : input.n_b);
     r.sizes.as<uint32_t>()[0] = static_cast<uint32_t>(input.n_a);
     r.sizes.as<uint32_t>()[64] = n_b;
@@ -223,6 +224,7 @@ bool PairGpu::run(const PairInput& input, const PairShape& shape, const QueryOpt
     r.src.per_a = whole(r.per_a, 0, r.per_a.size());
     r.src.a_count = whole(r.sizes, 0, 4);
     r.src.b_count = whole(r.sizes, 256, 4);
+    r.src.counter = whole(r.sizes, 512, sizeof(shared::HitCounter));
     r.src.a_bytes = input.a_bytes;
     r.src.b_bytes = input.self ? input.a_bytes : input.b_bytes;
     r.src.per_a_bytes = shape.per_a_bytes;
@@ -260,7 +262,7 @@ void PairGpu::per_a(const PairInput& input, const PairKernel& kernel, uint64_t r
     });
 }
 
-bool PairGpu::hits(const PairInput& input, const PairKernel& count, const PairKernel& fill, uint64_t record_bytes,
+bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t record_bytes,
                    const std::function<void(const void* records, uint64_t count)>& on_records,
                    const QueryOptions& options)
 {
@@ -268,7 +270,7 @@ bool PairGpu::hits(const PairInput& input, const PairKernel& count, const PairKe
     return run(input, shape, options, [&](Run& r, const PairTile& tile) {
         ctx_.submit_and_wait(
             [&](VkCommandBuffer cb) {
-                record_pair_tile(ctx_, cb, *r.arena, count, r.src, tile, tile_push_constants(r.src, tile, 0));
+                record_pair_tile(ctx_, cb, *r.arena, kernels.count, r.src, tile, tile_push_constants(r.src, tile, 0));
                 count_dispatch(options);
             },
             options.stats);
@@ -305,7 +307,9 @@ bool PairGpu::hits(const PairInput& input, const PairKernel& count, const PairKe
                 src.out = whole(r.output, 0, n_hits * record_bytes);
                 ctx_.submit_and_wait(
                     [&](VkCommandBuffer cb) {
-                        record_pair_tile(ctx_, cb, *r.arena, fill, src, tile, pc);
+                        record_pair_tile(ctx_, cb, *r.arena, kernels.fill, src, tile, pc);
+                        record_pair_tile(ctx_, cb, *r.arena, kernels.finish, src, tile, pc);
+                        count_dispatch(options);
                         count_dispatch(options);
                     },
                     options.stats);

@@ -30,6 +30,17 @@ struct PairKernel {
     // A elements one workgroup processes: 64 invocations times the A
     // elements each holds (the kernel's *_A_PER_INVOCATION).
     uint32_t a_per_workgroup = 64;
+    // Non-zero: the kernel runs this many workgroups whatever the tile (the
+    // hit scan, one; the finish kernels, a grid they stride through).
+    uint32_t fixed_groups = 0;
+};
+
+// The kernels of a hits query: per-A counts, then (after the offsets) the
+// B index of each hit, then each hit's whole record (shaders/common/hit_finish.glsl).
+struct HitKernels {
+    const PairKernel& count;
+    const PairKernel& fill;
+    const PairKernel& finish;
 };
 
 enum PairBinding : uint32_t {
@@ -78,13 +89,12 @@ private:
     uint32_t left_ = 0;     // sets left in it
 };
 
-// Records one dispatch of `kernel` for the tile's A range (or, with
-// `single_group`, one workgroup), binding the tile's parts of `src`, followed
+// Records one dispatch of `kernel` for the tile's A range (or its
+// fixed_groups workgroups), binding the tile's parts of `src`, followed
 // by a compute-to-compute barrier. Call with the context's query_mutex held
 // (pipelines are created on first use).
 void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
-                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc,
-                      bool single_group = false);
+                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc);
 
 // The push constants of a tile.
 shared::PairDispatch tile_push_constants(const PairSources& src, const PairTile& tile, uint32_t extra_flags);
@@ -118,11 +128,12 @@ public:
 
     // Every hit record (record_bytes each): per tile the count kernel writes
     // each A element's hit count, the host turns them into exclusive offsets,
-    // and the fill kernel writes each element's hits at its offset, in B order;
-    // output larger than one binding is filled in several A sub-ranges.
+    // the fill kernel stores each element's hits at its offset, in B order,
+    // and the finish kernel completes their records; output larger than one
+    // binding is filled in several A sub-ranges.
     // on_records receives the records in (A, B-tile, B) order. Returns whether
     // B needed several tiles (then the caller sorts by (a, b)).
-    bool hits(const PairInput& input, const PairKernel& count, const PairKernel& fill, uint64_t record_bytes,
+    bool hits(const PairInput& input, const HitKernels& kernels, uint64_t record_bytes,
               const std::function<void(const void* records, uint64_t count)>& on_records, const QueryOptions& options);
 
     // The 4-byte kind of every pair: on_tile receives each tile's a_count x
@@ -133,11 +144,10 @@ public:
 
     // Typed form of hits(): appends the records to `out` as T (same layout).
     template <class T>
-    bool hits(const PairInput& input, const PairKernel& count, const PairKernel& fill, std::vector<T>& out,
-              const QueryOptions& options)
+    bool hits(const PairInput& input, const HitKernels& kernels, std::vector<T>& out, const QueryOptions& options)
     {
         return hits(
-            input, count, fill, sizeof(T),
+            input, kernels, sizeof(T),
             [&](const void* records, uint64_t n) {
                 const T* first = static_cast<const T*>(records);
                 out.insert(out.end(), first, first + n);

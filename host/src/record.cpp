@@ -83,8 +83,8 @@ struct Recorder::Impl {
     }
 
     // Every hit into `hits`: per tile count, scan (device offsets and running
-    // total in the counter), fill.
-    void hits(VkCommandBuffer cb, const PairKernel& count, const PairKernel& fill, PairSources src, uint64_t n_a,
+    // total in the counter), fill (B indices), finish (whole records).
+    void hits(VkCommandBuffer cb, const detail::HitKernels& kernels, PairSources src, uint64_t n_a,
               uint64_t n_b, bool self, const BufferSpan& hits_span, uint32_t capacity, uint64_t record_bytes,
               const BufferSpan& counter, const char* call)
     {
@@ -100,13 +100,16 @@ struct Recorder::Impl {
         src.per_a_tile_local = true;
         bool first = true;
         for (const PairTile& tile : p.tiles) {
-            detail::record_pair_tile(ctx, cb, arena, count, src, tile, detail::tile_push_constants(src, tile, 0));
+            detail::record_pair_tile(ctx, cb, arena, kernels.count, src, tile, detail::tile_push_constants(src, tile, 0));
             shared::PairDispatch scan = detail::tile_push_constants(src, tile, first ? shared::PAIR_FLAG_FIRST_TILE : 0u);
             scan.out_capacity = capacity;
-            detail::record_pair_tile(ctx, cb, arena, detail::hit_scan_kernel, src, tile, scan, true);
+            detail::record_pair_tile(ctx, cb, arena, detail::hit_scan_kernel, src, tile, scan);
             shared::PairDispatch pc = detail::tile_push_constants(src, tile, 0);
             pc.out_capacity = capacity;
-            detail::record_pair_tile(ctx, cb, arena, fill, src, tile, pc);
+            detail::record_pair_tile(ctx, cb, arena, kernels.fill, src, tile, pc);
+            // This tile's records: from its first offset to the running total.
+            pc.flags |= shared::PAIR_FLAG_RANGE_FROM_COUNTER;
+            detail::record_pair_tile(ctx, cb, arena, kernels.finish, src, tile, pc);
             first = false;
         }
         if (p.tiles.empty()) {
@@ -114,7 +117,7 @@ struct Recorder::Impl {
             PairTile none{0, 0, 0, 0, true};
             shared::PairDispatch scan = detail::tile_push_constants(src, none, shared::PAIR_FLAG_FIRST_TILE);
             scan.out_capacity = capacity;
-            detail::record_pair_tile(ctx, cb, arena, detail::hit_scan_kernel, src, none, scan, true);
+            detail::record_pair_tile(ctx, cb, arena, detail::hit_scan_kernel, src, none, scan);
         }
     }
 
@@ -226,7 +229,7 @@ void Recorder::seg2d_pairs(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpa
 void Recorder::segtri_hits(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan hits, uint32_t capacity,
                            BufferSpan counter)
 {
-    impl_->hits(cb, detail::segtri_count_kernel, detail::segtri_fill_kernel, impl_->segtri_sources(in, "segtri_hits"),
+    impl_->hits(cb, detail::segtri_hit_kernels, impl_->segtri_sources(in, "segtri_hits"),
                 in.segment_count.max, in.triangle_count.max, false, hits, capacity, sizeof(SegTriHit), counter,
                 "segtri_hits");
 }
@@ -234,7 +237,7 @@ void Recorder::segtri_hits(VkCommandBuffer cb, const SegTriBuffers& in, BufferSp
 void Recorder::seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan hits, uint32_t capacity,
                           BufferSpan counter)
 {
-    impl_->hits(cb, detail::seg2d_count_kernel, detail::seg2d_fill_kernel, impl_->seg2d_sources(in, "seg2d_hits"),
+    impl_->hits(cb, detail::seg2d_hit_kernels, impl_->seg2d_sources(in, "seg2d_hits"),
                 in.a_count.max, in.self ? in.a_count.max : in.b_count.max, in.self, hits, capacity, sizeof(Hit2D),
                 counter, "seg2d_hits");
 }

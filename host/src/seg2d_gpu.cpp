@@ -18,7 +18,7 @@ using detail::PairKernel;
 using detail::PairTile;
 
 using detail::seg2d_count_kernel;
-using detail::seg2d_fill_kernel;
+using detail::seg2d_hit_kernels;
 using detail::seg2d_pairs_kernel;
 
 detail::PairInput pair_input(const Seg2DQuery& query)
@@ -45,7 +45,7 @@ public:
     {
         detail::validate(query);
         std::vector<Hit2D> out;
-        if (gpu_.hits(pair_input(query), seg2d_count_kernel, seg2d_fill_kernel, out, options)) {
+        if (gpu_.hits(pair_input(query), seg2d_hit_kernels, out, options)) {
             std::sort(out.begin(), out.end(), [](const Hit2D& x, const Hit2D& y) {
                 return x.a != y.a ? x.a < y.a : x.b < y.b;
             });

@@ -18,7 +18,7 @@ using detail::PairKernel;
 using detail::PairTile;
 
 using detail::segtri_count_kernel;
-using detail::segtri_fill_kernel;
+using detail::segtri_hit_kernels;
 using detail::segtri_pairs_kernel;
 using detail::segtri_closest_kernel;
 using detail::segtri_any_kernel;
@@ -46,7 +46,7 @@ public:
     {
         detail::validate(q);
         std::vector<SegTriHit> out;
-        if (gpu_.hits(pair_input(q), segtri_count_kernel, segtri_fill_kernel, out, options)) {
+        if (gpu_.hits(pair_input(q), segtri_hit_kernels, out, options)) {
             std::sort(out.begin(), out.end(), [](const SegTriHit& x, const SegTriHit& y) {
                 return x.seg != y.seg ? x.seg < y.seg : x.tri < y.tri;
             });

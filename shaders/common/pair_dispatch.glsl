@@ -15,6 +15,7 @@ const uint PAIR_FLAG_SELF = 2u;       // A against itself: only pairs with b_ind
 const uint PAIR_FLAG_ACCUMULATE = 4u; // per-A kernels combine with the existing per-A results (a later B tile)
 const uint PAIR_FLAG_FIRST_TILE = 8u; // hit scan: the query's first tile (its running total starts at 0)
 const uint PAIR_FLAG_GLOBAL_COLUMNS = 16u; // pairs kernels: column of pair (i, j) is b_first + j, not j
+const uint PAIR_FLAG_RANGE_FROM_COUNTER = 32u; // finish kernels: the records end at the HitCounter's total
 
 // Push constants of every pair kernel (std430, 32 bytes).
 struct PairDispatch {
@@ -24,9 +25,9 @@ struct PairDispatch {
     uint b_first;   // global index of B element 0 of the bound B range
     uint b_count;   // B elements in this dispatch
     uint flags;     // PAIR_FLAG_* bits
-    uint out_base;     // fill kernels: subtracted from each offset (hits of earlier sub-ranges);
+    uint out_base;     // fill and finish kernels: subtracted from each offset (hits of earlier sub-ranges);
                        // pairs kernels: the row stride of the kinds binding
-    uint out_capacity; // fill kernels: records the hit binding holds; a hit at or past it is not written
+    uint out_capacity; // fill and finish kernels: records the hit binding holds; a hit at or past it is not written
 };
 
 // The running total of a recorded hits query and two indirect commands
