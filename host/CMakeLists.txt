@@ -2,6 +2,7 @@ add_library(vkisect
   src/context.cpp
   src/error.cpp
   src/gpu_buffer.cpp
+  src/huge_pages.cpp
   src/input_validation.cpp
   src/pair_gpu.cpp
   src/pair_tiling.cpp

@@ -1,4 +1,5 @@
 #include "gpu_buffer.hpp"
+#include "huge_pages.hpp"
 
 #include <vkisect/error.hpp>
 
@@ -48,6 +49,9 @@ GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&con
         VK_CHECK(vk.vkAllocateMemory(context.device, &alloc, context.allocator, &memory_));
         VK_CHECK(vk.vkBindBufferMemory(context.device, buffer_, memory_, 0));
         VK_CHECK(vk.vkMapMemory(context.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+        if (context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+            advise_huge_pages(mapped_, req.size);
+        }
     } catch (...) {
         release();
         throw;

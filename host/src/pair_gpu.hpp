@@ -10,11 +10,13 @@
 
 #include "context_impl.hpp"
 #include "gpu_buffer.hpp"
+#include "huge_pages.hpp"
 #include "pair_tiling.hpp"
 #include "shared_types.hpp"
 
 #include <vkisect/query_options.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -150,6 +152,10 @@ public:
             input, kernels, sizeof(T),
             [&](const void* records, uint64_t n) {
                 const T* first = static_cast<const T*>(records);
+                if (out.capacity() < out.size() + n) {
+                    out.reserve(std::max<size_t>(out.size() + n, 2 * out.capacity()));
+                    advise_huge_pages(out.data(), out.capacity() * sizeof(T));
+                }
                 out.insert(out.end(), first, first + n);
             },
             options);
