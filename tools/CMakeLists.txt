@@ -23,3 +23,4 @@ foreach(example hello_seg2d hello_segtri first_query engine)
 endforeach()
 
 add_subdirectory(bench)
+add_subdirectory(view)
