@@ -29,6 +29,33 @@ vkisect_test(test_cli)
 target_compile_definitions(test_cli PRIVATE VKISECT_CLI="$<TARGET_FILE:vkisect_cli>")
 add_dependencies(test_cli vkisect_cli)
 
+# vkisect-view (built when GLFW and stb are found, tools/view): off-screen
+# screenshots of scenes with known hits checked pixel by pixel, bad input, no
+# display; and, when xvfb-run is installed, the window presenting 30 frames
+# under Xvfb (2D and 3D scenes).
+if(TARGET vkisect_view)
+  vkisect_test(test_view TIMEOUT 600)
+  target_link_libraries(test_view PRIVATE vkisect_view_geometry)
+  target_include_directories(test_view PRIVATE ${STB_INCLUDE_DIR})
+  target_compile_definitions(test_view PRIVATE VKISECT_VIEW="$<TARGET_FILE:vkisect_view>")
+  add_dependencies(test_view vkisect_view)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    foreach(dimension 2d 3d)
+      set(args "")
+      if(dimension STREQUAL "3d")
+        set(args --3d)
+      endif()
+      add_test(NAME view_window_xvfb_${dimension}
+        COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DVIEWER=$<TARGET_FILE:vkisect_view> "-DARGS=${args}"
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/test_view_window.cmake)
+      set_tests_properties(view_window_xvfb_${dimension} PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 600)
+    endforeach()
+  else()
+    message(STATUS "vkisect-view: xvfb-run not found (Debian xvfb); the window tests view_window_xvfb_* are not registered")
+  endif()
+endif()
+
 # The README's API example runs and prints what the README says it prints.
 add_test(NAME hello_seg2d COMMAND hello_seg2d)
 set_tests_properties(hello_seg2d PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"

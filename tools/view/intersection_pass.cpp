@@ -153,6 +153,7 @@ IntersectionPass::Outcome IntersectionPass::finish()
     Outcome o;
     o.hits = c.hits;
     o.stored = std::min(c.hits, capacity_);
+    o.capacity = capacity_;
     stored_ = o.stored;
     if (c.hits > capacity_) {
         uint32_t wanted = std::min(c.hits, max_capacity());

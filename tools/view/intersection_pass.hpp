@@ -35,7 +35,8 @@ public:
     struct Outcome {
         uint32_t hits = 0;     // every hit the queries found
         uint32_t stored = 0;   // those in the hits buffer (and drawn)
-        bool grown = false;    // the buffer was too small and now holds them all: record again
+        uint32_t capacity = 0; // the room the hits buffer had
+        bool grown = false;    // it was too small and now holds them all: record again
     };
     // Call when the commands record() wrote have completed, and no frame that
     // draws from the pass is in flight (a grown buffer replaces the old one:

@@ -28,10 +28,14 @@ void report_start(const ViewOptions& options, const ViewScene& scene, const View
 
 void report_hits(const IntersectionPass::Outcome& outcome)
 {
-    if (outcome.stored < outcome.hits && !outcome.grown) {
+    if (outcome.grown) {
+        std::printf("vkisect-view: %u hits, more than the hits buffer's room for %u: computing again with room for "
+                    "all\n",
+                    outcome.hits, outcome.capacity);
+    } else if (outcome.stored < outcome.hits) {
         std::printf("vkisect-view: %u hits, the first %u drawn (the device's largest storage buffer)\n", outcome.hits,
                     outcome.stored);
-    } else if (!outcome.grown) {
+    } else {
         std::printf("vkisect-view: %u hits\n", outcome.hits);
     }
     std::fflush(stdout);

@@ -18,7 +18,8 @@ bool validation_wanted(const ViewOptions& options);
 // transform: "vkisect-view: view: pixel_x = OX + S * x, pixel_y = OY - S * y".
 void report_start(const ViewOptions& options, const ViewScene& scene, const ViewerDevice& device,
                   const SceneView& view);
-// "vkisect-view: N hits", with how many are drawn when not all fit.
+// "vkisect-view: N hits", or that they did not fit: computed again with
+// more room, or (past the device's largest storage buffer) only some drawn.
 void report_hits(const IntersectionPass::Outcome& outcome);
 // The hits of the segment drawn nearest pixel (x, y) of `view`'s frame on
 // stdout (picking.hpp), or that there is none; reads the hits back.
