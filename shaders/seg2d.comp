@@ -72,6 +72,31 @@ layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; /
 #endif
 const uint K = SEG2D_A_PER_INVOCATION;
 
+// Pass 1 over B for the K segments: every pair without branches in the
+// test. WANTED(k, j) says whether pair (k, j) is one of the query's.
+#if defined(SEG2D_MODE_COUNT)
+#define SEG2D_RECORD_MEETING(k, j, meets) n[k] += (meets) ? 1u : 0u
+#else
+#define SEG2D_RECORD_MEETING(k, j, meets)                      \
+    if (meets) {                                               \
+        if (out_index[k] < pc.out_capacity) {                  \
+            hits[out_index[k]].b = pc.b_first + (j);           \
+        }                                                      \
+        ++out_index[k];                                        \
+    }
+#endif
+#define SEG2D_FIRST_PASS(LOOP_CONDITION, WANTED)                                    \
+    for (uint j = 0u; (LOOP_CONDITION) && j < b_end; ++j) {                         \
+        vec4 b = seg_b[j];                                                          \
+        precise vec2 s = b.zw - b.xy;                                               \
+        [[unroll]] for (uint k = 0u; k < K; ++k) {                                  \
+            precise vec2 qp = b.xy - seg[k].xy;                                     \
+            Seg2DCrossing c = seg2d_crossing(r[k], s, qp);                          \
+            SEG2D_RECORD_MEETING(k, j, (WANTED) && seg2d_crossing_meets(c, a_ray)); \
+            parallel_seen[k] = parallel_seen[k] || c.d == 0.0f;                     \
+        }                                                                           \
+    }
+
 void main()
 {
     uint a_end = pair_a_end();
@@ -113,28 +138,11 @@ void main()
 #endif
     }
 
-    for (uint j = 0u; j < b_end; ++j) {
-        vec4 b = seg_b[j];
-        precise vec2 s = b.zw - b.xy;
-        [[unroll]] for (uint k = 0u; k < K; ++k) {
-            precise vec2 qp = b.xy - seg[k].xy;
-            bool wanted = j >= j_min[k];
-            Seg2DCrossing c = seg2d_crossing(r[k], s, qp);
-            bool meets = wanted && seg2d_crossing_meets(c, a_ray);
-#if defined(SEG2D_MODE_COUNT)
-            n[k] += meets ? 1u : 0u;
-#endif
-            parallel_seen[k] = parallel_seen[k] || (wanted && c.d == 0.0f);
-#if defined(SEG2D_MODE_FILL)
-            if (meets) {
-                if (out_index[k] < pc.out_capacity) {
-                    hits[out_index[k]].b = pc.b_first + j;
-                }
-                ++out_index[k];
-            }
-#endif
-        }
-    }
+    // Self queries test only the pairs b > a (WANTED); other dispatches
+    // need no such test. Both loops are written out: the one whose
+    // condition is false runs a single masked iteration.
+    SEG2D_FIRST_PASS(!self, true)
+    SEG2D_FIRST_PASS(self, j >= j_min[k])
 
     bool any_parallel = false;
     [[unroll]] for (uint k = 0u; k < K; ++k) {
