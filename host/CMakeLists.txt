@@ -33,7 +33,7 @@ set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON
 # (BENCHMARKS.md: the variants measured). Mesa 22.3's llvmpipe miscompiled
 # 40 or more; the tests check the kernels at the value built.
 set(VKISECT_SEG2D_A_PER_INVOCATION 16 CACHE STRING "A segments per invocation of the 2D count and fill kernels")
-set(VKISECT_SEGTRI_A_PER_INVOCATION 8 CACHE STRING "segments per invocation of the 3D count, closest and any kernels")
+set(VKISECT_SEGTRI_A_PER_INVOCATION 16 CACHE STRING "segments per invocation of the 3D count, closest and any kernels")
 target_compile_definitions(vkisect PRIVATE
   VKISECT_SEG2D_A_PER_INVOCATION=${VKISECT_SEG2D_A_PER_INVOCATION}
   VKISECT_SEGTRI_A_PER_INVOCATION=${VKISECT_SEGTRI_A_PER_INVOCATION})

@@ -82,7 +82,7 @@ vec3 tri_vertex(uint j, uint k)
 // the best triangle index and recomputes its record with segtri_intersect at
 // the end, so the record is the C++ reference's, bit for bit.
 #ifndef SEGTRI_A_PER_INVOCATION
-#define SEGTRI_A_PER_INVOCATION 8
+#define SEGTRI_A_PER_INVOCATION 16
 #endif
 const uint K = SEGTRI_A_PER_INVOCATION;
 const uint NO_TRIANGLE = 0xffffffffu;
@@ -224,21 +224,40 @@ void main()
         }
     }
 
-#if !defined(SEGTRI_MODE_FILL)
+#if defined(SEGTRI_MODE_COUNT) || defined(SEGTRI_MODE_ANY)
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEGTRI_WORKGROUP_SIZE;
         if (i < a_end) {
 #if defined(SEGTRI_MODE_COUNT)
             counts[i] = (accumulate ? counts[i] : 0u) + n[k];
+#else
+            any_hit[i] = found[k] ? 1u : 0u;
+#endif
+        }
+    }
 #elif defined(SEGTRI_MODE_CLOSEST)
+    // The records of the closest hits, in a loop that is not unrolled:
+    // segtri_intersect written out K times made the kernel's first
+    // compilation four times slower (BENCHMARKS.md). It reads only `chosen`
+    // and the input: indexing the pass's arrays with a variable would move
+    // them from registers to memory.
+    uint chosen[K];
+    [[unroll]] for (uint k = 0u; k < K; ++k) {
+        chosen[k] = best[k];
+    }
+    [[dont_unroll]] for (uint k = 0u; k < K; ++k) {
+        uint i = first + k * SEGTRI_WORKGROUP_SIZE;
+        if (i < a_end) {
             // (An if, not ?:, which this glslang compiles to an invalid OpStore between the block and function struct types.)
             SegTriRecord h = segtri_no_hit(SEGTRI_KIND_DISJOINT);
             if (accumulate) {
                 h = closest[i];
             }
-            if (best[k] != NO_TRIANGLE) {
-                uint j = best[k];
-                SegTriRecord mine = segtri_intersect(p0[k], p1[k], tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
+            uint j = chosen[k];
+            if (j != NO_TRIANGLE) {
+                vec3 q0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
+                vec3 q1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
+                SegTriRecord mine = segtri_intersect(q0, q1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
                 mine.seg = pc.a_first + i;
                 mine.tri = pc.b_first + j;
                 // Earlier tiles hold smaller triangle indices: they keep ties.
@@ -247,9 +266,6 @@ void main()
                 }
             }
             closest[i] = h;
-#elif defined(SEGTRI_MODE_ANY)
-            any_hit[i] = found[k] ? 1u : 0u;
-#endif
         }
     }
 #endif
