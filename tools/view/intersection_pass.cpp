@@ -3,7 +3,6 @@
 #include "example_engine.hpp" // example::Engine::barrier
 
 #include <algorithm>
-#include <cstdio>
 #include <cstring>
 
 namespace vkisect::view {
@@ -33,38 +32,38 @@ IntersectionPass::IntersectionPass(ViewerDevice& device, vkisect::Context& conte
     : device_(device), scene_(scene), recorder_(context)
 {
     using Memory = GpuBuffer::Memory;
-    VkDeviceSize upload = 0;
-    auto input = [&](VkDeviceSize bytes) {
-        upload += bytes;
-        return GpuBuffer(device, bytes, input_usage, Memory::device_local);
+    struct Input {
+        GpuBuffer* buffer;
+        const void* data;
+        VkDeviceSize bytes;
     };
+    std::vector<Input> inputs;
     uint64_t elements = 0;
     if (scene.three_d) {
-        segments_ = input(scene.segments.size() * sizeof(Segment3D));
-        triangles_ = input(scene.triangles.size() * sizeof(Triangle3D));
+        inputs = {{&segments_, scene.segments.data(), scene.segments.size() * sizeof(Segment3D)},
+                  {&triangles_, scene.triangles.data(), scene.triangles.size() * sizeof(Triangle3D)}};
         closest_ = GpuBuffer(device, scene.segments.size() * sizeof(SegTriHit), output_usage, Memory::device_local);
         elements = scene.segments.size();
     } else {
-        a_ = input(scene.a.size() * sizeof(Segment2D));
+        inputs = {{&a_, scene.a.data(), scene.a.size() * sizeof(Segment2D)}};
         if (!scene.self) {
-            b_ = input(scene.b.size() * sizeof(Segment2D));
+            inputs.push_back({&b_, scene.b.data(), scene.b.size() * sizeof(Segment2D)});
         }
         elements = scene.a.size() + scene.b.size();
     }
-    staging_.emplace(device, upload, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, Memory::host_visible);
-    auto* out = static_cast<unsigned char*>(staging_->mapped());
-    auto put = [&](const void* data, size_t bytes) {
-        if (bytes != 0) {
-            std::memcpy(out, data, bytes);
+    VkDeviceSize upload_bytes = 0;
+    for (const Input& in : inputs) {
+        upload_bytes += in.bytes;
+    }
+    staging_.emplace(device, upload_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, Memory::host_visible);
+    VkDeviceSize offset = 0;
+    for (const Input& in : inputs) {
+        *in.buffer = GpuBuffer(device, in.bytes, input_usage, Memory::device_local);
+        if (in.bytes != 0) {
+            std::memcpy(static_cast<unsigned char*>(staging_->mapped()) + offset, in.data, in.bytes);
+            uploads_.push_back({in.buffer->handle(), VkBufferCopy{offset, 0, in.bytes}});
         }
-        out += bytes;
-    };
-    if (scene.three_d) {
-        put(scene.segments.data(), scene.segments.size() * sizeof(Segment3D));
-        put(scene.triangles.data(), scene.triangles.size() * sizeof(Triangle3D));
-    } else {
-        put(scene.a.data(), scene.a.size() * sizeof(Segment2D));
-        put(scene.b.data(), scene.b.size() * sizeof(Segment2D));
+        offset += in.bytes;
     }
 
     capacity_ = uint32_t(std::clamp<uint64_t>(first_hits_per_element * elements, min_capacity, max_capacity()));
@@ -91,13 +90,8 @@ uint32_t IntersectionPass::max_capacity() const
 void IntersectionPass::record(VkCommandBuffer cb)
 {
     if (staging_) {
-        VkDeviceSize offset = 0;
-        for (const GpuBuffer* target : {&a_, &b_, &segments_, &triangles_}) {
-            if (target->handle() != VK_NULL_HANDLE && target->size() != 0) {
-                VkBufferCopy copy{offset, 0, target->size()};
-                vkCmdCopyBuffer(cb, staging_->handle(), target->handle(), 1, &copy);
-                offset += target->size();
-            }
+        for (const auto& [target, region] : uploads_) {
+            vkCmdCopyBuffer(cb, staging_->handle(), target, 1, &region);
         }
         const VkDrawIndirectCommand quad{6, 0, 0, 0}; // one quad; the instance count is copied from the counter
         vkCmdUpdateBuffer(cb, overlap_draw_.handle(), 0, sizeof quad, &quad);
@@ -148,6 +142,7 @@ IntersectionPass::Outcome IntersectionPass::finish()
 {
     recorder_.reset();
     staging_.reset();
+    uploads_.clear();
     HitCounter c;
     std::memcpy(&c, counter_readback_.mapped(), sizeof c);
     Outcome o;

@@ -21,6 +21,7 @@
 
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace vkisect::view {
@@ -63,6 +64,7 @@ private:
     vkisect::Recorder recorder_;
     GpuBuffer a_, b_, segments_, triangles_;   // inputs
     std::optional<GpuBuffer> staging_;         // their upload, until the first finish()
+    std::vector<std::pair<VkBuffer, VkBufferCopy>> uploads_; // from staging_ into the inputs
     GpuBuffer hits_, counter_, closest_, overlap_draw_, counter_readback_;
     uint32_t capacity_ = 0;
     uint32_t stored_ = 0;

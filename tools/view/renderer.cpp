@@ -154,19 +154,19 @@ Renderer::Renderer(const ViewerDevice& device, VkFormat colour_format, VkImageLa
     alloc.pSetLayouts = layouts.data();
     check(vkAllocateDescriptorSets(device_, &alloc, sets_.data()), "vkAllocateDescriptorSets");
 
-    const bool depth = true;
+    using enum Depth;
     pipelines_[segments_2d] = make_pipeline(view_segments2d_vert, sizeof view_segments2d_vert, view_flat_frag,
-                                            sizeof view_flat_frag, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, !depth);
+                                            sizeof view_flat_frag, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, off);
     pipelines_[overlaps_2d] = make_pipeline(view_overlaps_vert, sizeof view_overlaps_vert, view_flat_frag,
-                                            sizeof view_flat_frag, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, !depth);
+                                            sizeof view_flat_frag, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, off);
     pipelines_[hits_2d] = make_pipeline(view_hits2d_vert, sizeof view_hits2d_vert, view_marker_frag,
-                                        sizeof view_marker_frag, VK_PRIMITIVE_TOPOLOGY_POINT_LIST, !depth);
+                                        sizeof view_marker_frag, VK_PRIMITIVE_TOPOLOGY_POINT_LIST, off);
     pipelines_[mesh_3d] = make_pipeline(view_mesh_vert, sizeof view_mesh_vert, view_mesh_frag, sizeof view_mesh_frag,
-                                        VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, depth);
+                                        VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, tested);
     pipelines_[segments_3d] = make_pipeline(view_segments3d_vert, sizeof view_segments3d_vert, view_flat_frag,
-                                            sizeof view_flat_frag, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, depth);
+                                            sizeof view_flat_frag, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, tested);
     pipelines_[hits_3d] = make_pipeline(view_hits3d_vert, sizeof view_hits3d_vert, view_marker_frag,
-                                        sizeof view_marker_frag, VK_PRIMITIVE_TOPOLOGY_POINT_LIST, depth);
+                                        sizeof view_marker_frag, VK_PRIMITIVE_TOPOLOGY_POINT_LIST, tested);
 }
 
 Renderer::~Renderer()
@@ -181,7 +181,7 @@ Renderer::~Renderer()
 }
 
 VkPipeline Renderer::make_pipeline(const uint32_t* vertex, size_t vertex_bytes, const uint32_t* fragment,
-                                   size_t fragment_bytes, VkPrimitiveTopology topology, bool depth) const
+                                   size_t fragment_bytes, VkPrimitiveTopology topology, Depth depth) const
 {
     VkShaderModule modules[2] = {shader_module(device_, vertex, vertex_bytes),
                                  shader_module(device_, fragment, fragment_bytes)};
@@ -212,8 +212,9 @@ VkPipeline Renderer::make_pipeline(const uint32_t* vertex, size_t vertex_bytes, 
     multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
     VkPipelineDepthStencilStateCreateInfo depth_state{};
     depth_state.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
-    depth_state.depthTestEnable = depth ? VK_TRUE : VK_FALSE;
-    depth_state.depthWriteEnable = depth && topology != VK_PRIMITIVE_TOPOLOGY_POINT_LIST ? VK_TRUE : VK_FALSE;
+    const bool tested = depth == Depth::tested;
+    depth_state.depthTestEnable = tested ? VK_TRUE : VK_FALSE;
+    depth_state.depthWriteEnable = tested && topology != VK_PRIMITIVE_TOPOLOGY_POINT_LIST ? VK_TRUE : VK_FALSE;
     depth_state.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
     VkPipelineColorBlendAttachmentState blend_attachment{};
     blend_attachment.colorWriteMask =

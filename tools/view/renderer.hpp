@@ -48,8 +48,10 @@ private:
     enum Pipeline { segments_2d, overlaps_2d, hits_2d, mesh_3d, segments_3d, hits_3d, pipeline_count };
     enum Set { set_a, set_b, set_hits, set_segments, set_triangles, set_closest, set_count };
 
+    // 3D pipelines test depth (and write it, except for point sprites); 2D ones draw in order.
+    enum class Depth { off, tested };
     VkPipeline make_pipeline(const uint32_t* vertex, size_t vertex_bytes, const uint32_t* fragment,
-                             size_t fragment_bytes, VkPrimitiveTopology topology, bool depth) const;
+                             size_t fragment_bytes, VkPrimitiveTopology topology, Depth depth) const;
 
     VkDevice device_ = VK_NULL_HANDLE;
     VkRenderPass render_pass_ = VK_NULL_HANDLE;
