@@ -22,6 +22,12 @@ namespace vkisect::detail {
 // (SEG2D_A_PER_INVOCATION, SEGTRI_A_PER_INVOCATION; set in host/CMakeLists.txt).
 inline constexpr uint32_t seg2d_a_per_invocation = VKISECT_SEG2D_A_PER_INVOCATION;
 inline constexpr uint32_t segtri_a_per_invocation = VKISECT_SEGTRI_A_PER_INVOCATION;
+// Mesa 22.3's llvmpipe returned wrong counts for a kernel holding 40 or more
+// A elements per invocation in a private array, with spirv-val and the
+// validation layer silent; the GPU tests compare every kernel with the C++
+// reference at the values built.
+static_assert(seg2d_a_per_invocation >= 1 && seg2d_a_per_invocation < 40, "see the Mesa 22.3 note above");
+static_assert(segtri_a_per_invocation >= 1 && segtri_a_per_invocation < 40, "see the Mesa 22.3 note above");
 
 // Workgroups of the finish kernels: a grid of 65536 invocations that steps
 // through the stored hits (shaders/common/hit_finish.glsl).
