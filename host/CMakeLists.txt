@@ -29,7 +29,7 @@ target_compile_definitions(vkisect PRIVATE VK_NO_PROTOTYPES)
 set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
-# A elements each invocation of the count kernels holds in registers
+# A elements each invocation of the count, fill, closest and any kernels holds in registers
 # (BENCHMARKS.md: the variants measured). Mesa 22.3's llvmpipe miscompiled
 # 40 or more; the tests check the kernels at the value built.
 set(VKISECT_SEG2D_A_PER_INVOCATION 16 CACHE STRING "A segments per invocation of the 2D count and fill kernels")

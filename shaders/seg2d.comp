@@ -58,7 +58,8 @@ layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; /
 // two passes below llvmpipe's loop-iteration cap, pair_tiling.hpp):
 //  1. every pair, without branches in the test: the pairs whose lines meet
 //     (d != 0) are counted, or their B index stored in B order; segments that
-//     saw a d == 0 pair are flagged;
+//     saw a d == 0 pair of the query are flagged (in a self query, a segment
+//     against itself is not one);
 //  2. only invocations with a flag (none on general-position input): count
 //     adds the d == 0 hits of flagged segments (seg2d_parallel_meet); fill
 //     stores a flagged segment's whole list again, d == 0 hits included, over
@@ -77,12 +78,18 @@ const uint K = SEG2D_A_PER_INVOCATION;
 #if defined(SEG2D_MODE_COUNT)
 #define SEG2D_RECORD_MEETING(k, j, meets) n[k] += (meets) ? 1u : 0u
 #else
-#define SEG2D_RECORD_MEETING(k, j, meets)                      \
-    if (meets) {                                               \
-        if (out_index[k] < pc.out_capacity) {                  \
-            hits[out_index[k]].b = pc.b_first + (j);           \
-        }                                                      \
-        ++out_index[k];                                        \
+// Stores B index b at out_index and advances it; an index at or past the
+// capacity is counted, not stored.
+void store_hit_index(inout uint out_index, uint b)
+{
+    if (out_index < pc.out_capacity) {
+        hits[out_index].b = b;
+    }
+    ++out_index;
+}
+#define SEG2D_RECORD_MEETING(k, j, meets) \
+    if (meets) {                          \
+        store_hit_index(out_index[k], pc.b_first + (j)); \
     }
 #endif
 #define SEG2D_FIRST_PASS(LOOP_CONDITION, WANTED)                                    \
@@ -93,7 +100,7 @@ const uint K = SEG2D_A_PER_INVOCATION;
             precise vec2 qp = b.xy - seg[k].xy;                                     \
             Seg2DCrossing c = seg2d_crossing(r[k], s, qp);                          \
             SEG2D_RECORD_MEETING(k, j, (WANTED) && seg2d_crossing_meets(c, a_ray)); \
-            parallel_seen[k] = parallel_seen[k] || c.d == 0.0f;                     \
+            parallel_seen[k] = parallel_seen[k] || ((WANTED) && c.d == 0.0f);       \
         }                                                                           \
     }
 
@@ -118,7 +125,8 @@ void main()
 #endif
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEG2D_WORKGROUP_SIZE;
-        // Elements past the end are NaN: they meet nothing and see no d == 0.
+        // Elements past the end are NaN: they meet nothing and see no d == 0
+        // (their results are never written, whatever a device makes of NaN).
         vec4 a = vec4(uintBitsToFloat(0x7fc00000u));
         if (i < a_end) {
             a = seg_a[i];
@@ -133,7 +141,8 @@ void main()
 #if defined(SEG2D_MODE_COUNT)
         n[k] = 0u;
 #else
-        out_start[k] = i < a_end ? counts[i] - pc.out_base : 0u;
+        // Past the end: at the capacity, so that nothing is ever stored.
+        out_start[k] = i < a_end ? counts[i] - pc.out_base : pc.out_capacity;
         out_index[k] = out_start[k];
 #endif
     }
@@ -159,15 +168,12 @@ void main()
             precise vec2 qp = b.xy - seg[k].xy;
             bool wanted = parallel_seen[k] && j >= j_min[k];
             Seg2DCrossing c = seg2d_crossing(r[k], s, qp);
-            bool parallel_hit = wanted && c.d == 0.0f && seg2d_parallel_meet(seg[k].xy, r[k], rr[k], b.zw, s, ss, qp, a_ray);
+            bool parallel_hit = wanted && c.d == 0.0f && seg2d_parallel_meet(seg[k].xy, r[k], rr[k], b.xy, b.zw, s, ss, qp, a_ray);
 #if defined(SEG2D_MODE_COUNT)
             n[k] += parallel_hit ? 1u : 0u;
 #else
             if (parallel_hit || (wanted && seg2d_crossing_meets(c, a_ray))) {
-                if (out_index[k] < pc.out_capacity) {
-                    hits[out_index[k]].b = pc.b_first + j;
-                }
-                ++out_index[k];
+                store_hit_index(out_index[k], pc.b_first + j);
             }
 #endif
         }

@@ -87,6 +87,18 @@ vec3 tri_vertex(uint j, uint k)
 const uint K = SEGTRI_A_PER_INVOCATION;
 const uint NO_TRIANGLE = 0xffffffffu;
 
+#if defined(SEGTRI_MODE_FILL)
+// Stores triangle index t at out_index and advances it; an index at or past
+// the capacity is counted, not stored.
+void store_hit_index(inout uint out_index, uint t)
+{
+    if (out_index < pc.out_capacity) {
+        hits[out_index].tri = t;
+    }
+    ++out_index;
+}
+#endif
+
 void main()
 {
     uint a_end = pair_a_end();
@@ -112,7 +124,8 @@ void main()
 #endif
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEGTRI_WORKGROUP_SIZE;
-        // Segments past the end are NaN: they hit nothing and need no full test.
+        // Segments past the end are NaN: they hit nothing (their results are
+        // never written, whatever a device makes of NaN).
         p0[k] = vec3(uintBitsToFloat(0x7fc00000u));
         p1[k] = p0[k];
         if (i < a_end) {
@@ -125,7 +138,8 @@ void main()
 #if defined(SEGTRI_MODE_COUNT)
         n[k] = 0u;
 #elif defined(SEGTRI_MODE_FILL)
-        out_start[k] = i < a_end ? counts[i] - pc.out_base : 0u;
+        // Past the end: at the capacity, so that nothing is ever stored.
+        out_start[k] = i < a_end ? counts[i] - pc.out_base : pc.out_capacity;
         out_index[k] = out_start[k];
 #elif defined(SEGTRI_MODE_CLOSEST)
         best[k] = NO_TRIANGLE;
@@ -157,10 +171,7 @@ void main()
             n[k] += hit ? 1u : 0u;
 #elif defined(SEGTRI_MODE_FILL)
             if (hit) {
-                if (out_index[k] < pc.out_capacity) {
-                    hits[out_index[k]].tri = pc.b_first + j;
-                }
-                ++out_index[k];
+                store_hit_index(out_index[k], pc.b_first + j);
             }
 #elif defined(SEGTRI_MODE_CLOSEST)
             // Strictly closer: at equal r the earlier (smaller) index stays.
@@ -215,10 +226,7 @@ void main()
             }
 #if defined(SEGTRI_MODE_FILL)
             if (hit) {
-                if (out_index[k] < pc.out_capacity) {
-                    hits[out_index[k]].tri = pc.b_first + j;
-                }
-                ++out_index[k];
+                store_hit_index(out_index[k], pc.b_first + j);
             }
 #endif
         }

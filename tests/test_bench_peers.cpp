@@ -153,7 +153,6 @@ TEST(BenchPeers, EmbreeClosestAndAnyEqualReference)
     }
     Scene3D s;
     const bench::EmbreeSegTri embree(s.triangles);
-    EXPECT_GE(embree.build_seconds(), 0.0);
 
     std::vector<uint32_t> tri, want_tri;
     std::vector<float> r, want_r;

@@ -221,6 +221,53 @@ TEST_F(RecordTest, ElementCountsComeFromABufferAtExecution)
     EXPECT_GT(std::count_if(want.begin(), want.end(), [](uint32_t n) { return n > 0; }), 10);
 }
 
+// Hits with the A count read from a buffer, smaller than the recorded
+// maximum, and tiles of 64 A elements: the tiles past the count have no A
+// element, and their finish pass must leave the earlier tiles' records alone.
+TEST_F(RecordTest, HitsOfTilesPastACountFromABufferLeaveEarlierRecordsAlone)
+{
+    QueryOptions tiling;
+    tiling.max_pairs_per_dispatch = 64 * 64; // 64 A x 64 B per tile
+    const uint32_t used = 100;
+
+    std::vector<Segment3D> s = tools::uniform_segments3d(300, 8, 0.5f);
+    std::vector<Triangle3D> t = tools::uniform_triangles(200, 9, 0.3f);
+    std::vector<SegTriHit> want3 = make_cpu_segtri()->hits({std::span(s).first(used), t, false});
+    ASSERT_GT(want3.size(), 20u);
+    GpuBuffer sb = buffer_of<Segment3D>(s), tb = buffer_of<Triangle3D>(t), ns = filled(4, 0);
+    *ns.as<uint32_t>() = used;
+    const uint32_t capacity3 = static_cast<uint32_t>(want3.size() + 10);
+    GpuBuffer hits3 = filled(capacity3 * sizeof(SegTriHit), 0), counter3 = filled(sizeof(HitCounter), 0);
+    SegTriBuffers in3{span(sb), {uint32_t(s.size()), span(ns)}, span(tb), {uint32_t(t.size()), std::nullopt}, false};
+
+    std::vector<Segment2D> a = tools::uniform_segments(300, 10, 0.35f);
+    std::vector<Segment2D> b = tools::uniform_segments(200, 11, 0.35f);
+    std::vector<Hit2D> want2 = make_cpu_seg2d()->hits(Seg2DQuery::between(std::span(a).first(used), b));
+    ASSERT_GT(want2.size(), 20u);
+    GpuBuffer ab = buffer_of<Segment2D>(a), bb = buffer_of<Segment2D>(b), na = filled(4, 0);
+    *na.as<uint32_t>() = used;
+    const uint32_t capacity2 = static_cast<uint32_t>(want2.size() + 10);
+    GpuBuffer hits2 = filled(capacity2 * sizeof(Hit2D), 0), counter2 = filled(sizeof(HitCounter), 0);
+    Seg2DBuffers in2{span(ab), {uint32_t(a.size()), span(na)}, span(bb), {uint32_t(b.size()), std::nullopt}, false, false};
+
+    Recorder recorder(context(), tiling);
+    context().impl().submit_and_wait([&](VkCommandBuffer cb) {
+        recorder.segtri_hits(cb, in3, span(hits3), capacity3, span(counter3));
+        recorder.seg2d_hits(cb, in2, span(hits2), capacity2, span(counter2));
+    });
+    recorder.reset();
+
+    ASSERT_EQ(read<HitCounter>(counter3, 1)[0].hits, want3.size());
+    std::vector<SegTriHit> got3 = read<SegTriHit>(hits3, want3.size());
+    std::sort(got3.begin(), got3.end(),
+              [](const SegTriHit& x, const SegTriHit& y) { return x.seg != y.seg ? x.seg < y.seg : x.tri < y.tri; });
+    expect_same_segtri_hits(got3, want3, s, t, "3D hits");
+    ASSERT_EQ(read<HitCounter>(counter2, 1)[0].hits, want2.size());
+    std::vector<Hit2D> got2 = read<Hit2D>(hits2, want2.size());
+    std::sort(got2.begin(), got2.end(), [](const Hit2D& x, const Hit2D& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+    expect_same_hits(got2, want2, a, "2D hits");
+}
+
 TEST_F(RecordTest, HitOverflowIsCountedNotWrittenPastTheCapacity)
 {
     std::vector<Segment3D> s = tools::uniform_segments3d(400, 6, 0.5f);

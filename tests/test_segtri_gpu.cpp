@@ -115,29 +115,46 @@ TEST_F(SegTriGpu, RejectsNonFiniteInputBeforeDispatch)
 }
 
 // As in 2D: a triangle set longer than lavapipe's loop-iteration cap is
-// processed completely, with both passes of the per-segment kernels (every
-// other triangle is degenerate, collinear with the segments, so it needs
-// the full test). 600 segments: more than one workgroup, the last partly empty.
+// processed completely, with both passes of the per-segment kernels. Every
+// other triangle is degenerate (collinear with the segments, so it needs the
+// full test), the rest cross the segments; then the same with only the last
+// triangle a hit, so that closest and any must reach the end of both passes.
+// 1100 segments: more than one workgroup (64 x 16), the last partly empty.
 TEST_F(SegTriGpu, LongTriangleSetsAreProcessedCompletely)
 {
-    std::vector<Segment3D> segments(600, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1});
+    std::vector<Segment3D> segments(1100, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1});
+    const Triangle3D crossing{0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const Triangle3D collinear{0.25f, 0.25f, -0.5f, 0.25f, 0.25f, 0.5f, 0.25f, 0.25f, 0};
     std::vector<Triangle3D> triangles(70000);
     for (size_t j = 0; j < triangles.size(); ++j) {
-        triangles[j] = j % 2 == 0 ? Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0}
-                                  : Triangle3D{0.25f, 0.25f, -0.5f, 0.25f, 0.25f, 0.5f, 0.25f, 0.25f, 0};
+        triangles[j] = j % 2 == 0 ? crossing : collinear;
     }
-    SegTriQuery q{segments, triangles};
     auto gpu = make_gpu_segtri(context());
+    SegTriQuery q{segments, triangles};
     EXPECT_EQ(gpu->count(q), std::vector<uint32_t>(segments.size(), 70000));
     EXPECT_EQ(gpu->any(q), std::vector<uint32_t>(segments.size(), 1));
     // The degenerate triangles meet the segment from r = 0.25; the first of them (index 1) is closest.
-    std::vector<SegTriHit> closest = gpu->closest(q);
-    ASSERT_EQ(closest.size(), segments.size());
-    for (const SegTriHit& h : closest) {
+    for (const SegTriHit& h : gpu->closest(q)) {
         EXPECT_EQ(h.kind, SegTriKind::degenerate);
         EXPECT_EQ(h.tri, 1u);
         EXPECT_EQ(h.r, 0.25f);
     }
+
+    // Only the last triangle is hit; every other one is degenerate (needing
+    // the full test) or away from the segments.
+    const Triangle3D away{5, 5, 0, 6, 5, 0, 5, 6, 0};
+    const Triangle3D away_degenerate{5, 5, -0.5f, 5, 5, 0.5f, 5, 5, 0};
+    for (size_t j = 0; j + 1 < triangles.size(); ++j) {
+        triangles[j] = j % 2 == 0 ? away : away_degenerate;
+    }
+    triangles.back() = crossing;
+    EXPECT_EQ(gpu->count(q), std::vector<uint32_t>(segments.size(), 1));
+    EXPECT_EQ(gpu->any(q), std::vector<uint32_t>(segments.size(), 1));
+    for (const SegTriHit& h : gpu->closest(q)) {
+        EXPECT_EQ(h.kind, SegTriKind::inside);
+        EXPECT_EQ(h.tri, triangles.size() - 1);
+    }
+    EXPECT_EQ(gpu->hits(q).size(), segments.size());
 }
 
 TEST_F(SegTriGpu, EmptyInputs)

@@ -52,7 +52,7 @@ enum PairBinding : uint32_t {
     bind_out = 3,     // hit records or dense kinds
     bind_a_count = 4, // uint: number of A elements of the query
     bind_b_count = 5, // uint: number of B elements of the query
-    bind_counter = 6, // HitCounter (hit scan)
+    bind_counter = 6, // HitCounter (hit scan; finish kernels with PAIR_FLAG_RANGE_FROM_COUNTER)
     pair_binding_count = 7
 };
 

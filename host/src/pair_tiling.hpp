@@ -11,7 +11,7 @@ struct TilingLimits {
     uint64_t max_binding_bytes;      // maxStorageBufferRange (or lower)
     uint64_t max_workgroups_x;       // maxComputeWorkGroupCount[0]
     uint64_t max_pairs_per_dispatch; // bounds one dispatch's duration
-    uint64_t workgroup_size;         // invocations per workgroup (one A element each)
+    uint64_t workgroup_size;         // fewest A elements a workgroup processes (64 invocations, one each or more)
     uint64_t max_b_per_dispatch;     // loop iterations of one invocation (see below)
 };
 

@@ -11,7 +11,8 @@
 //
 // Records finished: [hit_range_begin(), hit_range_end()) of the hits binding,
 // where offsets are counts[i] - out_base:
-// - begin: the offset of the dispatch's first A element (a_begin);
+// - begin: the offset of the dispatch's first A element (a_begin), or the
+//   end when the dispatch has no A element;
 // - end: out_capacity (the host API passes the sub-range's hit count), and
 //   with PAIR_FLAG_RANGE_FROM_COUNTER no further than the HitCounter's total
 //   (the record API: the running total after this tile's scan).
@@ -23,9 +24,13 @@
 #ifndef VKISECT_HIT_FINISH_GLSL
 #define VKISECT_HIT_FINISH_GLSL
 
+uint hit_range_end();
+
 uint hit_range_begin()
 {
-    return pair_a_end() > pc.a_begin ? counts[pc.a_begin] - pc.out_base : 0u;
+    // A dispatch without A elements (a tile past a count read from a buffer)
+    // has no records: its range is empty, not the earlier tiles' records.
+    return pair_a_end() > pc.a_begin ? counts[pc.a_begin] - pc.out_base : hit_range_end();
 }
 
 uint hit_range_end()

@@ -1,8 +1,9 @@
 // vkisect: the push constants and flags shared by every pair kernel (2D and
 // 3D). Same GLSL/C++ subset and double compilation as seg2d_types.glsl.
 //
-// A pair kernel runs one invocation per element of a range of A (segments)
-// and loops over a range of B (segments or triangles). Indices i, j in the
+// A pair kernel processes a range of A (segments), one or several elements
+// per invocation, and loops over a range of B (segments or triangles) for
+// each. Indices i, j in the
 // kernel are local to the bound ranges; the fields below give their global
 // origins.
 
@@ -20,7 +21,7 @@ const uint PAIR_FLAG_RANGE_FROM_COUNTER = 32u; // finish kernels: the records en
 // Push constants of every pair kernel (std430, 32 bytes).
 struct PairDispatch {
     uint a_first;   // global index of A element 0 of the bound A range
-    uint a_begin;   // first local A index processed (one invocation per index)
+    uint a_begin;   // first local A index processed
     uint a_count;   // end of the local A indices processed (exclusive)
     uint b_first;   // global index of B element 0 of the bound B range
     uint b_count;   // B elements in this dispatch

@@ -249,7 +249,7 @@ bool seg2d_crossing_meets(Seg2DCrossing c, bool a_ray)
 // (parallel, collinear, points), branch-free: the same values and tests as
 // seg2d_intersect's d == 0 branches, from r = p1 - p0, s = q1 - q0,
 // qp = q0 - p0, rr = r.r and ss = s.s.
-bool seg2d_parallel_meet(vec2 p0, vec2 r, float rr, vec2 q1, vec2 s, float ss, vec2 qp, bool a_ray)
+bool seg2d_parallel_meet(vec2 p0, vec2 r, float rr, vec2 q0, vec2 q1, vec2 s, float ss, vec2 qp, bool a_ray)
 {
     bool a_point = r.x == 0.0f && r.y == 0.0f;
     bool b_point = s.x == 0.0f && s.y == 0.0f;
@@ -260,7 +260,7 @@ bool seg2d_parallel_meet(vec2 p0, vec2 r, float rr, vec2 q1, vec2 s, float ss, v
     precise float e1 = seg2d_dot(q1p, r);
     precise float f = -seg2d_dot(qp, s);
     // Both points: equal. A a point: on B's line, within B.
-    bool points_meet = qp.x == 0.0f && qp.y == 0.0f;
+    bool points_meet = p0.x == q0.x && p0.y == q0.y;
     bool a_point_on_b = tn == 0.0f && f >= 0.0f && f <= ss;
     // B a point: on A's line, within A.
     bool b_point_on_a = un == 0.0f && e0 >= 0.0f && (a_ray || e0 <= rr);
@@ -269,7 +269,7 @@ bool seg2d_parallel_meet(vec2 p0, vec2 r, float rr, vec2 q1, vec2 s, float ss, v
     float hi = max(e0, e1);
     float start = lo < 0.0f ? 0.0f : lo;
     float end = (!a_ray && hi > rr) ? rr : hi;
-    bool collinear_meet = un == 0.0f && start <= end;
+    bool collinear_meet = un == 0.0f && !(start > end);
     return a_point ? (b_point ? points_meet : a_point_on_b) : (b_point ? b_point_on_a : collinear_meet);
 }
 
@@ -282,7 +282,7 @@ bool seg2d_meets(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
     precise vec2 s = q1 - q0;
     precise vec2 qp = q0 - p0;
     if (seg2d_cross(r, s) == 0.0f) {
-        return seg2d_parallel_meet(p0, r, seg2d_dot(r, r), q1, s, seg2d_dot(s, s), qp, a_ray);
+        return seg2d_parallel_meet(p0, r, seg2d_dot(r, r), q0, q1, s, seg2d_dot(s, s), qp, a_ray);
     }
     return seg2d_crossing_meets(seg2d_crossing(r, s, qp), a_ray);
 }

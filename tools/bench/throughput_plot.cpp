@@ -123,7 +123,8 @@ std::string write_throughput_plot(const std::string& png_path, const std::vector
         }
     }
     if (!series.empty()) { // room around the sizes (also when there is only one)
-        gp += "set xrange [" + std::to_string(smallest / 2) + ":" + std::to_string(2 * largest) + "]\n";
+        // (at least 1: the axis is logarithmic)
+        gp += "set xrange [" + std::to_string(std::max<size_t>(1, smallest / 2)) + ":" + std::to_string(2 * largest) + "]\n";
     }
     gp += "set xlabel 'N (N x N pairs)'\nset ylabel 'pairs/s'\n";
     for (const std::string& kernel : kernels) {

@@ -164,6 +164,7 @@ int run_window(const ViewOptions& options, const ViewScene& scene)
                 device.wait_idle();
                 swapchain.recreate(size);
                 view.resize(swapchain.extent());
+                redraw = true; // the frame was not drawn: draw it on the new swapchain
                 continue;
             }
             check(vkResetFences(device.device(), 1, &f.done), "vkResetFences");
