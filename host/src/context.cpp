@@ -39,18 +39,6 @@ bool requested_validation(const ContextOptions& options)
     return env != nullptr && std::strcmp(env, "1") == 0;
 }
 
-// Lower is preferred: discrete, integrated, virtual, other, CPU.
-int type_rank(VkPhysicalDeviceType type)
-{
-    switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 4;
-    default: return 3;
-    }
-}
-
 VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                      VkDebugUtilsMessageTypeFlagsEXT,
                                                      const VkDebugUtilsMessengerCallbackDataEXT* data, void* user)
@@ -113,7 +101,7 @@ std::vector<Candidate> enumerate(detail::VulkanFunctions& vk, VkInstance instanc
         if (wanted && lower(c.info.name).find(lower(*wanted)) == std::string::npos) {
             continue;
         }
-        if (best == nullptr || type_rank(c.info.type) < type_rank(best->info.type)) {
+        if (best == nullptr || device_type_preference(c.info.type) < device_type_preference(best->info.type)) {
             best = &c;
         }
     }
@@ -222,6 +210,17 @@ uint64_t timestamp_ticks(uint64_t begin, uint64_t end, uint32_t valid_bits)
 }
 
 } // namespace
+
+int device_type_preference(VkPhysicalDeviceType type)
+{
+    switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 4;
+    default: return 3;
+    }
+}
 
 const char* to_string(VkPhysicalDeviceType type)
 {

@@ -26,6 +26,37 @@ inline void check(VkResult result, const char* what)
     }
 }
 
+// A primary command buffer from `pool`, begun for one submit.
+inline VkCommandBuffer begin_one_time_commands(VkDevice device, VkCommandPool pool)
+{
+    VkCommandBufferAllocateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    info.commandPool = pool;
+    info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    info.commandBufferCount = 1;
+    VkCommandBuffer cb = VK_NULL_HANDLE;
+    check(vkAllocateCommandBuffers(device, &info, &cb), "vkAllocateCommandBuffers");
+    VkCommandBufferBeginInfo begin{};
+    begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    check(vkBeginCommandBuffer(cb, &begin), "vkBeginCommandBuffer");
+    return cb;
+}
+
+// A debug messenger for the validation layer's warnings and errors, sent to
+// `callback` with `user`.
+inline VkDebugUtilsMessengerCreateInfoEXT validation_messenger_info(PFN_vkDebugUtilsMessengerCallbackEXT callback,
+                                                                    void* user)
+{
+    VkDebugUtilsMessengerCreateInfoEXT info{};
+    info.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
+    info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
+    info.pfnUserCallback = callback;
+    info.pUserData = user;
+    return info;
+}
+
 // A buffer with its own memory of the wanted properties.
 struct Buffer {
     VkBuffer buffer = VK_NULL_HANDLE;
@@ -46,14 +77,7 @@ public:
         app.apiVersion = VK_API_VERSION_1_1;
         const char* layer = "VK_LAYER_KHRONOS_validation";
         const char* extension = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
-        VkDebugUtilsMessengerCreateInfoEXT messenger_info{};
-        messenger_info.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
-        messenger_info.messageSeverity =
-            VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-        messenger_info.messageType =
-            VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
-        messenger_info.pfnUserCallback = on_message;
-        messenger_info.pUserData = this;
+        VkDebugUtilsMessengerCreateInfoEXT messenger_info = validation_messenger_info(on_message, this);
         VkInstanceCreateInfo info{};
         info.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
         info.pNext = validation_ ? &messenger_info : nullptr;
@@ -203,21 +227,7 @@ public:
         return buffers_.back();
     }
 
-    VkCommandBuffer begin()
-    {
-        VkCommandBufferAllocateInfo info{};
-        info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-        info.commandPool = pool_;
-        info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-        info.commandBufferCount = 1;
-        VkCommandBuffer cb = VK_NULL_HANDLE;
-        check(vkAllocateCommandBuffers(device_, &info, &cb), "vkAllocateCommandBuffers");
-        VkCommandBufferBeginInfo begin{};
-        begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-        begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        check(vkBeginCommandBuffer(cb, &begin), "vkBeginCommandBuffer");
-        return cb;
-    }
+    VkCommandBuffer begin() { return begin_one_time_commands(device_, pool_); }
 
     void submit_and_wait(VkCommandBuffer cb)
     {

@@ -1,6 +1,6 @@
 #include "viewer_device.hpp"
 
-#include "example_engine.hpp" // example::check
+#include "example_engine.hpp" // example::check, begin_one_time_commands
 
 #include <algorithm>
 #include <cctype>
@@ -13,17 +13,6 @@ namespace vkisect::view {
 using example::check;
 
 namespace {
-
-int type_rank(VkPhysicalDeviceType type)
-{
-    switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 4;
-    default: return 3;
-    }
-}
 
 bool contains_ignoring_case(std::string text, std::string part)
 {
@@ -99,8 +88,8 @@ ViewerDevice::ViewerDevice(const VulkanInstance& instance, VkSurfaceKHR surface,
             rejected += std::string(rejected.empty() ? "" : "; ") + p.deviceName + ": " + why_not;
             continue;
         }
-        if (type_rank(p.deviceType) < best_rank) {
-            best_rank = type_rank(p.deviceType);
+        if (vkisect::device_type_preference(p.deviceType) < best_rank) {
+            best_rank = vkisect::device_type_preference(p.deviceType);
             physical_ = d;
             properties_ = p;
             family_ = *family;
@@ -197,18 +186,7 @@ uint32_t ViewerDevice::device_local_type(uint32_t type_bits) const
 
 VkCommandBuffer ViewerDevice::begin_commands()
 {
-    VkCommandBufferAllocateInfo info{};
-    info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-    info.commandPool = pool_;
-    info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    info.commandBufferCount = 1;
-    VkCommandBuffer cb = VK_NULL_HANDLE;
-    check(vkAllocateCommandBuffers(device_, &info, &cb), "vkAllocateCommandBuffers");
-    VkCommandBufferBeginInfo begin{};
-    begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    check(vkBeginCommandBuffer(cb, &begin), "vkBeginCommandBuffer");
-    return cb;
+    return example::begin_one_time_commands(device_, pool_);
 }
 
 void ViewerDevice::submit_and_wait(VkCommandBuffer cb)

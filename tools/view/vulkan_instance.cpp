@@ -1,6 +1,6 @@
 #include "vulkan_instance.hpp"
 
-#include "example_engine.hpp" // example::check
+#include "example_engine.hpp" // example::check, validation_messenger_info
 
 #include <cstdio>
 #include <cstring>
@@ -42,14 +42,7 @@ VulkanInstance::VulkanInstance(bool validation, const std::vector<const char*>& 
     app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
     app.pApplicationName = "vkisect-view";
     app.apiVersion = VK_API_VERSION_1_1;
-    VkDebugUtilsMessengerCreateInfoEXT messenger_info{};
-    messenger_info.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
-    messenger_info.messageSeverity =
-        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    messenger_info.messageType =
-        VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
-    messenger_info.pfnUserCallback = on_message;
-    messenger_info.pUserData = this;
+    VkDebugUtilsMessengerCreateInfoEXT messenger_info = example::validation_messenger_info(on_message, this);
     VkInstanceCreateInfo info{};
     info.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
     info.pNext = validation ? &messenger_info : nullptr; // also covers vkCreateInstance and vkDestroyInstance

@@ -37,6 +37,11 @@ struct DeviceInfo {
 
 const char* to_string(VkPhysicalDeviceType type);
 
+// How vkisect ranks device types when it chooses a device (lower is
+// preferred): discrete 0, integrated 1, virtual 2, other 3, CPU 4. For
+// engines and tools that pick their own device the same way.
+int device_type_preference(VkPhysicalDeviceType type);
+
 // Vulkan objects an engine already owns, lent to a Context. vkisect uses them
 // and never destroys them; they must outlive the Context.
 //
