@@ -21,7 +21,8 @@ if(VKISECT_BENCH_HAVE_MARCH_NATIVE)
 endif()
 set_source_files_properties(peers_loop.cpp PROPERTIES COMPILE_OPTIONS "${vkisect_bench_loop_flags}")
 
-# Optional peers: compiled in when the package is found, stubs otherwise.
+# Optional peers: compiled in when the package is found; otherwise the bench
+# reports them as skipped (have_cgal(), have_embree() are false).
 find_package(CGAL CONFIG QUIET)
 if(CGAL_FOUND)
   # CGAL 5 is header-only (it brings GMP and MPFR). An imported target's

@@ -1,5 +1,6 @@
 // The CGAL peer: every 2D pair decided by CGAL's filtered exact predicates.
-// Built with the stub below when CMake does not find CGAL.
+// Without CGAL (CMake did not find it), the definitions at the end only
+// report that: have_cgal() is false and cgal_seg2d_count throws.
 #include "peers.hpp"
 #include "peers_parallel.hpp"
 

@@ -1,5 +1,6 @@
 // The Embree peer: the triangles in an Embree 3 BVH, one ray per segment.
-// Built with the stub below when CMake does not find Embree 3.
+// Without Embree 3 (CMake did not find it), the definitions at the end only
+// report that: have_embree() is false and EmbreeSegTri throws.
 #include "peers.hpp"
 #include "peers_parallel.hpp"
 
