@@ -14,6 +14,7 @@
 #include "first_query_latency.hpp"
 #include "gbench_json.hpp"
 #include "machine_info.hpp"
+#include "peers.hpp"
 #include "report_table.hpp"
 #include "throughput_plot.hpp"
 
@@ -142,6 +143,13 @@ int main(int argc, char** argv)
         Context context(context_options);
         const MachineInfo machine = describe_machine();
         print_header(stdout, context.device(), machine, command_line(argc, argv));
+        // The optional peers are found at build time; say which this build lacks.
+        if (!have_cgal()) {
+            std::printf("peers:   cgal skipped (built without CGAL: install libcgal-dev and rebuild)\n");
+        }
+        if (!have_embree()) {
+            std::printf("peers:   embree skipped (built without Embree 3: install libembree-dev and rebuild)\n");
+        }
         std::fflush(stdout);
 
         const SuiteResults results = run_suite(context, options, stderr);
