@@ -11,7 +11,7 @@ packages=(
   glslang-tools spirv-tools                                   # shader compiler (build time)
   libglm-dev libcli11-dev libfast-float-dev libgtest-dev
   gnuplot-nox                                                 # vkisect-bench --plot
-  libglfw3-dev libstb-dev xvfb                                # vkisect-view: window, PNG screenshots; its window test
+  libglfw3-dev libstb-dev xvfb xauth                          # vkisect-view: window, PNG screenshots; its window test (xvfb-run needs xauth)
   libcgal-dev libembree-dev                                   # optional: vkisect-bench's CGAL and Embree baselines
 )
 missing=()
