@@ -222,11 +222,12 @@ namespace {
 // lavapipe stops an invocation's loops after 65535 iterations in all; a B
 // set longer than that must still be counted completely (it is tiled). Half
 // of B crosses A and half overlaps it (collinear), so the count kernel's
-// second pass (d == 0 pairs) runs over every B tile too. 1100 A elements:
-// more than one workgroup of the count kernel, the last one partly empty.
+// second pass (d == 0 pairs) runs over every B tile too. 2100 A elements:
+// more than one workgroup of the count kernel (64 x 32 elements), the last
+// one partly empty.
 TEST_F(Seg2DGpu, LongBSetsAreCountedCompletely)
 {
-    std::vector<Segment2D> a(1100, Segment2D{0, 0, 2, 2});
+    std::vector<Segment2D> a(2100, Segment2D{0, 0, 2, 2});
     std::vector<Segment2D> b(70000);
     for (size_t j = 0; j < b.size(); ++j) {
         b[j] = j % 2 == 0 ? Segment2D{0, 2, 2, 0} : Segment2D{1, 1, 3, 3};

@@ -119,10 +119,11 @@ TEST_F(SegTriGpu, RejectsNonFiniteInputBeforeDispatch)
 // other triangle is degenerate (collinear with the segments, so it needs the
 // full test), the rest cross the segments; then the same with only the last
 // triangle a hit, so that closest and any must reach the end of both passes.
-// 1100 segments: more than one workgroup (64 x 16), the last partly empty.
+// 2100 segments: more than one workgroup of each kernel (64 x 32 elements
+// for count, 64 x 16 for the others), the last partly empty.
 TEST_F(SegTriGpu, LongTriangleSetsAreProcessedCompletely)
 {
-    std::vector<Segment3D> segments(1100, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1});
+    std::vector<Segment3D> segments(2100, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1});
     const Triangle3D crossing{0, 0, 0, 1, 0, 0, 0, 1, 0};
     const Triangle3D collinear{0.25f, 0.25f, -0.5f, 0.25f, 0.25f, 0.5f, 0.25f, 0.25f, 0};
     std::vector<Triangle3D> triangles(70000);

@@ -18,25 +18,34 @@
 
 namespace vkisect::detail {
 
-// A elements per invocation of the kernels that hold several
-// (SEG2D_A_PER_INVOCATION, SEGTRI_A_PER_INVOCATION; set in host/CMakeLists.txt).
+// A elements per invocation of the kernels that hold several: the count
+// kernels' and the others' (SEG2D_A_PER_INVOCATION, SEGTRI_A_PER_INVOCATION
+// of each kernel; set in host/CMakeLists.txt).
+inline constexpr uint32_t seg2d_count_a_per_invocation = VKISECT_SEG2D_COUNT_A_PER_INVOCATION;
 inline constexpr uint32_t seg2d_a_per_invocation = VKISECT_SEG2D_A_PER_INVOCATION;
+inline constexpr uint32_t segtri_count_a_per_invocation = VKISECT_SEGTRI_COUNT_A_PER_INVOCATION;
 inline constexpr uint32_t segtri_a_per_invocation = VKISECT_SEGTRI_A_PER_INVOCATION;
 // Mesa 22.3's llvmpipe returned wrong counts for a kernel holding 40 or more
 // A elements per invocation in a private array, with spirv-val and the
 // validation layer silent; the GPU tests compare every kernel with the C++
 // reference at the values built.
-static_assert(seg2d_a_per_invocation >= 1 && seg2d_a_per_invocation < 40, "see the Mesa 22.3 note above");
-static_assert(segtri_a_per_invocation >= 1 && segtri_a_per_invocation < 40, "see the Mesa 22.3 note above");
+constexpr bool below_mesa_22_3_miscompile(uint32_t per_invocation)
+{
+    return per_invocation >= 1 && per_invocation < 40;
+}
+static_assert(below_mesa_22_3_miscompile(seg2d_count_a_per_invocation), "see the Mesa 22.3 note above");
+static_assert(below_mesa_22_3_miscompile(seg2d_a_per_invocation), "see the Mesa 22.3 note above");
+static_assert(below_mesa_22_3_miscompile(segtri_count_a_per_invocation), "see the Mesa 22.3 note above");
+static_assert(below_mesa_22_3_miscompile(segtri_a_per_invocation), "see the Mesa 22.3 note above");
 
 // Workgroups of the finish kernels: a grid of 65536 invocations that steps
 // through the stored hits (shaders/common/hit_finish.glsl).
 inline constexpr uint32_t finish_groups = 1024;
 
-inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_a_per_invocation};
+inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation};
 inline const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
 inline const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
-inline const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_a_per_invocation};
+inline const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_count_a_per_invocation};
 inline const PairKernel segtri_fill_kernel{4, segtri_fill_spv, 64 * segtri_a_per_invocation};
 inline const PairKernel segtri_pairs_kernel{5, segtri_pairs_spv};
 inline const PairKernel segtri_closest_kernel{6, segtri_closest_spv, 64 * segtri_a_per_invocation};
