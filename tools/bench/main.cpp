@@ -6,13 +6,14 @@
 // (throughput_plot.hpp).
 //
 //   vkisect-bench [--sizes 1024,4096,16384] [--repeat R] [--filter REGEX] [--device NAME]
-//                 [--json OUT.json] [--plot OUT.png] [--latency] [--list]
+//                 [--json OUT.json] [--plot OUT.png] [--latency] [--lavapipe-bits 128|256|512] [--list]
 //
 // Exit status 0 when every vkisect result equals the reference, 1 when one
 // differs or a query fails (validation messages included), 2 on bad usage.
 #include "benchmark_suite.hpp"
 #include "first_query_latency.hpp"
 #include "gbench_json.hpp"
+#include "lavapipe_vector_width.hpp"
 #include "machine_info.hpp"
 #include "peers.hpp"
 #include "report_table.hpp"
@@ -84,6 +85,7 @@ int main(int argc, char** argv)
     std::string plot_path;
     bool latency = false;
     bool list = false;
+    unsigned lavapipe_bits = 0;
     app.add_option("--sizes", sizes, "N for N x N pairs, comma-separated")
         ->delimiter(',')
         ->check(CLI::Range(size_t(1), size_t(1) << 20))
@@ -102,6 +104,12 @@ int main(int argc, char** argv)
                                         "(its .dat and .gp are written next to it)");
     app.add_flag("--latency", latency, "also measure the first query of a fresh context, Mesa's shader cache off "
                                        "and on (seg2d_count and segtri_closest, 64 x 64)");
+    app.add_option("--lavapipe-bits", lavapipe_bits,
+                   "SIMD width lavapipe compiles for (sets LP_NATIVE_VECTOR_WIDTH; lavapipe's default is 256 on "
+                   "AVX2 and AVX-512 CPUs alike), with a shader cache directory of its own unless "
+                   "MESA_SHADER_CACHE_DIR is set (Mesa 22.3's cache does not tell widths apart)")
+        ->check(CLI::IsMember(std::vector<unsigned>(std::begin(lavapipe_vector_widths),
+                                                    std::end(lavapipe_vector_widths))));
     app.add_flag("--list", list, "list the selected benchmarks' names and exit");
     app.footer(std::string("Kernels: seg2d_count, seg2d_hits, segtri_count, segtri_closest, segtri_any; "
                            "backends: gpu, cpu, loop, cgal (seg2d_count), embree (segtri_closest, segtri_any) where "
@@ -110,7 +118,8 @@ int main(int argc, char** argv)
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        const int status = app.exit(e); // prints the help, or the error and a hint
+        return status == 0 ? 0 : 2;
     }
 
     SuiteOptions options;
@@ -134,6 +143,10 @@ int main(int argc, char** argv)
         return 0;
     }
 
+    std::string lavapipe_cache;
+    if (lavapipe_bits != 0) {
+        lavapipe_cache = use_lavapipe_vector_width(lavapipe_bits); // before the first Vulkan instance
+    }
     try {
         const auto start = std::chrono::steady_clock::now();
         ContextOptions context_options;
@@ -149,6 +162,13 @@ int main(int argc, char** argv)
         }
         if (!have_embree()) {
             std::printf("peers:   embree skipped (built without Embree 3: install libembree-dev and rebuild)\n");
+        }
+        if (lavapipe_bits != 0) {
+            std::printf("lavapipe: LP_NATIVE_VECTOR_WIDTH=%u, shader cache %s%s\n", lavapipe_bits,
+                        lavapipe_cache.empty() ? "$MESA_SHADER_CACHE_DIR (kept)" : lavapipe_cache.c_str(),
+                        context.device().name.find("llvmpipe") == std::string::npos
+                            ? " (the device is not lavapipe: no effect on it)"
+                            : "");
         }
         std::fflush(stdout);
 
