@@ -25,30 +25,49 @@ struct TinyQueries {
 
     double seg2d_count(Seg2DBackend& gpu) const
     {
-        Timing t;
-        time_query(t, [&] { return gpu.count(Seg2DQuery::between(a, b)); });
-        return t.wall_seconds;
+        return timed([&] { return gpu.count(Seg2DQuery::between(a, b)); });
+    }
+    double segtri_count(SegTriBackend& gpu) const
+    {
+        return timed([&] { return gpu.count(SegTriQuery{segments, triangles, false}); });
     }
     double segtri_closest(SegTriBackend& gpu) const
     {
+        return timed([&] { return gpu.closest(SegTriQuery{segments, triangles, false}); });
+    }
+
+private:
+    template <class Query>
+    static double timed(Query&& query)
+    {
         Timing t;
-        time_query(t, [&] { return gpu.closest(SegTriQuery{segments, triangles, false}); });
+        time_query(t, query);
         return t.wall_seconds;
     }
 };
 
-// A fresh context's first and second query of each kernel: {2D first, 2D
-// second, 3D first, 3D second}.
-std::array<double, 4> first_and_second(const ContextOptions& options, const TinyQueries& queries)
+// The kernels probed, in order: each has a first and a second query below.
+constexpr std::array<const char*, 3> probed_kernels = {"seg2d_count", "segtri_count", "segtri_closest"};
+using KernelTimes = std::array<double, probed_kernels.size()>;
+
+struct FirstAndSecond {
+    KernelTimes first{};
+    KernelTimes second{};
+};
+
+// A fresh context's first and second query of each probed kernel.
+FirstAndSecond first_and_second(const ContextOptions& options, const TinyQueries& queries)
 {
     Context context(options);
     auto gpu2d = make_gpu_seg2d(context);
     auto gpu3d = make_gpu_segtri(context);
-    std::array<double, 4> t{};
-    t[0] = queries.seg2d_count(*gpu2d);
-    t[1] = queries.seg2d_count(*gpu2d);
-    t[2] = queries.segtri_closest(*gpu3d);
-    t[3] = queries.segtri_closest(*gpu3d);
+    FirstAndSecond t;
+    t.first[0] = queries.seg2d_count(*gpu2d);
+    t.second[0] = queries.seg2d_count(*gpu2d);
+    t.first[1] = queries.segtri_count(*gpu3d);
+    t.second[1] = queries.segtri_count(*gpu3d);
+    t.first[2] = queries.segtri_closest(*gpu3d);
+    t.second[2] = queries.segtri_closest(*gpu3d);
     return t;
 }
 
@@ -66,8 +85,8 @@ std::vector<FirstQueryLatency> measure_first_query_latency(const ContextOptions&
         }
     };
     const TinyQueries queries;
-    std::array<double, 4> off{};
-    std::array<double, 4> on{};
+    FirstAndSecond off;
+    FirstAndSecond on;
     try {
         setenv(cache_variable, "true", 1);
         off = first_and_second(options, queries);
@@ -79,10 +98,11 @@ std::vector<FirstQueryLatency> measure_first_query_latency(const ContextOptions&
         throw;
     }
     restore();
-    return {
-        {"seg2d_count", off[0], on[0], off[1]},
-        {"segtri_closest", off[2], on[2], off[3]},
-    };
+    std::vector<FirstQueryLatency> latencies;
+    for (size_t k = 0; k < probed_kernels.size(); ++k) {
+        latencies.push_back({probed_kernels[k], off.first[k], on.first[k], off.second[k]});
+    }
+    return latencies;
 }
 
 } // namespace vkisect::bench
