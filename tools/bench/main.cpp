@@ -103,7 +103,7 @@ int main(int argc, char** argv)
     app.add_option("--plot", plot_path, "also draw throughput against N (log-log) into this PNG with gnuplot "
                                         "(its .dat and .gp are written next to it)");
     app.add_flag("--latency", latency, "also measure the first query of a fresh context, Mesa's shader cache off "
-                                       "and on (seg2d_count and segtri_closest, 64 x 64)");
+                                       "and on (seg2d_count, segtri_count and segtri_closest, 64 x 64)");
     app.add_option("--lavapipe-bits", lavapipe_bits,
                    "SIMD width lavapipe compiles for (sets LP_NATIVE_VECTOR_WIDTH; lavapipe's default is 256 on "
                    "AVX2 and AVX-512 CPUs alike), with a shader cache directory of its own unless "
