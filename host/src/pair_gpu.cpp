@@ -263,6 +263,7 @@ void PairGpu::per_a(const PairInput& input, const PairKernel& kernel, uint64_t r
 }
 
 bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t record_bytes,
+                   const std::function<void(uint64_t tile_hits)>& on_tile_hits,
                    const std::function<void(const void* records, uint64_t count)>& on_records,
                    const QueryOptions& options)
 {
@@ -284,6 +285,7 @@ bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t r
             offsets[i] = running;
             running += counts[i];
         }
+        on_tile_hits(running);
         const uint64_t capacity = r.max_binding / record_bytes; // >= b_tile >= any one count
         uint64_t begin = 0;
         while (begin < tile.a_count) {

@@ -133,9 +133,12 @@ public:
     // the fill kernel stores each element's hits at its offset, in B order,
     // and the finish kernel completes their records; output larger than one
     // binding is filled in several A sub-ranges.
-    // on_records receives the records in (A, B-tile, B) order. Returns whether
-    // B needed several tiles (then the caller sorts by (a, b)).
+    // on_tile_hits receives each tile's number of hits once its counts are
+    // known, before its records; on_records receives the records in (A,
+    // B-tile, B) order. Returns whether B needed several tiles (then the
+    // caller sorts by (a, b)).
     bool hits(const PairInput& input, const HitKernels& kernels, uint64_t record_bytes,
+              const std::function<void(uint64_t tile_hits)>& on_tile_hits,
               const std::function<void(const void* records, uint64_t count)>& on_records, const QueryOptions& options);
 
     // The 4-byte kind of every pair: on_tile receives each tile's a_count x
@@ -145,17 +148,22 @@ public:
                const QueryOptions& options);
 
     // Typed form of hits(): appends the records to `out` as T (same layout).
+    // Each tile's records are reserved at once, so that `out` does not grow
+    // (and copy what it holds) while a tile's sub-ranges arrive.
     template <class T>
     bool hits(const PairInput& input, const HitKernels& kernels, std::vector<T>& out, const QueryOptions& options)
     {
         return hits(
             input, kernels, sizeof(T),
-            [&](const void* records, uint64_t n) {
-                const T* first = static_cast<const T*>(records);
-                if (out.capacity() < out.size() + n) {
-                    out.reserve(std::max<size_t>(out.size() + n, 2 * out.capacity()));
+            [&](uint64_t tile_hits) {
+                const size_t needed = out.size() + tile_hits;
+                if (out.capacity() < needed) {
+                    out.reserve(std::max<size_t>(needed, out.size() == 0 ? needed : 2 * out.capacity()));
                     advise_huge_pages(out.data(), out.capacity() * sizeof(T));
                 }
+            },
+            [&](const void* records, uint64_t n) {
+                const T* first = static_cast<const T*>(records);
                 out.insert(out.end(), first, first + n);
             },
             options);
