@@ -84,6 +84,33 @@ TEST_F(Seg2DGpu, EqualsCpuWhenTiledFinely)
     }
 }
 
+// A backend keeps its hits buffer for the next query: later queries with
+// fewer hits, with a smaller binding limit, and with more hits again must
+// each return exactly their own records, none left over from earlier ones.
+TEST_F(Seg2DGpu, HitsBufferKeptAcrossQueriesHoldsOnlyEachQuerysRecords)
+{
+    auto gpu = make_gpu_seg2d(context());
+    auto cpu = make_cpu_seg2d();
+    const std::vector<Segment2D> large = tools::uniform_segments(2500, 71);
+    const std::vector<Segment2D> small = tools::uniform_segments(300, 72);
+    const std::vector<Segment2D> larger = tools::uniform_segments(3500, 73);
+    QueryOptions tiny;
+    tiny.max_binding_bytes = 16384;
+    struct Step {
+        const char* name;
+        const std::vector<Segment2D>* a;
+        QueryOptions options;
+    };
+    for (const Step& step : {Step{"large", &large, {}}, Step{"small", &small, {}}, Step{"large, small bindings", &large, tiny},
+                             Step{"larger", &larger, {}}}) {
+        SCOPED_TRACE(step.name);
+        const Seg2DQuery q = Seg2DQuery::within(*step.a);
+        const std::vector<Hit2D> want = cpu->hits(q);
+        ASSERT_FALSE(want.empty());
+        expect_same_hits(gpu->hits(q, step.options), want, *step.a, step.name);
+    }
+}
+
 TEST_F(Seg2DGpu, AdversarialIntegerSetMatchesExactOracle)
 {
     std::vector<Segment2D> a = tools::adversarial_integer_segments(2500, 41);

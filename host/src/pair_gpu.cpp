@@ -168,7 +168,7 @@ struct PairGpu::Run {
     std::optional<GpuBuffer> b_own; // absent for self queries
     GpuBuffer sizes;                // uint n_a at 0, n_b at 256, a HitCounter at 512 (the finish kernels bind it; unread)
     GpuBuffer per_a;                // per-A results (all A) or a tile's scratch counts
-    GpuBuffer output;               // hits or kinds of a tile (sub-range)
+    GpuBuffer output;               // kinds of a tile (pairs queries)
     uint64_t max_binding = 0;
     std::optional<DescriptorArena> arena;
 };
@@ -296,9 +296,10 @@ bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t r
                 ++end;
             }
             if (n_hits > 0) {
-                if (r.output.size() < n_hits * record_bytes) {
-                    uint64_t grown = std::max<uint64_t>(n_hits, 2 * r.output.size() / record_bytes);
-                    r.output = GpuBuffer(ctx_, std::min(capacity, grown) * record_bytes);
+                if (hit_output_.size() < n_hits * record_bytes) {
+                    uint64_t grown = std::max<uint64_t>(n_hits, 2 * hit_output_.size() / record_bytes);
+                    hit_output_ = GpuBuffer();
+                    hit_output_ = GpuBuffer(ctx_, std::min(capacity, grown) * record_bytes);
                 }
                 shared::PairDispatch pc = tile_push_constants(r.src, tile, 0);
                 pc.a_begin = static_cast<uint32_t>(begin);
@@ -306,7 +307,7 @@ bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t r
                 pc.out_base = offsets[begin];
                 pc.out_capacity = static_cast<uint32_t>(n_hits);
                 PairSources src = r.src;
-                src.out = whole(r.output, 0, n_hits * record_bytes);
+                src.out = whole(hit_output_, 0, n_hits * record_bytes);
                 ctx_.submit_and_wait(
                     [&](VkCommandBuffer cb) {
                         record_pair_tile(ctx_, cb, *r.arena, kernels.fill, src, tile, pc);
@@ -316,7 +317,7 @@ bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t r
                     },
                     options.stats);
                 r.arena->reset();
-                on_records(r.output.data(), n_hits);
+                on_records(hit_output_.data(), n_hits);
             }
             begin = end;
         }

@@ -177,6 +177,11 @@ private:
              const std::function<void(Run&, const PairTile&)>& per_tile);
 
     Context::Impl& ctx_;
+    // The hits queries' record buffer, kept for the next query (at most one
+    // binding, maxStorageBufferRange): a fresh one costs every query the page
+    // faults of its first writes (BENCHMARKS.md). Used under the context's
+    // query mutex.
+    GpuBuffer hit_output_;
 };
 
 } // namespace vkisect::detail
