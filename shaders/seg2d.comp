@@ -51,8 +51,9 @@ layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; /
 // of A in registers and tests each B segment it reads against all of them,
 // so one load of B serves K pairs. Workgroup g covers the A indices
 // a_begin + g * 64 K + k * 64 + local id, k < K (consecutive invocations read
-// and write consecutive elements). Loops over k have a constant trip count
-// and are unrolled.
+// and write consecutive elements); count's workgroup row y covers its share
+// of B (pair_b_row_range), fill's the whole. Loops over k have a constant
+// trip count and are unrolled.
 //
 // Two passes over B, each one loop iteration per B element (the host keeps
 // two passes below llvmpipe's loop-iteration cap, pair_tiling.hpp):
@@ -93,7 +94,7 @@ void store_hit_index(inout uint out_index, uint b)
     }
 #endif
 #define SEG2D_FIRST_PASS(LOOP_CONDITION, WANTED)                                    \
-    for (uint j = 0u; (LOOP_CONDITION) && j < b_end; ++j) {                         \
+    for (uint j = b_begin; (LOOP_CONDITION) && j < b_end; ++j) {                    \
         vec4 b = seg_b[j];                                                          \
         precise vec2 s = b.zw - b.xy;                                               \
         [[unroll]] for (uint k = 0u; k < K; ++k) {                                  \
@@ -107,7 +108,14 @@ void store_hit_index(inout uint out_index, uint b)
 void main()
 {
     uint a_end = pair_a_end();
+#if defined(SEG2D_MODE_COUNT)
+    PairBRange b_range = pair_b_row_range();
+    uint b_begin = b_range.begin;
+    uint b_end = b_range.end;
+#else
+    uint b_begin = 0u;
     uint b_end = pair_b_end();
+#endif
     bool a_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
     bool self = (pc.flags & PAIR_FLAG_SELF) != 0u;
     uint first = pc.a_begin + gl_WorkGroupID.x * (SEG2D_WORKGROUP_SIZE * K) + gl_LocalInvocationID.x;
@@ -160,7 +168,7 @@ void main()
         out_index[k] = out_start[k];
 #endif
     }
-    for (uint j = 0u; any_parallel && j < b_end; ++j) {
+    for (uint j = b_begin; any_parallel && j < b_end; ++j) {
         vec4 b = seg_b[j];
         precise vec2 s = b.zw - b.xy;
         precise float ss = seg2d_dot(s, s);
@@ -184,7 +192,13 @@ void main()
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEG2D_WORKGROUP_SIZE;
         if (i < a_end) {
-            counts[i] = (accumulate ? counts[i] : 0u) + n[k];
+            // Accumulating (a later B tile, or B spread over workgroup rows):
+            // added atomically, since other rows may add at the same time.
+            if (accumulate) {
+                atomicAdd(counts[i], n[k]);
+            } else {
+                counts[i] = n[k];
+            }
         }
     }
 #endif

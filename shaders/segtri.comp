@@ -65,8 +65,10 @@ vec3 tri_vertex(uint j, uint k)
 // Count, fill, closest and any: each invocation holds SEGTRI_A_PER_INVOCATION (K)
 // segments in registers; each triangle it reads, and the triangle's frame
 // (edges, normal, the shared denominator D), serve K pairs. Workgroup g
-// covers the segment indices a_begin + g * 64 K + k * 64 + local id, k < K.
-// Loops over k have a constant trip count and are unrolled.
+// covers the segment indices a_begin + g * 64 K + k * 64 + local id, k < K;
+// count's and any's workgroup row y covers its share of the triangles
+// (pair_b_row_range), fill's and closest's all of them. Loops over k have a
+// constant trip count and are unrolled.
 //
 // Two passes over the triangles, each one loop iteration per triangle (the
 // host keeps two passes below llvmpipe's loop-iteration cap,
@@ -102,7 +104,14 @@ void store_hit_index(inout uint out_index, uint t)
 void main()
 {
     uint a_end = pair_a_end();
+#if defined(SEGTRI_MODE_COUNT) || defined(SEGTRI_MODE_ANY)
+    PairBRange b_range = pair_b_row_range();
+    uint b_begin = b_range.begin;
+    uint b_end = b_range.end;
+#else
+    uint b_begin = 0u;
     uint b_end = pair_b_end();
+#endif
     bool ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
     bool accumulate = (pc.flags & PAIR_FLAG_ACCUMULATE) != 0u;
     uint first = pc.a_begin + gl_WorkGroupID.x * (SEGTRI_WORKGROUP_SIZE * K) + gl_LocalInvocationID.x;
@@ -147,7 +156,9 @@ void main()
 #elif defined(SEGTRI_MODE_ANY)
         // A segment already hit in an earlier triangle tile stays hit; one
         // past the end counts as found, so that it does not hold up the early exit.
-        found[k] = i >= a_end || (accumulate && any_hit[i] != 0u);
+        // (An atomic read: with triangles spread over workgroup rows, other
+        // rows may set the flag meanwhile.)
+        found[k] = i >= a_end || (accumulate && atomicOr(any_hit[i], 0u) != 0u);
 #endif
     }
 
@@ -160,7 +171,7 @@ void main()
 #else
     const bool all_found = false;
 #endif
-    for (uint j = 0u; !all_found && j < b_end; ++j) {
+    for (uint j = b_begin; !all_found && j < b_end; ++j) {
         vec3 v0 = tri_vertex(j, 0u);
         SegTriFrame f = segtri_frame(v0, tri_vertex(j, 1u), tri_vertex(j, 2u));
         [[unroll]] for (uint k = 0u; k < K; ++k) {
@@ -199,7 +210,7 @@ void main()
 #endif
         any_special = any_special || special_seen[k];
     }
-    for (uint j = 0u; any_special && j < b_end; ++j) {
+    for (uint j = b_begin; any_special && j < b_end; ++j) {
         vec3 v0 = tri_vertex(j, 0u);
         vec3 v1 = tri_vertex(j, 1u);
         vec3 v2 = tri_vertex(j, 2u);
@@ -236,10 +247,21 @@ void main()
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEGTRI_WORKGROUP_SIZE;
         if (i < a_end) {
+            // Accumulating (a later triangle tile, or triangles spread over
+            // workgroup rows): added atomically, since other rows may write
+            // at the same time.
 #if defined(SEGTRI_MODE_COUNT)
-            counts[i] = (accumulate ? counts[i] : 0u) + n[k];
+            if (accumulate) {
+                atomicAdd(counts[i], n[k]);
+            } else {
+                counts[i] = n[k];
+            }
 #else
-            any_hit[i] = found[k] ? 1u : 0u;
+            if (!accumulate) {
+                any_hit[i] = found[k] ? 1u : 0u;
+            } else if (found[k]) {
+                atomicOr(any_hit[i], 1u);
+            }
 #endif
         }
     }

@@ -4,6 +4,7 @@
 // itself, with the validation layer and its own messenger: vkisect must leave
 // no message and no object behind when its context goes.
 #include "example_engine.hpp"
+#include "pair_gpu.hpp"
 #include "scenes.hpp"
 #include "scenes3d.hpp"
 #include "test_support.hpp"
@@ -113,6 +114,35 @@ TEST(ContextThreads, TwoThreadsQueryOneContext)
     t1.join();
     EXPECT_EQ(wrong.load(), 0);
     EXPECT_TRUE(context.validation_messages().empty()) << context.validation_messages().front();
+}
+
+} // namespace
+} // namespace vkisect::test
+
+namespace vkisect::test {
+namespace {
+
+// The workgroup rows a tile's B is spread over: only for kernels that take
+// it, enough for detail::target_workgroups with the tile's A workgroups,
+// never a row shorter than detail::min_b_per_row.
+TEST(PairBRows, SpreadOnlyWhereAWorkgroupsAreFewAndBIsLong)
+{
+    using detail::PairKernel;
+    using detail::PairTile;
+    const PairKernel spreads{0, {}, 64 * 32, 0, true};
+    const PairKernel whole{0, {}, 64 * 32, 0, false};
+    auto tile = [](uint64_t a_count, uint64_t b_count) {
+        PairTile t{};
+        t.a_count = a_count;
+        t.b_count = b_count;
+        return t;
+    };
+    EXPECT_EQ(detail::b_rows_for(whole, tile(50, 1000000)), 1u);
+    EXPECT_EQ(detail::b_rows_for(spreads, tile(50, 1000000)), detail::target_workgroups);
+    EXPECT_EQ(detail::b_rows_for(spreads, tile(50, 6000)), 6000 / detail::min_b_per_row);
+    EXPECT_EQ(detail::b_rows_for(spreads, tile(50, 1000)), 1u);
+    EXPECT_EQ(detail::b_rows_for(spreads, tile(16384, 16384)), 8u);   // 8 A workgroups x 8 rows
+    EXPECT_EQ(detail::b_rows_for(spreads, tile(200000, 16384)), 1u); // 98 A workgroups already
 }
 
 } // namespace

@@ -33,6 +33,9 @@ std::vector<Set> float_and_integer_sets()
     sets.push_back({"integer rays x segments", tools::adversarial_integer_segments(700, 7),
                     tools::adversarial_integer_segments(2000, 8), true});
     sets.push_back({"uniform rays x segments", tools::uniform_segments(500, 9), tools::uniform_segments(1500, 10), true});
+    // Few A, many B: the count kernel spreads B over 11 workgroup rows of
+    // 546 (the last 540) and adds their counts atomically.
+    sets.push_back({"few A x many B", tools::uniform_segments(50, 11, 0.5f), tools::uniform_segments(6000, 12), false});
     return sets;
 }
 

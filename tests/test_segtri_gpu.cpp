@@ -29,6 +29,10 @@ std::vector<Set> sets()
     out.push_back({"adversarial lattice", adversarial.segments, adversarial.triangles, false});
     out.push_back({"adversarial lattice rays", adversarial.segments, adversarial.triangles, true});
     out.push_back({"aimed at a closed mesh", tools::aimed_segments(6, 2000, 8), tools::lattice_cube(6), false});
+    // Few segments, many triangles: count and any spread the triangles over
+    // 17 workgroup rows of 530 (the last 520) and add their results atomically.
+    out.push_back({"few long segments, many triangles", tools::uniform_segments3d(40, 9, 1.5f),
+                   tools::uniform_triangles(9000, 10, 0.2f), false});
     return out;
 }
 

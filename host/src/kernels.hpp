@@ -42,14 +42,14 @@ static_assert(below_mesa_22_3_miscompile(segtri_a_per_invocation), "see the Mesa
 // through the stored hits (shaders/common/hit_finish.glsl).
 inline constexpr uint32_t finish_groups = 1024;
 
-inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation};
+inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation, 0, true};
 inline const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
 inline const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
-inline const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_count_a_per_invocation};
+inline const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_count_a_per_invocation, 0, true};
 inline const PairKernel segtri_fill_kernel{4, segtri_fill_spv, 64 * segtri_a_per_invocation};
 inline const PairKernel segtri_pairs_kernel{5, segtri_pairs_spv};
 inline const PairKernel segtri_closest_kernel{6, segtri_closest_spv, 64 * segtri_a_per_invocation};
-inline const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_invocation};
+inline const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_invocation, 0, true};
 inline const PairKernel hit_scan_kernel{8, hit_scan_spv, 64, 1};
 inline const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_groups};
 inline const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};

@@ -85,8 +85,19 @@ shared::PairDispatch tile_push_constants(const PairSources& src, const PairTile&
     return pc;
 }
 
+uint32_t b_rows_for(const PairKernel& kernel, const PairTile& tile)
+{
+    if (!kernel.spreads_b || kernel.fixed_groups != 0) {
+        return 1;
+    }
+    const uint64_t a_groups = (tile.a_count + kernel.a_per_workgroup - 1) / kernel.a_per_workgroup;
+    const uint64_t wanted = (target_workgroups + a_groups - 1) / std::max<uint64_t>(a_groups, 1);
+    const uint64_t most = std::max<uint64_t>(tile.b_count / min_b_per_row, 1);
+    return static_cast<uint32_t>(std::clamp<uint64_t>(wanted, 1, most));
+}
+
 void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
-                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc)
+                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc, uint32_t b_rows)
 {
     ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, pair_binding_count, sizeof pc);
     std::array<VkDescriptorBufferInfo, pair_binding_count> info{};
@@ -133,7 +144,7 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
     ctx.vk.vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     ctx.vk.vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
     ctx.vk.vkCmdPushConstants(cb, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-    ctx.vk.vkCmdDispatch(cb, groups, 1, 1);
+    ctx.vk.vkCmdDispatch(cb, groups, b_rows, 1);
     // The next dispatch may read what this one wrote (per-A results
     // accumulated across B tiles, counts scanned into offsets) or overwrite
     // what it read (the scratch counts of the next tile).
@@ -181,6 +192,30 @@ void count_dispatch(const QueryOptions& options)
     if (options.stats != nullptr) {
         ++options.stats->dispatches;
     }
+}
+
+// Records the dispatch of a per-A kernel (count, any, closest) for a tile:
+// on its A range's first B tile the kernel writes the results, on later
+// ones it combines with them (PAIR_FLAG_ACCUMULATE). A kernel that
+// spreads_b over several workgroup rows always combines, atomically, so the
+// first tile's range is zeroed first.
+void record_per_a_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
+                       const PairSources& src, const PairTile& tile)
+{
+    uint32_t flags = tile.first_b_tile ? 0u : shared::PAIR_FLAG_ACCUMULATE;
+    const uint32_t rows = b_rows_for(kernel, tile);
+    if (rows > 1 && tile.first_b_tile) {
+        const VkDeviceSize offset = src.per_a.offset + (src.per_a_tile_local ? 0 : tile.a_begin * src.per_a_bytes);
+        ctx.vk.vkCmdFillBuffer(cb, src.per_a.buffer, offset, tile.a_count * src.per_a_bytes, 0);
+        VkMemoryBarrier barrier{};
+        barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+        barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+        barrier.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT;
+        ctx.vk.vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                                    &barrier, 0, nullptr, 0, nullptr);
+        flags |= shared::PAIR_FLAG_ACCUMULATE;
+    }
+    record_pair_tile(ctx, cb, arena, kernel, src, tile, tile_push_constants(src, tile, flags), rows);
 }
 
 } // namespace
@@ -248,10 +283,9 @@ void PairGpu::per_a(const PairInput& input, const PairKernel& kernel, uint64_t r
 {
     const PairShape shape{input.a_bytes, input.b_bytes, record_bytes, 0, false};
     run(input, shape, options, [&](Run& r, const PairTile& tile) {
-        uint32_t flags = tile.first_b_tile ? 0u : shared::PAIR_FLAG_ACCUMULATE;
         ctx_.submit_and_wait(
             [&](VkCommandBuffer cb) {
-                record_pair_tile(ctx_, cb, *r.arena, kernel, r.src, tile, tile_push_constants(r.src, tile, flags));
+                record_per_a_tile(ctx_, cb, *r.arena, kernel, r.src, tile);
                 count_dispatch(options);
             },
             options.stats);
@@ -271,7 +305,11 @@ bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t r
     return run(input, shape, options, [&](Run& r, const PairTile& tile) {
         ctx_.submit_and_wait(
             [&](VkCommandBuffer cb) {
-                record_pair_tile(ctx_, cb, *r.arena, kernels.count, r.src, tile, tile_push_constants(r.src, tile, 0));
+                // The tile's own counts (scratch, tile-local): written afresh,
+                // by several workgroup rows where the count kernel spreads B.
+                PairTile own = tile;
+                own.first_b_tile = true;
+                record_per_a_tile(ctx_, cb, *r.arena, kernels.count, r.src, own);
                 count_dispatch(options);
             },
             options.stats);

@@ -35,6 +35,10 @@ struct PairKernel {
     // Non-zero: the kernel runs this many workgroups whatever the tile (the
     // hit scan, one; the finish kernels, a grid they stride through).
     uint32_t fixed_groups = 0;
+    // The kernel takes B spread over workgroup rows (pair_b_row_range in
+    // shaders/common/pair_kernel.glsl) and then adds its per-A results
+    // atomically: the count kernels and segtri any.
+    bool spreads_b = false;
 };
 
 // The kernels of a hits query: per-A counts, then (after the offsets) the
@@ -93,10 +97,26 @@ private:
 
 // Records one dispatch of `kernel` for the tile's A range (or its
 // fixed_groups workgroups), binding the tile's parts of `src`, followed
-// by a compute-to-compute barrier. Call with the context's query_mutex held
-// (pipelines are created on first use).
+// by a compute-to-compute barrier. With b_rows > 1 (only for a kernel that
+// spreads_b, with PAIR_FLAG_ACCUMULATE set and its per-A range already
+// initialised) the tile's B is spread over that many workgroup rows. Call
+// with the context's query_mutex held (pipelines are created on first use).
 void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
-                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc);
+                      const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc,
+                      uint32_t b_rows = 1);
+
+// Workgroups in all that a query's dispatch aims for when its kernel
+// spreads_b: every core of a CPU device busy (lavapipe runs one workgroup
+// per thread at a time) and more than one per compute unit of a small GPU.
+inline constexpr uint32_t target_workgroups = 64;
+// The shortest share of B a workgroup row gets: each row reloads its A
+// elements, which stays negligible next to this many B elements.
+inline constexpr uint64_t min_b_per_row = 512;
+
+// The workgroup rows to spread a tile's B over (1: none) for `kernel`:
+// enough for target_workgroups with the tile's A workgroups, each row
+// holding at least min_b_per_row elements.
+uint32_t b_rows_for(const PairKernel& kernel, const PairTile& tile);
 
 // The push constants of a tile.
 shared::PairDispatch tile_push_constants(const PairSources& src, const PairTile& tile, uint32_t extra_flags);

@@ -59,6 +59,7 @@ namespace vkisect::detail {
     X(vkCmdPushConstants)               \
     X(vkCmdDispatch)                    \
     X(vkCmdPipelineBarrier)             \
+    X(vkCmdFillBuffer)                  \
     X(vkQueueSubmit)                    \
     X(vkCreateFence)                    \
     X(vkDestroyFence)                   \
