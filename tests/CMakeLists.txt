@@ -114,9 +114,10 @@ set_tests_properties(bench_smoke_json PROPERTIES FIXTURES_REQUIRED bench_json)
 # The same at the 512-bit SIMD width lavapipe compiles for with
 # --lavapipe-bits 512 (the configuration BENCHMARKS.md reports beside the
 # default): the device must say so, and every result equal the reference.
-add_test(NAME bench_smoke_lavapipe_512 COMMAND vkisect_bench --sizes 256 --repeat 1 --filter /gpu/ --lavapipe-bits 512)
+add_test(NAME bench_smoke_lavapipe_512
+  COMMAND vkisect_bench --sizes 256 --repeat 1 --filter /gpu/ --lavapipe-bits 512 --device llvmpipe)
 set_tests_properties(bench_smoke_lavapipe_512 PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
-  FAIL_REGULAR_EXPRESSION "FAILED|validation|256 bits")
+  FAIL_REGULAR_EXPRESSION "FAILED|validation|128 bits|256 bits")
 # A width lavapipe has no code for is refused with the accepted values and exit status 2.
 add_test(NAME bench_bad_lavapipe_bits
   COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:vkisect_bench> "-DARGS=--lavapipe-bits;300"
@@ -129,5 +130,5 @@ add_test(NAME bench_bad_lavapipe_bits
 foreach(suite test_seg2d_gpu test_segtri_gpu test_record)
   add_test(NAME ${suite}_lavapipe_512 COMMAND ${suite})
   set_tests_properties(${suite}_lavapipe_512 PROPERTIES ENVIRONMENT
-    "${VKISECT_TEST_ENV};LP_NATIVE_VECTOR_WIDTH=512;MESA_SHADER_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesa-cache-512-bits")
+    "${VKISECT_TEST_ENV};VKISECT_DEVICE=llvmpipe;LP_NATIVE_VECTOR_WIDTH=512;MESA_SHADER_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesa-cache-512-bits")
 endforeach()

@@ -114,6 +114,20 @@ TEST_F(Seg2DGpu, HitsBufferKeptAcrossQueriesHoldsOnlyEachQuerysRecords)
     }
 }
 
+// Several A tiles (of 64) and B tiles (of 1472) with B spread over two
+// workgroup rows in each: the count kernel's rows add into per-A results
+// at a tile's offset, and the hits query's scratch counts, reused from
+// tile to tile, must be zeroed before each tile's rows add into them.
+TEST_F(Seg2DGpu, EqualsCpuWithBSpreadOverRowsInEveryTile)
+{
+    QueryOptions rows;
+    rows.max_binding_bytes = 65536;             // B tiles of 1472 (65536 / 44-byte records, aligned)
+    rows.max_pairs_per_dispatch = 64 * 1472;    // A tiles of 64
+    expect_gpu_equals_cpu(context(), {"few A x many B, tiled", tools::uniform_segments(300, 13, 0.5f),
+                                      tools::uniform_segments(6000, 14), false},
+                          rows);
+}
+
 TEST_F(Seg2DGpu, AdversarialIntegerSetMatchesExactOracle)
 {
     std::vector<Segment2D> a = tools::adversarial_integer_segments(2500, 41);

@@ -86,6 +86,21 @@ TEST_F(SegTriGpu, EqualsCpuWhenTiledFinely)
     }
 }
 
+// Several segment tiles (of 64) and triangle tiles (of 2048) with the
+// triangles spread over four workgroup rows in each: count and any add
+// into per-segment results at a tile's offset, and the hits query's
+// scratch counts, reused from tile to tile, must be zeroed before each
+// tile's rows add into them.
+TEST_F(SegTriGpu, EqualsCpuWithTrianglesSpreadOverRowsInEveryTile)
+{
+    QueryOptions rows;
+    rows.max_binding_bytes = 131072;         // triangle tiles of 2048 (131072 / 64-byte records)
+    rows.max_pairs_per_dispatch = 64 * 2048; // segment tiles of 64
+    expect_gpu_equals_cpu(context(), {"few long segments x many triangles, tiled", tools::uniform_segments3d(200, 11, 1.5f),
+                                      tools::uniform_triangles(7000, 12, 0.2f), false},
+                          rows);
+}
+
 TEST_F(SegTriGpu, ProgressReachesTheTotal)
 {
     std::vector<Segment3D> s = tools::uniform_segments3d(300, 13);

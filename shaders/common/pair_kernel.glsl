@@ -31,10 +31,11 @@ uint pair_b_end()
     return min(pc.b_count, b_total > pc.b_first ? b_total - pc.b_first : 0u);
 }
 
-// The count kernels may get B spread over workgroup rows (the host's choice,
-// gl_NumWorkGroups.y > 1, so that a small A still makes enough workgroups):
-// row y processes the B indices [begin, end), its equal share. The rows' per-A
-// results are then added atomically (PAIR_FLAG_ACCUMULATE).
+// The count kernels and segtri any may get B spread over workgroup rows
+// (the host's choice, gl_NumWorkGroups.y > 1, so that a small A still makes
+// enough workgroups): row y processes the B indices [begin, end), its equal
+// share. The rows' per-A results are then combined atomically
+// (PAIR_FLAG_ACCUMULATE).
 struct PairBRange {
     uint begin;
     uint end;

@@ -83,10 +83,10 @@ public:
 };
 
 // Compute shaders on the context's device. The context must outlive the backend.
-// The backend keeps the device buffer of its largest hits() output so far (at
-// most one storage binding: maxStorageBufferRange, or
-// QueryOptions::max_binding_bytes) for its later queries; destroying the
-// backend frees it.
+// The backend keeps the device buffer its hits() queries write their records
+// into for its later queries: grown by doubling as outputs need, up to one
+// storage binding (maxStorageBufferRange, or QueryOptions::max_binding_bytes),
+// never shrunk; destroying the backend frees it.
 std::unique_ptr<Seg2DBackend> make_gpu_seg2d(Context& context);
 // The C++ reference on `threads` threads (0: every core).
 std::unique_ptr<Seg2DBackend> make_cpu_seg2d(unsigned threads = 0);
