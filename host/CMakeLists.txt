@@ -34,7 +34,7 @@ set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON
 # the first pass of every hits query, hold 32: the fastest measured on
 # lavapipe, at 256 and at 512 bits. The others hold 16: at 32 the closest
 # kernel's first compilation with a cold shader cache took 13 s instead of
-# 3.5 s. Mesa 22.3's llvmpipe miscompiled 40 or more; the tests check the
+# 2.7 to 3.5 s. Mesa 22.3's llvmpipe miscompiled 40 or more; the tests check the
 # kernels at the values built.
 set(VKISECT_SEG2D_COUNT_A_PER_INVOCATION 32 CACHE STRING "A segments per invocation of the 2D count kernel")
 set(VKISECT_SEG2D_A_PER_INVOCATION 16 CACHE STRING "A segments per invocation of the 2D fill kernel")
