@@ -46,24 +46,25 @@ target_compile_definitions(vkisect PRIVATE
   VKISECT_SEGTRI_COUNT_A_PER_INVOCATION=${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION}
   VKISECT_SEGTRI_A_PER_INVOCATION=${VKISECT_SEGTRI_A_PER_INVOCATION})
 
-foreach(mode COUNT FILL FINISH PAIRS)
-  string(TOLOWER ${mode} lower)
-  set(per_invocation ${VKISECT_SEG2D_A_PER_INVOCATION})
-  if(mode STREQUAL "COUNT")
-    set(per_invocation ${VKISECT_SEG2D_COUNT_A_PER_INVOCATION})
-  endif()
-  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp NAME seg2d_${lower}_spv
-                       DEFINES SEG2D_MODE_${mode} SEG2D_A_PER_INVOCATION=${per_invocation})
-endforeach()
+# One SPIR-V variant per mode of a kernel family's source (seg2d, segtri):
+# <family>_<mode>_spv, compiled with <FAMILY>_MODE_<mode> and the family's
+# per-invocation count (the count kernel's own for COUNT).
+function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
+  string(TOUPPER ${family} prefix)
+  foreach(mode IN LISTS ARGN)
+    string(TOLOWER ${mode} lower)
+    set(k ${per_invocation})
+    if(mode STREQUAL "COUNT")
+      set(k ${count_per_invocation})
+    endif()
+    vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_spv
+                         DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k})
+  endforeach()
+endfunction()
 
-foreach(mode COUNT FILL FINISH PAIRS CLOSEST ANY)
-  string(TOLOWER ${mode} lower)
-  set(per_invocation ${VKISECT_SEGTRI_A_PER_INVOCATION})
-  if(mode STREQUAL "COUNT")
-    set(per_invocation ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION})
-  endif()
-  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri.comp NAME segtri_${lower}_spv
-                       DEFINES SEGTRI_MODE_${mode} SEGTRI_A_PER_INVOCATION=${per_invocation})
-endforeach()
+vkisect_embed_kernel_family(seg2d ${VKISECT_SEG2D_COUNT_A_PER_INVOCATION} ${VKISECT_SEG2D_A_PER_INVOCATION}
+  COUNT FILL FINISH PAIRS)
+vkisect_embed_kernel_family(segtri ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION} ${VKISECT_SEGTRI_A_PER_INVOCATION}
+  COUNT FILL FINISH PAIRS CLOSEST ANY)
 
 vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/hit_scan.comp NAME hit_scan_spv)
