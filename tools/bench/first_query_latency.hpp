@@ -26,11 +26,11 @@ struct FirstQueryLatency {
     double later = 0;           // the second query of the cache-off Context
 };
 
-// Measures seg2d_count and segtri_closest, in this process: sets
-// MESA_SHADER_CACHE_DISABLE=true, creates a Context and times a first and a
-// second query of each kernel; then unsets it, creates a Context that runs
-// both (filling the cache), and another whose first and second queries are
-// timed. The variable's previous value is restored. Throws vkisect::Error
+// Measures seg2d_count, segtri_count and segtri_closest, in this process:
+// sets MESA_SHADER_CACHE_DISABLE=true, creates a Context and times a first
+// and a second query of each kernel; then unsets it, creates a Context that
+// runs them all (filling the cache), and another whose first and second
+// queries are timed. The variable's previous value is restored. Throws vkisect::Error
 // when a query fails.
 std::vector<FirstQueryLatency> measure_first_query_latency(const ContextOptions& options);
 
