@@ -18,6 +18,9 @@ add_library(vkisect::vkisect ALIAS vkisect)
 target_include_directories(vkisect
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${VKISECT_SHADER_DIR})
+# The public headers need C++20 (std::span): a consumer that sets no standard,
+# or an older one, gets it from the target.
+target_compile_features(vkisect PUBLIC cxx_std_20)
 # GLM (header-only) and the warning flags only compile vkisect itself: as
 # BUILD_INTERFACE they stay out of the installed package, where a static
 # vkisect would otherwise list them as $<LINK_ONLY:...> link dependencies.

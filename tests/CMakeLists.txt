@@ -74,20 +74,28 @@ set_tests_properties(accuracy_smoke PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
 # vkisect as a consumer gets it (tests/consumer): from this build installed
 # into a fresh prefix with find_package(vkisect), and via add_subdirectory of
 # the source tree (which builds the library again, in the test's folder).
+# vkisect_consumer_test(NAME MODE [run_consumer.cmake -D arguments]): one such
+# run, in a folder of its own; without -DCXX_STANDARD the consumer sets no C++
+# standard and gets C++20 from vkisect::vkisect.
 string(REPLACE ";" "|" vkisect_consumer_prefix_path "${CMAKE_PREFIX_PATH}")
-set(vkisect_consumer_args -DVKISECT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCONFIG=$<CONFIG>
-  -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-  -DEXTRA_PREFIX_PATH=${vkisect_consumer_prefix_path})
+function(vkisect_consumer_test name mode)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DVKISECT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DVKISECT_BINARY_DIR=${PROJECT_BINARY_DIR}
+            -DCONFIG=$<CONFIG> -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+            -DEXTRA_PREFIX_PATH=${vkisect_consumer_prefix_path} ${ARGN}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 900)
+endfunction()
 if(VKISECT_INSTALL)
-  add_test(NAME consumer_find_package
-    COMMAND ${CMAKE_COMMAND} -DMODE=package -DVKISECT_BINARY_DIR=${PROJECT_BINARY_DIR} ${vkisect_consumer_args}
-            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_package -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-  set_tests_properties(consumer_find_package PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 900)
+  vkisect_consumer_test(consumer_find_package package -DCXX_STANDARD=20)
+  # The version file accepts this version's MAJOR.MINOR (0.1) and refuses the
+  # next major version (1.0).
+  vkisect_consumer_test(consumer_find_package_no_cxx_standard package -DFIND_VERSION=${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  math(EXPR vkisect_next_major "${PROJECT_VERSION_MAJOR} + 1")
+  vkisect_consumer_test(consumer_find_package_version_refused package -DFIND_VERSION=${vkisect_next_major}.0
+                        -DEXPECT_VERSION_REFUSED=ON)
 endif()
-add_test(NAME consumer_add_subdirectory
-  COMMAND ${CMAKE_COMMAND} -DMODE=subdirectory ${vkisect_consumer_args}
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-set_tests_properties(consumer_add_subdirectory PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 900)
+vkisect_consumer_test(consumer_add_subdirectory subdirectory)
 
 # The first-query latency probe runs and gets its results (no timing is asserted).
 add_test(NAME first_query COMMAND first_query)

@@ -8,7 +8,14 @@
 #
 # cmake -DMODE=... -DVKISECT_SOURCE_DIR=... [-DVKISECT_BINARY_DIR=...]
 #       -DWORK_DIR=... [-DCONFIG=Release] [-DGENERATOR=...] [-DCXX_COMPILER=...]
-#       [-DEXTRA_PREFIX_PATH=a|b] -P run_consumer.cmake
+#       [-DEXTRA_PREFIX_PATH=a|b] [-DCXX_STANDARD=20] [-DFIND_VERSION=0.1]
+#       [-DEXPECT_VERSION_REFUSED=ON] -P run_consumer.cmake
+#
+#   CXX_STANDARD            the standard the consumer sets; without it, none
+#   FIND_VERSION            package mode: the version find_package asks for
+#   EXPECT_VERSION_REFUSED  package mode: the consumer's configure must fail,
+#                           the package's version file refusing FIND_VERSION;
+#                           nothing is built
 # Any failing step fails the script with that step's output.
 cmake_minimum_required(VERSION 3.25)
 
@@ -59,6 +66,18 @@ endif()
 if(CXX_COMPILER)
   list(APPEND configure_args -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
 endif()
+if(CXX_STANDARD)
+  list(APPEND configure_args -DVKISECT_CONSUMER_CXX_STANDARD=${CXX_STANDARD})
+endif()
+if((FIND_VERSION OR EXPECT_VERSION_REFUSED) AND NOT MODE STREQUAL "package")
+  message(FATAL_ERROR "run_consumer.cmake: FIND_VERSION and EXPECT_VERSION_REFUSED are for MODE=package")
+endif()
+if(EXPECT_VERSION_REFUSED AND NOT FIND_VERSION)
+  message(FATAL_ERROR "run_consumer.cmake: EXPECT_VERSION_REFUSED needs -DFIND_VERSION=<a version the package refuses>")
+endif()
+if(FIND_VERSION)
+  list(APPEND configure_args -DVKISECT_CONSUMER_FIND_VERSION=${FIND_VERSION})
+endif()
 set(prefix_path)
 if(EXTRA_PREFIX_PATH)
   string(REPLACE "|" ";" prefix_path "${EXTRA_PREFIX_PATH}")
@@ -86,6 +105,23 @@ if(MODE STREQUAL "package")
   string(REPLACE ";" "\\;" prefix_arg "${prefix_path}")
   list(APPEND configure_args "-DCMAKE_PREFIX_PATH=${prefix_arg}"
     -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF)
+  if(EXPECT_VERSION_REFUSED)
+    # The package is there (installed above) but not of a compatible version:
+    # find_package must say so, naming the version asked for.
+    string(REPLACE ";" " " shown "${configure_args}")
+    message(STATUS "consumer (${MODE}): configure, expecting version ${FIND_VERSION} refused: cmake ${shown}")
+    execute_process(COMMAND ${CMAKE_COMMAND} ${configure_args} RESULT_VARIABLE result
+                    OUTPUT_VARIABLE output ERROR_VARIABLE output)
+    if(result EQUAL 0)
+      message(FATAL_ERROR "consumer (${MODE}): find_package(vkisect ${FIND_VERSION}) was accepted:\n${output}")
+    endif()
+    string(FIND "${output}" "compatible with requested version \"${FIND_VERSION}\"" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "consumer (${MODE}): configure failed, but not by refusing version ${FIND_VERSION}:\n${output}")
+    endif()
+    message(STATUS "consumer (${MODE}): find_package(vkisect ${FIND_VERSION}) refused, as expected:\n${output}")
+    return()
+  endif()
   run_step(configure ${CMAKE_COMMAND} ${configure_args})
   file(STRINGS ${build}/CMakeCache.txt vkisect_dir REGEX "^vkisect_DIR:")
   string(REGEX REPLACE "^vkisect_DIR:[A-Z]+=" "" vkisect_dir "${vkisect_dir}")
