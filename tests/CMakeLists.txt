@@ -12,6 +12,15 @@ function(vkisect_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" ${ARGN})
 endfunction()
 
+# vkisect_exit_test(NAME TARGET STATUS REGEX [ARGS...]): the tool TARGET run
+# with ARGS must exit with STATUS, its stdout and stderr matching REGEX
+# (check_exit.cmake).
+function(vkisect_exit_test name target status regex)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:${target}> "-DARGS=${ARGN}" -DEXPECT_STATUS=${status}
+            "-DEXPECT_OUTPUT=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit.cmake)
+endfunction()
+
 vkisect_test(test_csv_input)
 vkisect_test(test_mesh_input)
 vkisect_test(test_seg2d_cpu)
@@ -127,10 +136,8 @@ add_test(NAME bench_smoke_lavapipe_512
 set_tests_properties(bench_smoke_lavapipe_512 PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
   FAIL_REGULAR_EXPRESSION "FAILED|validation|128 bits|256 bits")
 # A width lavapipe has no code for is refused with the accepted values and exit status 2.
-add_test(NAME bench_bad_lavapipe_bits
-  COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:vkisect_bench> "-DARGS=--lavapipe-bits;300"
-          -DEXPECT_STATUS=2 "-DEXPECT_OUTPUT=--lavapipe-bits: 300 not in \\{128,256,512\\}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit.cmake)
+vkisect_exit_test(bench_bad_lavapipe_bits vkisect_bench 2 "--lavapipe-bits: 300 not in \\{128,256,512\\}"
+  --lavapipe-bits 300)
 
 # The GPU suites again with lavapipe compiling for 512-bit vectors: the
 # kernels' code differs with the width (a shader cache of its own, since
@@ -140,3 +147,52 @@ foreach(suite test_seg2d_gpu test_segtri_gpu test_record)
   set_tests_properties(${suite}_lavapipe_512 PROPERTIES ENVIRONMENT
     "${VKISECT_TEST_ENV};VKISECT_DEVICE=llvmpipe;LP_NATIVE_VECTOR_WIDTH=512;MESA_SHADER_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesa-cache-512-bits")
 endforeach()
+
+# Bad usage exits 2 in every tool and subcommand, CLI11's message on stderr
+# (tools/common/command_line.hpp); the files named need not exist, as the
+# command line is refused before any is read. vkisect-bench, vkisect-view and
+# vkisect-accuracy run their defaults without arguments, so only vkisect has
+# a "no arguments" case.
+vkisect_exit_test(usage_cli_no_arguments vkisect_cli 2 "A subcommand is required")
+vkisect_exit_test(usage_cli_unknown_subcommand vkisect_cli 2 "A subcommand is required" frob)
+vkisect_exit_test(usage_cli_unknown_option vkisect_cli 2 "A subcommand is required" --bogus)
+vkisect_exit_test(usage_cli_seg2d_no_file vkisect_cli 2 "A is required" seg2d)
+vkisect_exit_test(usage_cli_seg2d_extra_argument vkisect_cli 2 "not expected: c.csv" seg2d a.csv b.csv c.csv)
+vkisect_exit_test(usage_cli_seg2d_bad_mode vkisect_cli 2 "--mode: closest not in" seg2d a.csv --mode closest)
+vkisect_exit_test(usage_cli_seg2d_bad_backend vkisect_cli 2 "--backend: both not in" seg2d a.csv --backend both)
+vkisect_exit_test(usage_cli_seg2d_unknown_option vkisect_cli 2 "not expected: --bogus" seg2d a.csv --bogus)
+vkisect_exit_test(usage_cli_segtri_no_file vkisect_cli 2 "SEGS is required" segtri)
+vkisect_exit_test(usage_cli_segtri_no_mesh vkisect_cli 2 "MESH is required" segtri segs.csv)
+vkisect_exit_test(usage_cli_segtri_bad_mode vkisect_cli 2 "--mode: bogus not in" segtri segs.csv mesh.obj --mode bogus)
+vkisect_exit_test(usage_cli_segtri_unknown_option vkisect_cli 2 "not expected: --bogus" segtri segs.csv mesh.obj --bogus)
+vkisect_exit_test(usage_cli_demo_bad_mode vkisect_cli 2 "--mode: bogus not in" demo --mode bogus)
+vkisect_exit_test(usage_cli_demo_bad_uniform vkisect_cli 2 "Could not convert: --uniform" demo --uniform many)
+vkisect_exit_test(usage_cli_demo_unknown_option vkisect_cli 2 "not expected: --bogus" demo --bogus)
+vkisect_exit_test(usage_cli_info_extra_argument vkisect_cli 2 "not expected: extra" info extra)
+vkisect_exit_test(usage_cli_info_unknown_option vkisect_cli 2 "not expected: --bogus" info --bogus)
+vkisect_exit_test(usage_cli_help vkisect_cli 0 "seg2d.*segtri.*demo.*info" --help)
+
+vkisect_exit_test(usage_bench_unknown_argument vkisect_bench 2 "not expected: frob" frob)
+vkisect_exit_test(usage_bench_unknown_option vkisect_bench 2 "not expected: --bogus" --bogus)
+vkisect_exit_test(usage_bench_missing_value vkisect_bench 2 "--sizes: 1 required" --sizes)
+vkisect_exit_test(usage_bench_bad_sizes vkisect_bench 2 "--sizes: Value 0 not in range" --sizes 0)
+vkisect_exit_test(usage_bench_bad_repeat vkisect_bench 2 "--repeat: Value x not in range" --repeat x)
+vkisect_exit_test(usage_bench_bad_filter vkisect_bench 2 "--filter '\\(' is not a regular expression" --filter "(")
+
+vkisect_exit_test(usage_accuracy_unknown_argument vkisect_accuracy 2 "not expected: frob" frob)
+vkisect_exit_test(usage_accuracy_unknown_option vkisect_accuracy 2 "not expected: --bogus" --bogus)
+vkisect_exit_test(usage_accuracy_bad_backend vkisect_accuracy 2 "--backend: bogus not in" --backend bogus)
+vkisect_exit_test(usage_accuracy_bad_cells vkisect_accuracy 2 "--cells: Value 0 not in range" --cells 0)
+
+if(TARGET vkisect_view)
+  vkisect_exit_test(usage_view_unknown_subcommand vkisect_view 2 "not expected: frob" frob)
+  vkisect_exit_test(usage_view_unknown_option vkisect_view 2 "not expected: --bogus" --bogus)
+  vkisect_exit_test(usage_view_bad_frames vkisect_view 2 "Could not convert: --frames" --frames many)
+  vkisect_exit_test(usage_view_bad_size vkisect_view 2 "vkisect-view: " --size 640)
+  vkisect_exit_test(usage_view_seg2d_no_file vkisect_view 2 "A is required" seg2d)
+  vkisect_exit_test(usage_view_seg2d_extra_argument vkisect_view 2 "not expected: c.csv" seg2d a.csv b.csv c.csv)
+  vkisect_exit_test(usage_view_seg2d_unknown_option vkisect_view 2 "not expected: --bogus" seg2d a.csv --bogus)
+  vkisect_exit_test(usage_view_segtri_no_mesh vkisect_view 2 "MESH is required" segtri segs.csv)
+  vkisect_exit_test(usage_view_segtri_unknown_option vkisect_view 2 "not expected: --bogus" segtri segs.csv mesh.obj --bogus)
+  vkisect_exit_test(usage_view_3d_with_files vkisect_view 2 "--3d picks the built-in 3D scene" --3d seg2d a.csv)
+endif()

@@ -128,15 +128,15 @@ TEST_F(Cli, UnknownOptionsAndValuesAreUsageErrors)
 {
     std::string a = file("a.csv", crossing_pair);
     Outcome r = run("seg2d " + a + " --bogus");
-    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find("--bogus"), std::string::npos) << r.err;
 
     r = run("seg2d " + a + " --mode everything");
-    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find("everything"), std::string::npos) << r.err;
 
     r = run("");
-    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(r.status, 2) << r.err;
 
     r = run("seg2d " + a + " --device no-such-device-name");
     EXPECT_EQ(r.status, 1);
@@ -230,7 +230,7 @@ TEST_F(Cli, SegTriBadInputsNameFileAndLine)
     EXPECT_NE(r.err.find(five + ":1: expected 6 columns (x0,y0,z0,x1,y1,z1), found 5"), std::string::npos) << r.err;
 
     r = run("segtri " + segs + " " + file("m.obj", square_obj) + " --mode overlap");
-    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find("overlap"), std::string::npos) << r.err;
 }
 

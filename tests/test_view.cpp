@@ -318,7 +318,7 @@ TEST_F(ViewScreenshot, BadUsage)
     Outcome r = run("--3d seg2d a.csv" + png);
     EXPECT_EQ(r.status, 2) << r.err;
     r = run("--no-such-option");
-    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(r.status, 2) << r.err;
 }
 
 TEST_F(ViewScreenshot, HelpListsTheKeys)

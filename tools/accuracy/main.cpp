@@ -14,6 +14,7 @@
 // Prints a plain text report on stdout, progress on stderr. Exit status 0 on
 // success, 1 on an error (or if the oracle finds an aimed segment that meets
 // no triangle), CLI11's non-zero code on bad usage.
+#include "command_line.hpp"
 #include "exact_segtri.hpp"
 #include "scenes3d.hpp"
 
@@ -27,6 +28,7 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -590,10 +592,8 @@ int main(int argc, char** argv)
                    "Vulkan device name substring (default: $VKISECT_DEVICE, then the best GPU, then lavapipe)");
     app.add_flag("--validation", o.validation, "enable VK_LAYER_KHRONOS_validation (also VKISECT_VALIDATION=1)");
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+    if (std::optional<int> status = vkisect::tools::parse_command_line(app, argc, argv)) {
+        return *status;
     }
 
     try {

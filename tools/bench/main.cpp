@@ -11,6 +11,7 @@
 // Exit status 0 when every vkisect result equals the reference, 1 when one
 // differs or a query fails (validation messages included), 2 on bad usage.
 #include "benchmark_suite.hpp"
+#include "command_line.hpp"
 #include "first_query_latency.hpp"
 #include "gbench_json.hpp"
 #include "lavapipe_vector_width.hpp"
@@ -25,6 +26,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <regex>
 #include <stdexcept>
 #include <string>
@@ -115,11 +117,8 @@ int main(int argc, char** argv)
                            "backends: gpu, cpu, loop, cgal (seg2d_count), embree (segtri_closest, segtri_any) where "
                            "built in.\n\n") +
                verification_policy + "\n\n" + json_help);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        const int status = app.exit(e); // prints the help, or the error and a hint
-        return status == 0 ? 0 : 2;
+    if (std::optional<int> status = vkisect::tools::parse_command_line(app, argc, argv)) {
+        return *status;
     }
 
     SuiteOptions options;

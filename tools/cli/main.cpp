@@ -6,6 +6,7 @@
 //   vkisect info
 //
 // Exit status 0 on success, 1 on an error (message on stderr), 2 on bad usage.
+#include "command_line.hpp"
 #include "csv_input.hpp"
 #include "csv_output.hpp"
 #include "mesh_input.hpp"
@@ -480,10 +481,8 @@ int main(int argc, char** argv)
     CLI::App* info = app.add_subcommand("info", "list the Vulkan devices and which one is chosen");
     info->add_option("--device", info_device, "device name substring to choose");
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+    if (std::optional<int> status = vkisect::tools::parse_command_line(app, argc, argv)) {
+        return *status;
     }
 
     try {

@@ -8,6 +8,7 @@
 //
 // Exit status 0 on success, 1 on an error (a bad file: its name and line; no
 // display; a validation message), 2 on bad usage.
+#include "command_line.hpp"
 #include "view_options.hpp"
 #include "view_runs.hpp"
 #include "view_scene.hpp"
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <regex>
 
 namespace {
@@ -104,10 +106,8 @@ int main(int argc, char** argv)
     segtri->add_option("MESH", mesh_path, "Wavefront OBJ (.obj) or CSV of triangles (9 numbers a row)")->required();
     app.require_subcommand(0, 1);
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+    if (std::optional<int> status = vkisect::tools::parse_command_line(app, argc, argv)) {
+        return *status;
     }
     if (!size_text.empty()) {
         if (std::string error = parse_size(size_text, options.size); !error.empty()) {
