@@ -43,6 +43,7 @@ if(VKISECT_INSTALL)
     VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/vkisectConfig.cmake ${PROJECT_BINARY_DIR}/vkisectConfigVersion.cmake
     DESTINATION ${VKISECT_CMAKE_DIR})
+  install(FILES LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 endif()
 if(VKISECT_BUILD_TOOLS)
   add_subdirectory(tools)

@@ -13,6 +13,7 @@ add_library(vkisect
   src/segtri.cpp
   src/segtri_cpu.cpp
   src/segtri_gpu.cpp
+  src/version.cpp
   src/vulkan_functions.cpp)
 add_library(vkisect::vkisect ALIAS vkisect)
 target_include_directories(vkisect
@@ -31,6 +32,9 @@ target_link_libraries(vkisect PUBLIC Vulkan::Vulkan
 target_compile_definitions(vkisect PRIVATE VK_NO_PROTOTYPES)
 set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# vkisect::version() (src/version.cpp) is the project's VERSION; only that
+# file recompiles when it changes.
+set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS "VKISECT_VERSION=\"${PROJECT_VERSION}\"")
 
 # A elements each invocation of the count, fill, closest and any kernels holds
 # in registers (BENCHMARKS.md: the variants measured). The count kernels, also

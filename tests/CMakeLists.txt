@@ -30,6 +30,8 @@ vkisect_test(test_segtri_gpu)
 vkisect_test(test_context)
 target_include_directories(test_context PRIVATE ${PROJECT_SOURCE_DIR}/tools/examples)
 vkisect_test(test_record)
+vkisect_test(test_version)
+target_compile_definitions(test_version PRIVATE VKISECT_EXPECTED_VERSION="${PROJECT_VERSION}")
 vkisect_test(test_seg2d_large LABELS large TIMEOUT 1200)
 vkisect_test(test_segtri_large LABELS large TIMEOUT 2400)
 vkisect_test(test_bench_peers)
@@ -120,12 +122,13 @@ set_tests_properties(engine_example PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
 # vkisect-bench end to end on a small size: every vkisect result must equal
 # the CPU reference and the validation layer stay silent (no timing is
 # asserted); then its Google Benchmark JSON must parse with the fields
-# compare.py reads.
+# compare.py reads, and give this project's version.
 add_test(NAME bench_smoke COMMAND vkisect_bench --sizes 256 --repeat 2 --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
 set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" FAIL_REGULAR_EXPRESSION "FAILED|validation"
   FIXTURES_SETUP bench_json)
 add_test(NAME bench_smoke_json
-  COMMAND ${CMAKE_COMMAND} -DJSON=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_json.cmake)
+  COMMAND ${CMAKE_COMMAND} -DJSON=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_json.cmake)
 set_tests_properties(bench_smoke_json PROPERTIES FIXTURES_REQUIRED bench_json)
 
 # The same at the 512-bit SIMD width lavapipe compiles for with
@@ -171,6 +174,13 @@ vkisect_exit_test(usage_cli_demo_unknown_option vkisect_cli 2 "not expected: --b
 vkisect_exit_test(usage_cli_info_extra_argument vkisect_cli 2 "not expected: extra" info extra)
 vkisect_exit_test(usage_cli_info_unknown_option vkisect_cli 2 "not expected: --bogus" info --bogus)
 vkisect_exit_test(usage_cli_help vkisect_cli 0 "seg2d.*segtri.*demo.*info" --help)
+
+# The version, CMake's project(vkisect VERSION ...), as --version and info give it.
+string(REPLACE "." "\\." vkisect_version_regex "${PROJECT_VERSION}")
+vkisect_exit_test(cli_version vkisect_cli 0 "^vkisect ${vkisect_version_regex}\n$" --version)
+add_test(NAME cli_info_version COMMAND vkisect_cli info)
+set_tests_properties(cli_info_version PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
+  PASS_REGULAR_EXPRESSION "^vkisect ${vkisect_version_regex}\nVulkan devices")
 
 vkisect_exit_test(usage_bench_unknown_argument vkisect_bench 2 "not expected: frob" frob)
 vkisect_exit_test(usage_bench_unknown_option vkisect_bench 2 "not expected: --bogus" --bogus)

@@ -1,19 +1,24 @@
 # Checks that vkisect-bench's --json output parses and has Google Benchmark's
-# shape: cmake -DJSON=FILE -P check_bench_json.cmake. Fails (FATAL_ERROR)
-# when it does not parse, lacks a context field, has no benchmark, or a
-# benchmark lacks a field compare.py reads. No figure is checked.
+# shape: cmake -DJSON=FILE [-DVERSION=x.y.z] -P check_bench_json.cmake. Fails
+# (FATAL_ERROR) when it does not parse, lacks a context field, has no
+# benchmark, or a benchmark lacks a field compare.py reads; with VERSION,
+# also when context.vkisect_version is not VERSION. No figure is checked.
 if(NOT DEFINED JSON)
-  message(FATAL_ERROR "usage: cmake -DJSON=FILE -P check_bench_json.cmake")
+  message(FATAL_ERROR "usage: cmake -DJSON=FILE [-DVERSION=x.y.z] -P check_bench_json.cmake")
 endif()
 file(READ "${JSON}" text)
 
 foreach(key date host_name executable num_cpus mhz_per_cpu cpu_scaling_enabled caches library_build_type
-            vkisect_device vkisect_driver)
+            vkisect_version vkisect_device vkisect_driver)
   string(JSON value ERROR_VARIABLE error GET "${text}" context ${key})
   if(error)
     message(FATAL_ERROR "${JSON}: context.${key}: ${error}")
   endif()
 endforeach()
+string(JSON version GET "${text}" context vkisect_version)
+if(DEFINED VERSION AND NOT version STREQUAL VERSION)
+  message(FATAL_ERROR "${JSON}: context.vkisect_version is '${version}', expected '${VERSION}'")
+endif()
 
 string(JSON count ERROR_VARIABLE error LENGTH "${text}" benchmarks)
 if(error OR count EQUAL 0)

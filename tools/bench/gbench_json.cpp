@@ -2,6 +2,8 @@
 
 #include "vulkan_version.hpp"
 
+#include <vkisect/version.hpp>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -151,6 +153,7 @@ void write_gbench_json(const std::string& path, const std::vector<BenchmarkRecor
 #else
     context.text("library_build_type", "debug");
 #endif
+    context.text("vkisect_version", std::string(version()));
     context.text("vkisect_device", device.name);
     context.text("vkisect_driver", tools::driver_and_api_text(device));
 

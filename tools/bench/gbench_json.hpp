@@ -6,7 +6,7 @@
 //   "context": {"date", "host_name", "executable", "num_cpus", "mhz_per_cpu",
 //               "cpu_scaling_enabled", "caches": [], "load_avg": [3],
 //               "library_build_type": "release" | "debug",
-//               "vkisect_device": name, "vkisect_driver": "driver x.y.z (0x...), Vulkan x.y.z"},
+//               "vkisect_version": vkisect::version(), "vkisect_device": name, "vkisect_driver": "driver x.y.z (0x...), Vulkan x.y.z"},
 //   "benchmarks": [
 //     per timed repetition:
 //     {"name": "kernel/backend/N", "family_index": (kernel, backend) index,

@@ -66,9 +66,9 @@ void print_latency(const std::vector<FirstQueryLatency>& latencies)
 
 const char* const json_help =
     "--json writes Google Benchmark 1.7's JSON format (compare.py reads it): \"context\" (date, host_name, "
-    "executable, num_cpus, mhz_per_cpu, cpu_scaling_enabled, caches, load_avg, library_build_type, vkisect_device, "
-    "vkisect_driver) and \"benchmarks\": one entry per timed repetition (run_type \"iteration\", real_time = wall "
-    "and cpu_time = process CPU time in ms, items_per_second = pairs/s, pairs, hits for hit kernels, "
+    "executable, num_cpus, mhz_per_cpu, cpu_scaling_enabled, caches, load_avg, library_build_type, vkisect_version, "
+    "vkisect_device, vkisect_driver) and \"benchmarks\": one entry per timed repetition (run_type \"iteration\", "
+    "real_time = wall and cpu_time = process CPU time in ms, items_per_second = pairs/s, pairs, hits for hit kernels, "
     "device_time_ms for gpu), then the aggregates NAME_median, NAME_min and NAME_max (run_type \"aggregate\", each "
     "number aggregated on its own). A failed benchmark has error_occurred and error_message instead of figures "
     "(tools/bench/gbench_json.hpp).";

@@ -2,6 +2,8 @@
 
 #include "vulkan_version.hpp"
 
+#include <vkisect/version.hpp>
+
 #include <algorithm>
 
 namespace vkisect::bench {
@@ -51,7 +53,7 @@ const char* const verification_policy =
 void print_header(std::FILE* out, const DeviceInfo& device, const MachineInfo& machine,
                   const std::string& command_line)
 {
-    std::fprintf(out, "vkisect-bench\n");
+    std::fprintf(out, "vkisect-bench, vkisect %s\n", std::string(version()).c_str());
     std::fprintf(out, "device:  %s [%s], %s\n", device.name.c_str(), to_string(device.type),
                  tools::driver_and_api_text(device).c_str());
     std::fprintf(out, "CPU:     %s, %u cores\n", machine.cpu_model.c_str(), machine.cores);

@@ -4,6 +4,7 @@
 //   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend gpu|cpu] [-o OUT.csv]
 //   vkisect demo [--3d] [--uniform N] [--mode ...] [--backend gpu|cpu|both] [-o OUT.csv]
 //   vkisect info
+//   vkisect --version
 //
 // Exit status 0 on success, 1 on an error (message on stderr), 2 on bad usage.
 #include "command_line.hpp"
@@ -422,6 +423,7 @@ int cmd_info(const std::string& device)
         c.device_name = device;
     }
     std::vector<DeviceInfo> devices = Context::list_devices(c);
+    std::printf("vkisect %s\n", std::string(version()).c_str());
     std::printf("Vulkan devices (%zu):\n", devices.size());
     for (size_t i = 0; i < devices.size(); ++i) {
         const DeviceInfo& d = devices[i];
@@ -442,6 +444,7 @@ int cmd_info(const std::string& device)
 int main(int argc, char** argv)
 {
     CLI::App app{"vkisect: segment and ray intersections on Vulkan compute shaders"};
+    app.set_version_flag("--version", "vkisect " + std::string(vkisect::version()));
     app.require_subcommand(1);
 
     CommonOptions seg2d_options;

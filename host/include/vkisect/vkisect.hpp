@@ -7,3 +7,4 @@
 #include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
 #include <vkisect/record.hpp>
+#include <vkisect/version.hpp>
