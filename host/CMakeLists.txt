@@ -1,4 +1,5 @@
 add_library(vkisect
+  src/bvh_build.cpp
   src/context.cpp
   src/error.cpp
   src/gpu_buffer.cpp
@@ -13,6 +14,9 @@ add_library(vkisect
   src/segtri.cpp
   src/segtri_cpu.cpp
   src/segtri_gpu.cpp
+  src/segtri_scene.cpp
+  src/segtri_scene_cpu.cpp
+  src/segtri_scene_gpu.cpp
   src/version.cpp
   src/vulkan_functions.cpp)
 add_library(vkisect::vkisect ALIAS vkisect)
@@ -75,3 +79,9 @@ vkisect_embed_kernel_family(segtri ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION} ${VK
   COUNT FILL FINISH PAIRS CLOSEST ANY)
 
 vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/hit_scan.comp NAME hit_scan_spv)
+# The scene kernels: BVH traversal, one segment per invocation.
+foreach(mode IN ITEMS CLOSEST ANY COUNT FILL)
+  string(TOLOWER ${mode} lower)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_spv
+                       DEFINES SEGTRI_BVH_MODE_${mode})
+endforeach()

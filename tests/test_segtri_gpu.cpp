@@ -2,7 +2,7 @@
 // same pairs with the same kinds and features, parameters within
 // test_support.hpp's ULP bound, in every query.
 #include "gpu_fixture.hpp"
-#include "scenes3d.hpp"
+#include "segtri_sets.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -12,30 +12,6 @@
 namespace vkisect::test {
 namespace {
 
-struct Set {
-    const char* name;
-    std::vector<Segment3D> segments;
-    std::vector<Triangle3D> triangles;
-    bool rays;
-};
-
-std::vector<Set> sets()
-{
-    std::vector<Set> out;
-    out.push_back({"uniform", tools::uniform_segments3d(1500, 1), tools::uniform_triangles(2000, 2), false});
-    out.push_back({"uniform rays", tools::uniform_segments3d(600, 3), tools::uniform_triangles(1500, 4), true});
-    out.push_back({"large triangles", tools::uniform_segments3d(800, 5, 0.5f), tools::uniform_triangles(700, 6, 0.4f), false});
-    tools::SegTriScene adversarial = tools::adversarial_segtri_scene(4, 7);
-    out.push_back({"adversarial lattice", adversarial.segments, adversarial.triangles, false});
-    out.push_back({"adversarial lattice rays", adversarial.segments, adversarial.triangles, true});
-    out.push_back({"aimed at a closed mesh", tools::aimed_segments(6, 2000, 8), tools::lattice_cube(6), false});
-    // Few segments, many triangles: count and any spread the triangles over
-    // 17 workgroup rows of 530 (the last 520) and add their results atomically.
-    out.push_back({"few long segments, many triangles", tools::uniform_segments3d(40, 9, 1.5f),
-                   tools::uniform_triangles(9000, 10, 0.2f), false});
-    return out;
-}
-
 void expect_same_records(std::span<const SegTriHit> got, std::span<const SegTriHit> want, const Set& set,
                          const char* what)
 {
@@ -43,17 +19,22 @@ void expect_same_records(std::span<const SegTriHit> got, std::span<const SegTriH
     expect_same_segtri_hits(got, want, set.segments, set.triangles, label.c_str());
 }
 
-void expect_gpu_equals_cpu(Context& context, const Set& set, const QueryOptions& options)
+// The all-pairs kernels against the all-pairs reference (test_segtri_bvh.cpp
+// holds the BVH to them).
+void expect_gpu_equals_cpu(Context& context, const Set& set, QueryOptions options)
 {
     auto gpu = make_gpu_segtri(context);
     auto cpu = make_cpu_segtri();
     SegTriQuery q{set.segments, set.triangles, set.rays};
+    options.accel = Accel::all_pairs;
+    QueryOptions reference;
+    reference.accel = Accel::all_pairs;
     expect_same_elements<SegTriKind>(gpu->pairs(q, options), cpu->pairs(q), set.name);
-    std::vector<SegTriHit> cpu_hits = cpu->hits(q);
+    std::vector<SegTriHit> cpu_hits = cpu->hits(q, reference);
     expect_same_records(gpu->hits(q, options), cpu_hits, set, "hits");
-    expect_same_records(gpu->closest(q, options), cpu->closest(q), set, "closest");
-    expect_same_elements<uint32_t>(gpu->count(q, options), cpu->count(q), set.name);
-    expect_same_elements<uint32_t>(gpu->any(q, options), cpu->any(q), set.name);
+    expect_same_records(gpu->closest(q, options), cpu->closest(q, reference), set, "closest");
+    expect_same_elements<uint32_t>(gpu->count(q, options), cpu->count(q, reference), set.name);
+    expect_same_elements<uint32_t>(gpu->any(q, options), cpu->any(q, reference), set.name);
     EXPECT_GT(cpu_hits.size(), 50u) << set.name << ": a set with few hits tests little";
 }
 
@@ -151,10 +132,12 @@ TEST_F(SegTriGpu, LongTriangleSetsAreProcessedCompletely)
     }
     auto gpu = make_gpu_segtri(context());
     SegTriQuery q{segments, triangles};
-    EXPECT_EQ(gpu->count(q), std::vector<uint32_t>(segments.size(), 70000));
-    EXPECT_EQ(gpu->any(q), std::vector<uint32_t>(segments.size(), 1));
+    QueryOptions all_pairs;
+    all_pairs.accel = Accel::all_pairs; // the all-pairs kernels' loops are what this tests
+    EXPECT_EQ(gpu->count(q, all_pairs), std::vector<uint32_t>(segments.size(), 70000));
+    EXPECT_EQ(gpu->any(q, all_pairs), std::vector<uint32_t>(segments.size(), 1));
     // The degenerate triangles meet the segment from r = 0.25; the first of them (index 1) is closest.
-    for (const SegTriHit& h : gpu->closest(q)) {
+    for (const SegTriHit& h : gpu->closest(q, all_pairs)) {
         EXPECT_EQ(h.kind, SegTriKind::degenerate);
         EXPECT_EQ(h.tri, 1u);
         EXPECT_EQ(h.r, 0.25f);
@@ -168,13 +151,13 @@ TEST_F(SegTriGpu, LongTriangleSetsAreProcessedCompletely)
         triangles[j] = j % 2 == 0 ? away : away_degenerate;
     }
     triangles.back() = crossing;
-    EXPECT_EQ(gpu->count(q), std::vector<uint32_t>(segments.size(), 1));
-    EXPECT_EQ(gpu->any(q), std::vector<uint32_t>(segments.size(), 1));
-    for (const SegTriHit& h : gpu->closest(q)) {
+    EXPECT_EQ(gpu->count(q, all_pairs), std::vector<uint32_t>(segments.size(), 1));
+    EXPECT_EQ(gpu->any(q, all_pairs), std::vector<uint32_t>(segments.size(), 1));
+    for (const SegTriHit& h : gpu->closest(q, all_pairs)) {
         EXPECT_EQ(h.kind, SegTriKind::inside);
         EXPECT_EQ(h.tri, triangles.size() - 1);
     }
-    EXPECT_EQ(gpu->hits(q).size(), segments.size());
+    EXPECT_EQ(gpu->hits(q, all_pairs).size(), segments.size());
 }
 
 TEST_F(SegTriGpu, EmptyInputs)

@@ -1,6 +1,6 @@
 // Size: 100,000 segments x 100,000 triangles (1e10 pairs) in count and
 // closest mode complete on the GPU backend through its tiling, and equal the
-// C++ reference for every segment.
+// C++ all-pairs reference for every segment; so do the GPU scene's (BVH).
 #include "gpu_fixture.hpp"
 #include "scenes3d.hpp"
 #include "test_support.hpp"
@@ -23,16 +23,21 @@ TEST_F(SegTriLarge, CountAndClosestOf100kBy100kEqualCpu)
     ASSERT_EQ(q.pair_count(), 10000000000u);
     auto gpu = make_gpu_segtri(context());
     auto cpu = make_cpu_segtri();
+    QueryOptions all_pairs;
+    all_pairs.accel = Accel::all_pairs;
+    auto scene = make_gpu_scene(context(), t);
 
-    std::vector<uint32_t> gpu_counts = gpu->count(q);
-    std::vector<uint32_t> cpu_counts = cpu->count(q);
+    std::vector<uint32_t> gpu_counts = gpu->count(q, all_pairs);
+    std::vector<uint32_t> cpu_counts = cpu->count(q, all_pairs);
+    expect_same_elements<uint32_t>(scene->count({s, false}), cpu_counts, "1e5 x 1e5 count, GPU scene");
     expect_same_elements<uint32_t>(gpu_counts, cpu_counts, "1e5 x 1e5 count");
     uint64_t total = std::accumulate(cpu_counts.begin(), cpu_counts.end(), uint64_t{0});
     EXPECT_GT(total, 1000u);
 
-    std::vector<SegTriHit> gpu_closest = gpu->closest(q);
-    std::vector<SegTriHit> cpu_closest = cpu->closest(q);
+    std::vector<SegTriHit> gpu_closest = gpu->closest(q, all_pairs);
+    std::vector<SegTriHit> cpu_closest = cpu->closest(q, all_pairs);
     expect_same_segtri_hits(gpu_closest, cpu_closest, s, t, "1e5 x 1e5 closest");
+    expect_same_segtri_hits(scene->closest({s, false}), cpu_closest, s, t, "1e5 x 1e5 closest, GPU scene");
     size_t hitting = std::count_if(cpu_counts.begin(), cpu_counts.end(), [](uint32_t n) { return n > 0; });
     EXPECT_EQ(cpu_closest.size(), hitting);
     std::printf("1e5 x 1e5: %llu hits, %zu segments with a closest hit\n", static_cast<unsigned long long>(total),

@@ -10,6 +10,10 @@
 #include <seg2d_finish_spv.h>
 #include <seg2d_pairs_spv.h>
 #include <segtri_any_spv.h>
+#include <segtri_bvh_any_spv.h>
+#include <segtri_bvh_closest_spv.h>
+#include <segtri_bvh_count_spv.h>
+#include <segtri_bvh_fill_spv.h>
 #include <segtri_closest_spv.h>
 #include <segtri_count_spv.h>
 #include <segtri_fill_spv.h>
@@ -53,6 +57,14 @@ inline const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_i
 inline const PairKernel hit_scan_kernel{8, hit_scan_spv, 64, 1};
 inline const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_groups};
 inline const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
+
+// The scene kernels (shaders/segtri_bvh.comp): one segment per invocation,
+// bindings of their own (six), BvhDispatch push constants; dispatched
+// through record_dispatch.
+inline const PairKernel segtri_bvh_closest_kernel{11, segtri_bvh_closest_spv};
+inline const PairKernel segtri_bvh_any_kernel{12, segtri_bvh_any_spv};
+inline const PairKernel segtri_bvh_count_kernel{13, segtri_bvh_count_spv};
+inline const PairKernel segtri_bvh_fill_kernel{14, segtri_bvh_fill_spv};
 
 inline const HitKernels seg2d_hit_kernels{seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel};
 inline const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, segtri_finish_kernel};

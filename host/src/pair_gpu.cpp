@@ -99,7 +99,6 @@ uint32_t b_rows_for(const PairKernel& kernel, const PairTile& tile)
 void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
                       const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc, uint32_t b_rows)
 {
-    ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, pair_binding_count, sizeof pc);
     std::array<VkDescriptorBufferInfo, pair_binding_count> info{};
     auto set_range = [&](PairBinding b, const PairSpan& s, VkDeviceSize offset, VkDeviceSize range) {
         info[b] = {s.buffer, s.offset + offset, range};
@@ -121,11 +120,23 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
         }
     }
 
+    const uint32_t per_group = kernel.a_per_workgroup;
+    uint32_t groups =
+        kernel.fixed_groups != 0 ? kernel.fixed_groups : (pc.a_count - pc.a_begin + per_group - 1) / per_group;
+    record_dispatch(ctx, cb, arena, kernel, info, &pc, sizeof pc, groups, b_rows);
+}
+
+void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
+                     std::span<const VkDescriptorBufferInfo> bindings, const void* push_constants,
+                     uint32_t push_constant_bytes, uint32_t groups_x, uint32_t groups_y)
+{
+    const uint32_t binding_count = static_cast<uint32_t>(bindings.size());
+    ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, binding_count, push_constant_bytes);
     VkDescriptorSet set = arena.allocate(p.set_layout);
     std::array<VkWriteDescriptorSet, pair_binding_count> writes{};
     uint32_t n = 0;
-    for (uint32_t b = 0; b < pair_binding_count; ++b) {
-        if (info[b].buffer == VK_NULL_HANDLE) {
+    for (uint32_t b = 0; b < binding_count; ++b) {
+        if (bindings[b].buffer == VK_NULL_HANDLE) {
             continue; // not used by this kernel
         }
         VkWriteDescriptorSet& w = writes[n++];
@@ -134,17 +145,14 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
         w.dstBinding = b;
         w.descriptorCount = 1;
         w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        w.pBufferInfo = &info[b];
+        w.pBufferInfo = &bindings[b];
     }
     ctx.vk.vkUpdateDescriptorSets(ctx.device, n, writes.data(), 0, nullptr);
 
-    const uint32_t per_group = kernel.a_per_workgroup;
-    uint32_t groups =
-        kernel.fixed_groups != 0 ? kernel.fixed_groups : (pc.a_count - pc.a_begin + per_group - 1) / per_group;
     ctx.vk.vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
     ctx.vk.vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
-    ctx.vk.vkCmdPushConstants(cb, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-    ctx.vk.vkCmdDispatch(cb, groups, b_rows, 1);
+    ctx.vk.vkCmdPushConstants(cb, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes, push_constants);
+    ctx.vk.vkCmdDispatch(cb, groups_x, groups_y, 1);
     // The next dispatch may read what this one wrote (per-A results
     // accumulated across B tiles, counts scanned into offsets) or overwrite
     // what it read (the scratch counts of the next tile).

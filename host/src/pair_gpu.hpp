@@ -105,6 +105,16 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
                       const PairSources& src, const PairTile& tile, const shared::PairDispatch& pc,
                       uint32_t b_rows = 1);
 
+// Records one dispatch of `kernel` (groups_x x groups_y workgroups) with
+// its storage buffers (binding i = bindings[i]; a null buffer is left
+// unwritten: the kernel must not use that binding; at most
+// pair_binding_count) and push constants, followed by a compute-to-compute
+// barrier. record_pair_tile and the scene kernels record through it. Call
+// with the context's query_mutex held.
+void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
+                     std::span<const VkDescriptorBufferInfo> bindings, const void* push_constants,
+                     uint32_t push_constant_bytes, uint32_t groups_x, uint32_t groups_y = 1);
+
 // Workgroups in all that a query's dispatch aims for when its kernel
 // spreads_b: every core of a CPU device busy (lavapipe runs one workgroup
 // per thread at a time) and more than one per compute unit of a small GPU.

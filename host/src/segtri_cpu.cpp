@@ -1,6 +1,7 @@
 // The C++ 3D reference backend: the shaders' formula source compiled as C++
 // (shared_formulas.hpp), on every core.
 #include "parallel_rows.hpp"
+#include "segtri_scene_common.hpp"
 #include "shared_formulas.hpp"
 
 #include <vkisect/segtri.hpp>
@@ -26,6 +27,9 @@ public:
     std::vector<SegTriHit> hits(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
+        if (detail::use_bvh(q, options)) {
+            return make_cpu_scene(q.triangles, threads_)->hits({q.segments, q.rays}, options);
+        }
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i, size_t n_b) {
             for (size_t j = 0; j < n_b; ++j) {
@@ -43,6 +47,9 @@ public:
     std::vector<SegTriHit> closest(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
+        if (detail::use_bvh(q, options)) {
+            return make_cpu_scene(q.triangles, threads_)->closest({q.segments, q.rays}, options);
+        }
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i, size_t n_b) {
             shared::SegTriRecord best = shared::segtri_no_hit(shared::SEGTRI_KIND_DISJOINT);
@@ -64,6 +71,9 @@ public:
     std::vector<uint32_t> any(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
+        if (detail::use_bvh(q, options)) {
+            return make_cpu_scene(q.triangles, threads_)->any({q.segments, q.rays}, options);
+        }
         std::vector<uint32_t> found(q.segments.size(), 0);
         rows(q, options, [&](size_t, size_t i, size_t n_b) {
             for (size_t j = 0; j < n_b && found[i] == 0; ++j) {
@@ -76,6 +86,9 @@ public:
     std::vector<uint32_t> count(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
+        if (detail::use_bvh(q, options)) {
+            return make_cpu_scene(q.triangles, threads_)->count({q.segments, q.rays}, options);
+        }
         std::vector<uint32_t> counts(q.segments.size(), 0);
         rows(q, options, [&](size_t, size_t i, size_t n_b) {
             uint32_t n = 0;

@@ -3,6 +3,7 @@
 #include "context_impl.hpp"
 #include "kernels.hpp"
 #include "pair_gpu.hpp"
+#include "segtri_scene_common.hpp"
 #include "shared_types.hpp"
 
 #include <vkisect/segtri.hpp>
@@ -38,13 +39,16 @@ detail::PairInput pair_input(const SegTriQuery& q)
 
 class GpuSegTri final : public SegTriBackend {
 public:
-    explicit GpuSegTri(Context& context) : gpu_(context.impl()) {}
+    explicit GpuSegTri(Context& context) : context_(context), gpu_(context.impl()) {}
 
     std::string_view name() const override { return "gpu"; }
 
     std::vector<SegTriHit> hits(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
+        if (detail::use_bvh(q, options)) {
+            return make_gpu_scene(context_, q.triangles)->hits({q.segments, q.rays}, options);
+        }
         std::vector<SegTriHit> out;
         if (gpu_.hits(pair_input(q), segtri_hit_kernels, out, options)) {
             std::sort(out.begin(), out.end(), [](const SegTriHit& x, const SegTriHit& y) {
@@ -57,6 +61,9 @@ public:
     std::vector<SegTriHit> closest(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
+        if (detail::use_bvh(q, options)) {
+            return make_gpu_scene(context_, q.triangles)->closest({q.segments, q.rays}, options);
+        }
         std::vector<SegTriHit> best(q.segments.size());
         gpu_.per_a(pair_input(q), segtri_closest_kernel, sizeof(SegTriHit), best.data(), options);
         std::erase_if(best, [](const SegTriHit& h) { return !is_hit(h.kind); });
@@ -66,6 +73,9 @@ public:
     std::vector<uint32_t> any(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
+        if (detail::use_bvh(q, options)) {
+            return make_gpu_scene(context_, q.triangles)->any({q.segments, q.rays}, options);
+        }
         std::vector<uint32_t> found(q.segments.size(), 0);
         gpu_.per_a(pair_input(q), segtri_any_kernel, sizeof(uint32_t), found.data(), options);
         return found;
@@ -74,6 +84,9 @@ public:
     std::vector<uint32_t> count(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
+        if (detail::use_bvh(q, options)) {
+            return make_gpu_scene(context_, q.triangles)->count({q.segments, q.rays}, options);
+        }
         std::vector<uint32_t> counts(q.segments.size(), 0);
         gpu_.per_a(pair_input(q), segtri_count_kernel, sizeof(uint32_t), counts.data(), options);
         return counts;
@@ -97,6 +110,7 @@ public:
     }
 
 private:
+    Context& context_;
     detail::PairGpu gpu_;
 };
 

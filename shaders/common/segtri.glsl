@@ -492,4 +492,12 @@ bool segtri_is_closer(SegTriRecord h, SegTriRecord best)
     return segtri_is_hit(h.kind) && (!segtri_is_hit(best.kind) || h.r < best.r);
 }
 
+// The same order for pairs visited in any order (BVH traversal): a smaller
+// r, or an equal r and a smaller triangle index (h.tri and best.tri set).
+bool segtri_is_closer_any_order(SegTriRecord h, SegTriRecord best)
+{
+    return segtri_is_hit(h.kind) &&
+           (!segtri_is_hit(best.kind) || h.r < best.r || (h.r == best.r && h.tri < best.tri));
+}
+
 #endif

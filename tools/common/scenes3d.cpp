@@ -1,5 +1,8 @@
 #include "scenes3d.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <random>
 
 namespace vkisect::tools {
@@ -66,6 +69,89 @@ std::vector<Triangle3D> uniform_triangles(size_t n, uint64_t seed, float size)
             v[k] = c[k % 3] + uniform(rng, -size, size);
         }
         t = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]};
+    }
+    return out;
+}
+
+std::vector<Triangle3D> uv_sphere(int slices, int stacks, float cx, float cy, float cz, float radius)
+{
+    const double pi = 3.14159265358979323846;
+    // Vertex (i, j): slice i (mod slices), stack j from the north pole (0) to the south (stacks).
+    auto vertex = [&](int i, int j) {
+        if (j == 0 || j == stacks) {
+            return std::array<float, 3>{cx, cy, cz + (j == 0 ? radius : -radius)};
+        }
+        double theta = pi * j / stacks;
+        double phi = 2 * pi * (i % slices) / slices;
+        return std::array<float, 3>{float(cx + radius * std::sin(theta) * std::cos(phi)),
+                                    float(cy + radius * std::sin(theta) * std::sin(phi)),
+                                    float(cz + radius * std::cos(theta))};
+    };
+    auto tri3 = [](std::array<float, 3> a, std::array<float, 3> b, std::array<float, 3> c) {
+        return Triangle3D{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]};
+    };
+    std::vector<Triangle3D> out;
+    out.reserve(size_t(2) * slices * (stacks - 1));
+    for (int j = 0; j < stacks; ++j) {
+        for (int i = 0; i < slices; ++i) {
+            if (j != 0) {
+                out.push_back(tri3(vertex(i, j), vertex(i, j + 1), vertex(i + 1, j)));
+            }
+            if (j != stacks - 1) {
+                out.push_back(tri3(vertex(i + 1, j), vertex(i, j + 1), vertex(i + 1, j + 1)));
+            }
+        }
+    }
+    return out;
+}
+
+std::vector<Segment3D> sphere_workload_segments(size_t n, uint64_t seed, float length)
+{
+    Rng rng(seed);
+    std::vector<Segment3D> out(n);
+    for (Segment3D& s : out) {
+        float p[3] = {uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1)};
+        float z = uniform(rng, -1, 1);
+        float phi = uniform(rng, 0, 6.2831853f);
+        float r = std::sqrt(std::max(0.0f, 1 - z * z));
+        float d[3] = {r * std::cos(phi), r * std::sin(phi), z};
+        s = {p[0], p[1], p[2], p[0] + length * d[0], p[1] + length * d[1], p[2] + length * d[2]};
+    }
+    return out;
+}
+
+std::vector<Triangle3D> clustered_triangles(size_t n, size_t clusters, uint64_t seed)
+{
+    Rng rng(seed);
+    std::vector<std::array<float, 3>> centres(std::max<size_t>(clusters, 1));
+    for (auto& c : centres) {
+        c = {uniform(rng, 0.1f, 0.9f), uniform(rng, 0.1f, 0.9f), uniform(rng, 0.1f, 0.9f)};
+    }
+    std::vector<Triangle3D> out(n);
+    for (size_t k = 0; k < n; ++k) {
+        float v[9];
+        if (k % 97 == 0) {
+            // A long sliver across the cube.
+            float a[3] = {uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1)};
+            float b[3] = {uniform(rng, 0, 1), uniform(rng, 0, 1), uniform(rng, 0, 1)};
+            for (int i = 0; i < 3; ++i) {
+                v[i] = a[i];
+                v[3 + i] = b[i];
+                v[6 + i] = b[i] + uniform(rng, -1e-3f, 1e-3f);
+            }
+        } else {
+            const auto& c = centres[k % centres.size()];
+            float spread = 0.02f;
+            float size = std::pow(10.0f, uniform(rng, -4, -1));
+            float at[3];
+            for (int i = 0; i < 3; ++i) {
+                at[i] = c[i] + uniform(rng, -spread, spread);
+            }
+            for (int i = 0; i < 9; ++i) {
+                v[i] = at[i % 3] + uniform(rng, -size, size);
+            }
+        }
+        out[k] = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]};
     }
     return out;
 }

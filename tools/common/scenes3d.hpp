@@ -27,6 +27,20 @@ std::vector<Triangle3D> lattice_cube(int cells);
 // on the segment. Every one of them meets the closed surface.
 std::vector<Segment3D> aimed_segments(int cells, size_t n, uint64_t seed);
 
+// A UV sphere: `slices` around the axis (z) x `stacks` from pole to pole,
+// 2 slices (stacks - 1) triangles (one per cell at the poles, two elsewhere),
+// closed: neighbouring cells share their vertices bit for bit.
+std::vector<Triangle3D> uv_sphere(int slices, int stacks, float cx, float cy, float cz, float radius);
+
+// Segments of length `length` from origins uniform in the unit cube, with
+// directions uniform on the sphere (the sphere benchmark's workload).
+std::vector<Segment3D> sphere_workload_segments(size_t n, uint64_t seed, float length);
+
+// `clusters` dense clumps of small triangles (sizes spread over three orders
+// of magnitude) with a few long slivers across the unit cube: boxes that
+// overlap heavily, the case a BVH handles worst.
+std::vector<Triangle3D> clustered_triangles(size_t n, size_t clusters, uint64_t seed);
+
 struct SegTriScene {
     std::vector<Segment3D> segments;
     std::vector<Triangle3D> triangles;

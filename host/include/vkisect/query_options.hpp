@@ -28,8 +28,19 @@ struct QueryStats {
     double device_seconds = 0;
 };
 
+// How a 3D query finds its candidate pairs (SegTriBackend::hits, closest,
+// any, count; pairs() always tests every pair). The results are the same
+// with each, record for record.
+enum class Accel : uint32_t {
+    automatic = 0, // a BVH where it is measured to be faster (vkisect::bvh_pays_off, scene.hpp)
+    all_pairs = 1, // every segment against every triangle
+    bvh = 2,       // a BVH over the triangles, built for the query (SegTriScene keeps one)
+};
+
 struct QueryOptions {
     ProgressFn progress;
+    // The broad phase of 3D queries.
+    Accel accel = Accel::automatic;
     // If set, receives the query's QueryStats (reset at its start). Asking for
     // device time adds two timestamp writes to each submit.
     QueryStats* stats = nullptr;
@@ -37,6 +48,11 @@ struct QueryOptions {
     // exercise multi-tile paths on small inputs. The CPU backends ignore them.
     uint64_t max_pairs_per_dispatch = 0;
     uint64_t max_binding_bytes = 0;
+    // GPU scenes: node steps a segment's traversal may take on the device
+    // before the host finishes it; 0 = the device's default (10,000 on CPU
+    // devices, whose llvmpipe caps a shader's loop iterations; unbounded on
+    // others). Tests lower it to exercise the host's completion.
+    uint32_t max_traversal_steps = 0;
 };
 
 } // namespace vkisect

@@ -7,4 +7,5 @@
 #include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
 #include <vkisect/record.hpp>
+#include <vkisect/scene.hpp>
 #include <vkisect/version.hpp>

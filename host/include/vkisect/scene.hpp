@@ -1,0 +1,77 @@
+// vkisect: a triangle scene, a mesh with its BVH, built once and queried many
+// times (3D segment / ray x triangle).
+//
+// A query visits only the triangles whose boxes a segment may meet, and
+// decides each candidate pair with the same formula as the all-pairs
+// backends (shaders/common/segtri.glsl): hits, closest, any and count equal
+// SegTriBackend's record for record. The boxes are conservative
+// (shaders/common/bvh_types.glsl): a pair the formula accepts is never
+// dropped, for degenerate triangles, segments in a triangle's plane,
+// zero-length segments and rays too.
+#pragma once
+
+#include <vkisect/query_options.hpp>
+#include <vkisect/segtri.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace vkisect {
+
+class Context;
+
+// What a scene holds. Memory: each triangle 36 bytes (a copy, in BVH order)
+// plus 4 (its index in the caller's array), each node 32 bytes, fewer than
+// two nodes per triangle (measured: about 0.6 per triangle on meshes, so
+// about 60 bytes per triangle in all; BENCHMARKS.md). A GPU scene keeps them
+// in device buffers (host-visible), a CPU scene in host memory.
+struct SceneInfo {
+    uint64_t triangles = 0;
+    uint64_t nodes = 0;
+    uint32_t depth = 0;      // of the deepest leaf (root: 0)
+    uint64_t bytes = 0;      // of the BVH and its triangles, as above
+    double build_seconds = 0; // host time of the build (and, on the GPU, the upload)
+};
+
+// The segments of one scene query; with rays, each is a ray (r >= 0).
+struct SceneQuery {
+    std::span<const Segment3D> segments;
+    bool rays = false;
+};
+
+// A mesh and its BVH. Building copies the triangles: the caller's array may
+// go once the scene exists. Results report triangle indices into the array
+// the scene was built from. A GPU scene's queries, like the backends', are
+// serialized on its context; its context must outlive it. Destroying the
+// scene frees its memory. Invalid input (NaN or Inf, more than 2^32 - 1
+// elements) throws Error(invalid_input) naming the set and index.
+class SegTriScene {
+public:
+    virtual ~SegTriScene() = default;
+    virtual std::string_view backend() const = 0; // "gpu" or "cpu"
+    virtual const SceneInfo& info() const = 0;
+    // As SegTriBackend::hits, closest, any and count for the scene's
+    // triangles. QueryOptions::accel is ignored (the scene is the BVH).
+    virtual std::vector<SegTriHit> hits(const SceneQuery& query, const QueryOptions& options = {}) = 0;
+    virtual std::vector<SegTriHit> closest(const SceneQuery& query, const QueryOptions& options = {}) = 0;
+    virtual std::vector<uint32_t> any(const SceneQuery& query, const QueryOptions& options = {}) = 0;
+    virtual std::vector<uint32_t> count(const SceneQuery& query, const QueryOptions& options = {}) = 0;
+};
+
+// The BVH is built on the host (binned SAH, every core), then uploaded to
+// device buffers that the traversal kernels (shaders/segtri_bvh.comp) read.
+// A scene's triangles must fit one storage binding (maxStorageBufferRange /
+// 36: 3.7M triangles on lavapipe); more throws Error(invalid_input).
+std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles);
+// The same BVH, traversed in C++ on `threads` threads (0: every core).
+std::unique_ptr<SegTriScene> make_cpu_scene(std::span<const Triangle3D> triangles, unsigned threads = 0);
+
+// Accel::automatic's choice: whether building a BVH for one query of
+// `segments` x `triangles` is expected to be faster than testing every pair
+// (the crossover measured in BENCHMARKS.md).
+bool bvh_pays_off(uint64_t segments, uint64_t triangles);
+
+} // namespace vkisect

@@ -1,0 +1,43 @@
+// The BVH over a scene's triangles (layout: shaders/common/bvh_types.glsl),
+// built on the host by binned SAH, for both backends.
+#pragma once
+
+#include "shared_types.hpp"
+
+#include <vkisect/segtri.hpp>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace vkisect::shared {
+using glm::vec3;
+#include "common/bvh_types.glsl"
+} // namespace vkisect::shared
+
+namespace vkisect::detail {
+
+static_assert(sizeof(shared::BvhNode) == 32);
+static_assert(offsetof(shared::BvhNode, first) == 12 && offsetof(shared::BvhNode, hi) == 16);
+static_assert(offsetof(shared::BvhNode, count) == 28);
+static_assert(sizeof(shared::BvhDispatch) == 32);
+
+// A built BVH: nodes depth first (root 0, children adjacent), the triangles
+// in slot order, and each slot's index in the caller's array.
+// Memory: 36 + 4 bytes per triangle, and 32 per node: fewer than 2 n nodes
+// for n triangles (a leaf holds 1 to BVH_MAX_LEAF of them).
+struct BvhData {
+    std::vector<shared::BvhNode> nodes;
+    std::vector<Triangle3D> triangles; // slot order
+    std::vector<uint32_t> triangle_index; // slot -> index in the caller's array
+    uint32_t depth = 0;                // of the deepest leaf, root = 0; at most BVH_MAX_DEPTH
+};
+
+// Builds the BVH of `triangles` (finite coordinates; the caller validates)
+// on `threads` threads (0: every core). Any triangle, degenerate or not, is
+// in exactly one leaf. Binned SAH with 16 bins on the largest centroid axis;
+// below depth 28 the split is SAH's, from there on the median of the largest
+// centroid axis, so that depth stays within 28 + 32 (BVH_MAX_DEPTH).
+BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads = 0);
+
+} // namespace vkisect::detail

@@ -1,0 +1,40 @@
+// What the CPU and GPU scenes share: validation, the build, SceneInfo.
+#pragma once
+
+#include "bvh_build.hpp"
+
+#include <vkisect/scene.hpp>
+
+#include <chrono>
+
+namespace vkisect::detail {
+
+// Throws Error(invalid_input) for NaN or Inf in the segments ("segments[3].z1
+// is NaN") or more than 2^32 - 1 of them.
+void validate_segments(const SceneQuery& query);
+
+// Validates the triangles (as validate_segments) and builds their BVH.
+BvhData build_scene_bvh(std::span<const Triangle3D> triangles, unsigned threads);
+
+SceneInfo scene_info(const BvhData& bvh, double build_seconds);
+
+// Whether a backend answers `query` through a BVH built for it (options.accel).
+inline bool use_bvh(const SegTriQuery& query, const QueryOptions& options)
+{
+    switch (options.accel) {
+    case Accel::all_pairs: return false;
+    case Accel::bvh: return true;
+    case Accel::automatic: break;
+    }
+    return bvh_pays_off(query.segments.size(), query.triangles.size());
+}
+
+struct SceneTimer {
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    double seconds() const
+    {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+};
+
+} // namespace vkisect::detail

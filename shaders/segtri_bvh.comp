@@ -1,0 +1,144 @@
+#version 450
+// vkisect: 3D segment x triangle queries through the scene's BVH, one
+// invocation per segment. One source, four variants chosen at build time
+// with -D (host/CMakeLists.txt):
+//   SEGTRI_BVH_MODE_CLOSEST  closest[i] = the hit with the smallest r, ties to the
+//                            smaller triangle index (kind disjoint if none); the
+//                            interval shrinks to the best r as hits are found
+//   SEGTRI_BVH_MODE_ANY      flags[i] = 1 if segment i hits a triangle (stops at the first), else 0
+//   SEGTRI_BVH_MODE_COUNT    flags[i] = hits of segment i
+//   SEGTRI_BVH_MODE_FILL     the hits of segment i at offsets[i] - out_base .. offsets[i + 1] - out_base,
+//                            in traversal order (the host orders them by triangle)
+// A segment whose traversal needs more than pc.step_budget node steps gets
+// BVH_UNFINISHED instead (count, any; closest: as its kind): Mesa's
+// llvmpipe ends every loop of an invocation after 65535 iterations in all
+// (host/src/pair_tiling.hpp), and the host finishes such a segment with the
+// same traversal in C++. Every candidate pair is decided by segtri_intersect,
+// so the results are the all-pairs kernels', record for record.
+//
+// Bindings: 0 segments (6 floats each, vkisect::Segment3D), 1 the scene's
+// triangles in slot order (9 floats each), 2 per-segment results (fill: the
+// offsets, one more than the segments bound), 3 hit records (fill), 4 the
+// BVH nodes, 5 each slot's triangle index.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+
+#include "common/segtri.glsl"
+#include "common/bvh_types.glsl"
+
+layout(local_size_x = 64) in;
+layout(push_constant) uniform PushConstants { BvhDispatch pc; };
+
+layout(std430, set = 0, binding = 0) readonly buffer Segments { float seg_data[]; };
+layout(std430, set = 0, binding = 1) readonly buffer Triangles { float tri_data[]; };
+#if defined(SEGTRI_BVH_MODE_CLOSEST)
+layout(std430, set = 0, binding = 2) writeonly buffer Closest { SegTriRecord closest[]; };
+#elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
+layout(std430, set = 0, binding = 2) writeonly buffer Flags { uint flags[]; };
+#elif defined(SEGTRI_BVH_MODE_FILL)
+layout(std430, set = 0, binding = 2) readonly buffer Offsets { uint offsets[]; };
+layout(std430, set = 0, binding = 3) writeonly buffer Hits { SegTriRecord hits[]; };
+#else
+#error "define one of SEGTRI_BVH_MODE_CLOSEST, _ANY, _COUNT, _FILL"
+#endif
+layout(std430, set = 0, binding = 4) readonly buffer Nodes { BvhNode nodes[]; };
+layout(std430, set = 0, binding = 5) readonly buffer TriangleIndex { uint triangle_index[]; };
+
+// The segment being traversed, and the mode's state (bvh_visit updates it).
+vec3 g_p0;
+vec3 g_p1;
+bool g_ray;
+uint g_seg;
+#if defined(SEGTRI_BVH_MODE_CLOSEST)
+SegTriRecord g_best;
+#elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
+uint g_hits;
+#else
+uint g_out;     // next record to write
+uint g_out_end; // end of this segment's records
+#endif
+
+vec3 tri_vertex(uint slot, uint k)
+{
+    uint o = 9u * slot + 3u * k;
+    return vec3(tri_data[o], tri_data[o + 1u], tri_data[o + 2u]);
+}
+
+BvhNode bvh_node(uint i)
+{
+    return nodes[i];
+}
+
+float bvh_end()
+{
+#if defined(SEGTRI_BVH_MODE_CLOSEST)
+    return segtri_is_hit(g_best.kind) ? g_best.r : BVH_FAR;
+#else
+    return BVH_FAR;
+#endif
+}
+
+bool bvh_visit(uint slot)
+{
+    SegTriRecord h = segtri_intersect(g_p0, g_p1, tri_vertex(slot, 0u), tri_vertex(slot, 1u), tri_vertex(slot, 2u), g_ray);
+    if (!segtri_is_hit(h.kind)) {
+        return false;
+    }
+#if defined(SEGTRI_BVH_MODE_CLOSEST)
+    h.seg = g_seg;
+    h.tri = triangle_index[slot];
+    if (segtri_is_closer_any_order(h, g_best)) {
+        g_best = h;
+    }
+    return false;
+#elif defined(SEGTRI_BVH_MODE_ANY)
+    g_hits = 1u;
+    return true;
+#elif defined(SEGTRI_BVH_MODE_COUNT)
+    ++g_hits;
+    return false;
+#else
+    h.seg = g_seg;
+    h.tri = triangle_index[slot];
+    // The count pass saw the same pairs: g_out never passes g_out_end
+    // (checked anyway, and against the binding's capacity).
+    if (g_out < g_out_end && g_out < pc.out_capacity) {
+        hits[g_out] = h;
+    }
+    ++g_out;
+    return g_out >= g_out_end;
+#endif
+}
+
+#define BVH_UNROLL [[unroll]]
+#include "common/bvh_traverse.glsl"
+
+void main()
+{
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.seg_count) {
+        return;
+    }
+    g_p0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
+    g_p1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
+    g_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
+    g_seg = pc.seg_first + i;
+#if defined(SEGTRI_BVH_MODE_CLOSEST)
+    g_best = segtri_no_hit(SEGTRI_KIND_DISJOINT);
+    bool finished = bvh_traverse(g_p0, g_p1, g_ray, pc.node_count, pc.step_budget);
+    if (!finished) {
+        g_best.kind = BVH_UNFINISHED;
+    }
+    closest[i] = g_best;
+#elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
+    g_hits = 0u;
+    bool finished = bvh_traverse(g_p0, g_p1, g_ray, pc.node_count, pc.step_budget);
+    flags[i] = finished ? g_hits : BVH_UNFINISHED;
+#else
+    g_out = offsets[i] - pc.out_base;
+    g_out_end = offsets[i + 1u] - pc.out_base;
+    if (g_out < g_out_end) {
+        bvh_traverse(g_p0, g_p1, g_ray, pc.node_count, pc.step_budget);
+    }
+#endif
+}

@@ -1,0 +1,320 @@
+// The BVH against all pairs, record for record: the CPU scene against the
+// C++ all-pairs reference bit for bit, the GPU scene against the GPU
+// all-pairs kernels bit for bit (and against the C++ reference within
+// test_support.hpp's ULP bound), on every 3D test set and on sets built for
+// the broad phase: clustered boxes, closed spheres hit at their vertices,
+// axis-parallel segments along a lattice's grid lines, points, far from the
+// origin; tiled, with the device's traversal cut short, and through the
+// backends' Accel choice.
+#include "gpu_fixture.hpp"
+#include "segtri_sets.hpp"
+#include "test_support.hpp"
+
+#include <vkisect/scene.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace vkisect::test {
+namespace {
+
+std::vector<Set> bvh_sets()
+{
+    std::vector<Set> out = sets();
+    out.push_back({"clustered triangles", tools::uniform_segments3d(1500, 21, 0.3f),
+                   tools::clustered_triangles(6000, 12, 22), false});
+    std::vector<Triangle3D> sphere = tools::uv_sphere(60, 30, 0.5f, 0.5f, 0.5f, 0.35f);
+    out.push_back({"sphere", tools::sphere_workload_segments(2000, 23, 0.5f), sphere, false});
+    out.push_back({"sphere, rays", tools::sphere_workload_segments(1000, 24, 0.5f), sphere, true});
+    // Segments through the sphere's vertices (exactly: from the centre through
+    // a vertex and beyond), and points at its vertices.
+    std::vector<Segment3D> through;
+    for (size_t k = 0; k < sphere.size(); k += 3) {
+        const Triangle3D& t = sphere[k];
+        through.push_back({0.5f, 0.5f, 0.5f, 0.5f + 2 * (t.x1 - 0.5f), 0.5f + 2 * (t.y1 - 0.5f), 0.5f + 2 * (t.z1 - 0.5f)});
+        through.push_back({t.x0, t.y0, t.z0, t.x0, t.y0, t.z0});
+    }
+    out.push_back({"sphere, through vertices and at them", through, sphere, false});
+    // Axis-parallel segments (two zero direction components) along the
+    // lattice cube's grid lines and through its faces: flat boxes, slabs
+    // entered exactly at their planes.
+    std::vector<Segment3D> axis;
+    const int cells = 4, max = 2 * cells;
+    for (int i = 0; i <= max; ++i) {
+        for (int j = 0; j <= max; ++j) {
+            axis.push_back({float(i), float(j), -1.0f, float(i), float(j), float(max + 1)});
+            axis.push_back({float(i), -1.0f, float(j), float(i), float(max), float(j)});
+            axis.push_back({0.0f, float(i), float(j), float(max + 2), float(i), float(j)});
+        }
+    }
+    out.push_back({"axis-parallel on grid lines", axis, tools::lattice_cube(cells), false});
+    out.push_back({"axis-parallel rays", axis, tools::lattice_cube(cells), true});
+    // Far from the origin: the boxes' and slabs' rounding at magnitude 1e4.
+    std::vector<Segment3D> far_segments = tools::sphere_workload_segments(1500, 25, 0.5f);
+    std::vector<Triangle3D> far_sphere = sphere;
+    for (Segment3D& s : far_segments) {
+        s = {s.x0 + 1e4f, s.y0 - 1e4f, s.z0 + 3e3f, s.x1 + 1e4f, s.y1 - 1e4f, s.z1 + 3e3f};
+    }
+    for (Triangle3D& t : far_sphere) {
+        t = {t.x0 + 1e4f, t.y0 - 1e4f, t.z0 + 3e3f, t.x1 + 1e4f, t.y1 - 1e4f, t.z1 + 3e3f,
+             t.x2 + 1e4f, t.y2 - 1e4f, t.z2 + 3e3f};
+    }
+    out.push_back({"sphere far from the origin", far_segments, far_sphere, false});
+    return out;
+}
+
+// Bit for bit: the same records in the same order.
+template <class T>
+void expect_identical(std::span<const T> got, std::span<const T> want, const std::string& label)
+{
+    ASSERT_EQ(got.size(), want.size()) << label << ": size";
+    size_t reported = 0;
+    for (size_t k = 0; k < got.size() && reported < 10; ++k) {
+        if (std::memcmp(&got[k], &want[k], sizeof(T)) != 0) {
+            if constexpr (std::is_same_v<T, SegTriHit>) {
+                ADD_FAILURE() << label << ": record " << k << " differs:\n  got  " << describe(got[k])
+                              << "\n  want " << describe(want[k]);
+            } else {
+                ADD_FAILURE() << label << ": element " << k << " is " << got[k] << ", want " << want[k];
+            }
+            ++reported;
+        }
+    }
+}
+
+QueryOptions accel(Accel a, QueryOptions options = {})
+{
+    options.accel = a;
+    return options;
+}
+
+// Every scene query against the backend's all-pairs results.
+void expect_scene_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs, const Set& set,
+                                   const QueryOptions& options = {})
+{
+    SegTriQuery q{set.segments, set.triangles, set.rays};
+    SceneQuery sq{set.segments, set.rays};
+    const QueryOptions reference = accel(Accel::all_pairs);
+    const std::string name = std::string(set.name) + " (" + std::string(scene.backend()) + " scene)";
+    std::vector<SegTriHit> want_hits = all_pairs.hits(q, reference);
+    expect_identical<SegTriHit>(scene.hits(sq, options), want_hits, name + ", hits");
+    expect_identical<SegTriHit>(scene.closest(sq, options), all_pairs.closest(q, reference), name + ", closest");
+    expect_identical<uint32_t>(scene.count(sq, options), all_pairs.count(q, reference), name + ", count");
+    expect_identical<uint32_t>(scene.any(sq, options), all_pairs.any(q, reference), name + ", any");
+    EXPECT_GT(want_hits.size(), 50u) << name << ": a set with few hits tests little";
+}
+
+TEST(SegTriBvhCpu, SceneEqualsAllPairsOnEverySet)
+{
+    auto cpu = make_cpu_segtri();
+    for (const Set& set : bvh_sets()) {
+        SCOPED_TRACE(set.name);
+        auto scene = make_cpu_scene(set.triangles);
+        expect_scene_equals_all_pairs(*scene, *cpu, set);
+    }
+}
+
+TEST(SegTriBvhCpu, BuildKeepsItsContract)
+{
+    for (const Set& set : bvh_sets()) {
+        SCOPED_TRACE(set.name);
+        auto scene = make_cpu_scene(set.triangles, 2);
+        const SceneInfo& info = scene->info();
+        EXPECT_EQ(info.triangles, set.triangles.size());
+        EXPECT_GE(info.nodes, 1u);
+        EXPECT_LT(info.nodes, 2 * set.triangles.size());
+        EXPECT_LE(info.depth, 60u);
+        EXPECT_EQ(info.bytes, info.triangles * 40 + info.nodes * 32);
+    }
+}
+
+// Every centroid at one point: the build halves by slot; a segment through
+// all of them meets each once.
+TEST(SegTriBvhCpu, IdenticalTrianglesStayWithinTheDepthBound)
+{
+    std::vector<Triangle3D> same(5000, Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0});
+    auto scene = make_cpu_scene(same);
+    EXPECT_LE(scene->info().depth, 60u);
+    std::vector<Segment3D> s = {{0.25f, 0.25f, -1, 0.25f, 0.25f, 1}, {2, 2, -1, 2, 2, 1}};
+    EXPECT_EQ(scene->count({s, false}), (std::vector<uint32_t>{5000, 0}));
+    std::vector<SegTriHit> closest = scene->closest({s, false});
+    ASSERT_EQ(closest.size(), 1u);
+    EXPECT_EQ(closest[0].tri, 0u); // ties go to the smaller index
+}
+
+TEST(SegTriBvhCpu, SceneOwnsItsTrianglesAndServesManyQueries)
+{
+    std::vector<Triangle3D> t = tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f);
+    const std::vector<Triangle3D> kept = t;
+    auto scene = make_cpu_scene(t);
+    t.assign(t.size(), Triangle3D{9, 9, 9, 9, 9, 9, 9, 9, 9});
+    auto cpu = make_cpu_segtri();
+    for (uint64_t seed : {31, 32, 33}) {
+        Set set{"reused", tools::sphere_workload_segments(500 * seed % 700 + 100, seed, 0.5f), kept, false};
+        expect_scene_equals_all_pairs(*scene, *cpu, set);
+    }
+}
+
+TEST(SegTriBvhCpu, EmptyScenesAndQueries)
+{
+    auto empty = make_cpu_scene({});
+    std::vector<Segment3D> s = {{0, 0, 0, 1, 1, 1}};
+    EXPECT_TRUE(empty->hits({s, false}).empty());
+    EXPECT_TRUE(empty->closest({s, true}).empty());
+    EXPECT_EQ(empty->count({s, false}), std::vector<uint32_t>{0});
+    EXPECT_EQ(empty->any({s, false}), std::vector<uint32_t>{0});
+    auto scene = make_cpu_scene(tools::lattice_cube(2));
+    EXPECT_TRUE(scene->hits({{}, false}).empty());
+    EXPECT_TRUE(scene->count({{}, false}).empty());
+}
+
+void expect_invalid(const std::function<void()>& f, const std::string& message)
+{
+    try {
+        f();
+        ADD_FAILURE() << "accepted; want an error naming " << message;
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::invalid_input);
+        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+}
+
+TEST(SegTriBvhCpu, RejectsNonFiniteInput)
+{
+    std::vector<Triangle3D> t = {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, NAN, 1, 0, 0, 0, 1, 0}};
+    expect_invalid([&] { make_cpu_scene(t); }, "triangles[1].z0 is NaN");
+    auto scene = make_cpu_scene(tools::lattice_cube(2));
+    std::vector<Segment3D> s = {{0, 0, 0, 1, 1, 1}, {0, 0, 0, 1, INFINITY, 1}};
+    expect_invalid([&] { scene->closest({s, false}); }, "segments[1].y1 is infinite");
+}
+
+TEST(SegTriBvhCpu, AccelChoicesGiveTheSameResults)
+{
+    auto cpu = make_cpu_segtri();
+    Set set{"sphere", tools::sphere_workload_segments(3000, 41, 0.5f), tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f),
+            false};
+    SegTriQuery q{set.segments, set.triangles, false};
+    ASSERT_TRUE(bvh_pays_off(set.segments.size(), set.triangles.size())); // automatic is the BVH here
+    std::vector<SegTriHit> want = cpu->hits(q, accel(Accel::all_pairs));
+    for (Accel a : {Accel::automatic, Accel::bvh}) {
+        expect_identical<SegTriHit>(cpu->hits(q, accel(a)), want, "hits");
+        expect_identical<SegTriHit>(cpu->closest(q, accel(a)), cpu->closest(q, accel(Accel::all_pairs)), "closest");
+        expect_identical<uint32_t>(cpu->count(q, accel(a)), cpu->count(q, accel(Accel::all_pairs)), "count");
+        expect_identical<uint32_t>(cpu->any(q, accel(a)), cpu->any(q, accel(Accel::all_pairs)), "any");
+    }
+}
+
+class SegTriBvhGpu : public GpuTest {};
+
+TEST_F(SegTriBvhGpu, SceneEqualsAllPairsOnEverySet)
+{
+    auto gpu = make_gpu_segtri(context());
+    auto cpu = make_cpu_segtri();
+    for (const Set& set : bvh_sets()) {
+        SCOPED_TRACE(set.name);
+        auto scene = make_gpu_scene(context(), set.triangles);
+        expect_scene_equals_all_pairs(*scene, *gpu, set);
+        // And the GPU scene against the C++ reference, within the ULP bound.
+        SegTriQuery q{set.segments, set.triangles, set.rays};
+        expect_same_segtri_hits(scene->hits({set.segments, set.rays}), cpu->hits(q, accel(Accel::all_pairs)),
+                                set.segments, set.triangles, set.name);
+    }
+}
+
+// Chunks of 299 segments (64-byte records in a 19,200-byte binding), hit
+// output in ranges of at most 300 records; then traversals cut short after
+// 1 to 8 node steps, so that the host finishes most segments.
+TEST_F(SegTriBvhGpu, SceneEqualsAllPairsTiledAndCutShort)
+{
+    auto gpu = make_gpu_segtri(context());
+    std::vector<Set> tiled;
+    tools::SegTriScene adversarial = tools::adversarial_segtri_scene(7, 9);
+    tiled.push_back({"adversarial", adversarial.segments, adversarial.triangles, false});
+    tiled.push_back({"sphere rays", tools::sphere_workload_segments(1200, 51, 0.5f),
+                     tools::uv_sphere(30, 15, 0.5f, 0.5f, 0.5f, 0.35f), true});
+    for (const Set& set : tiled) {
+        SCOPED_TRACE(set.name);
+        auto scene = make_gpu_scene(context(), set.triangles);
+        QueryOptions tiny;
+        tiny.max_binding_bytes = 19200;
+        expect_scene_equals_all_pairs(*scene, *gpu, set, tiny);
+        for (uint32_t steps : {1u, 3u, 8u}) {
+            QueryOptions cut;
+            cut.max_traversal_steps = steps;
+            expect_scene_equals_all_pairs(*scene, *gpu, set, cut);
+        }
+    }
+}
+
+// 20,000 triangles at one place: a segment through them needs more node
+// steps than lavapipe's loop cap allows, and the host finishes it.
+TEST_F(SegTriBvhGpu, TraversalsPastTheDeviceLoopCapAreFinished)
+{
+    std::vector<Triangle3D> same(20000, Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0});
+    auto scene = make_gpu_scene(context(), same);
+    std::vector<Segment3D> s(70, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1});
+    s.push_back({2, 2, -1, 2, 2, 1});
+    std::vector<uint32_t> want(s.size(), 20000);
+    want.back() = 0;
+    EXPECT_EQ(scene->count({s, false}), want);
+    EXPECT_EQ(scene->hits({s, false}).size(), 70u * 20000);
+    std::vector<SegTriHit> closest = scene->closest({s, false});
+    ASSERT_EQ(closest.size(), 70u);
+    EXPECT_EQ(closest[0].tri, 0u);
+}
+
+TEST_F(SegTriBvhGpu, AccelChoicesGiveTheSameResults)
+{
+    auto gpu = make_gpu_segtri(context());
+    Set set{"sphere", tools::sphere_workload_segments(3000, 61, 0.5f), tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f),
+            false};
+    SegTriQuery q{set.segments, set.triangles, false};
+    std::vector<SegTriHit> want = gpu->hits(q, accel(Accel::all_pairs));
+    for (Accel a : {Accel::automatic, Accel::bvh}) {
+        expect_identical<SegTriHit>(gpu->hits(q, accel(a)), want, "hits");
+        expect_identical<SegTriHit>(gpu->closest(q, accel(a)), gpu->closest(q, accel(Accel::all_pairs)), "closest");
+        expect_identical<uint32_t>(gpu->count(q, accel(a)), gpu->count(q, accel(Accel::all_pairs)), "count");
+        expect_identical<uint32_t>(gpu->any(q, accel(a)), gpu->any(q, accel(Accel::all_pairs)), "any");
+    }
+}
+
+TEST_F(SegTriBvhGpu, EmptyScenesQueriesAndBadInput)
+{
+    auto empty = make_gpu_scene(context(), {});
+    std::vector<Segment3D> s = {{0, 0, 0, 1, 1, 1}};
+    EXPECT_TRUE(empty->hits({s, false}).empty());
+    EXPECT_TRUE(empty->closest({s, true}).empty());
+    EXPECT_EQ(empty->count({s, false}), std::vector<uint32_t>{0});
+    EXPECT_EQ(empty->any({s, false}), std::vector<uint32_t>{0});
+    auto scene = make_gpu_scene(context(), tools::lattice_cube(2));
+    EXPECT_TRUE(scene->hits({{}, false}).empty());
+    EXPECT_TRUE(scene->closest({{}, false}).empty());
+    std::vector<Triangle3D> bad = {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, NAN, 1, 0, 0, 0, 1, 0}};
+    expect_invalid([&] { make_gpu_scene(context(), bad); }, "triangles[1].z0 is NaN");
+    std::vector<Segment3D> bad_s = {{0, 0, 0, 1, 1, 1}, {0, NAN, 0, 1, 1, 1}};
+    expect_invalid([&] { scene->count({bad_s, false}); }, "segments[1].y0 is NaN");
+}
+
+TEST_F(SegTriBvhGpu, ProgressReachesTheTotal)
+{
+    auto scene = make_gpu_scene(context(), tools::uv_sphere(30, 15, 0.5f, 0.5f, 0.5f, 0.35f));
+    std::vector<Segment3D> s = tools::sphere_workload_segments(1000, 71, 0.5f);
+    QueryOptions options;
+    options.max_binding_bytes = 19200;
+    uint64_t last_done = 0, last_total = 0, calls = 0;
+    options.progress = [&](uint64_t done, uint64_t total) {
+        EXPECT_GE(done, last_done);
+        last_done = done;
+        last_total = total;
+        ++calls;
+    };
+    scene->hits({s, false}, options);
+    EXPECT_GT(calls, 1u);
+    EXPECT_EQ(last_done, last_total);
+    EXPECT_EQ(last_total, uint64_t(1000) * scene->info().triangles);
+}
+
+} // namespace
+} // namespace vkisect::test
