@@ -47,16 +47,20 @@ layout(std430, set = 0, binding = 5) readonly buffer TriangleIndex { uint triang
 // The segment being traversed, and the mode's state (bvh_visit updates it).
 vec3 g_p0;
 vec3 g_p1;
+vec3 g_d; // P1 - P0, as segtri_intersect rounds it
 bool g_ray;
 uint g_seg;
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
-SegTriRecord g_best;
+uint g_best_slot; // NO_SLOT if none
+uint g_best_tri;
+float g_best_r;
 #elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
 uint g_hits;
 #else
 uint g_out;     // next record to write
 uint g_out_end; // end of this segment's records
 #endif
+const uint NO_SLOT = 0xffffffffu;
 
 vec3 tri_vertex(uint slot, uint k)
 {
@@ -72,23 +76,53 @@ BvhNode bvh_node(uint i)
 float bvh_end()
 {
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
-    return segtri_is_hit(g_best.kind) ? g_best.r : BVH_FAR;
+    return g_best_slot != NO_SLOT ? g_best_r : BVH_FAR;
 #else
     return BVH_FAR;
 #endif
 }
 
-bool bvh_visit(uint slot)
+// Whether the segment hits the triangle in `slot`, and its r: as the
+// all-pairs kernels decide (shaders/segtri.comp), the branch-free test
+// (segtri_crosses_inside) where it decides and segtri_intersect for the
+// pairs it does not (segtri_needs_full_test), whose kinds agree.
+bool hits_slot(uint slot, out float r)
+{
+    vec3 v0 = tri_vertex(slot, 0u);
+    vec3 v1 = tri_vertex(slot, 1u);
+    vec3 v2 = tri_vertex(slot, 2u);
+    SegTriFrame f = segtri_frame(v0, v1, v2);
+    SegTriCrossing c = segtri_crossing(f, v0, g_p0, g_p1, g_d);
+    r = c.r;
+    if (segtri_needs_full_test(f, c)) {
+        SegTriRecord h = segtri_intersect(g_p0, g_p1, v0, v1, v2, g_ray);
+        r = h.r;
+        return segtri_is_hit(h.kind);
+    }
+    return segtri_crosses_inside(f, v0, c, g_ray);
+}
+
+SegTriRecord record_of(uint slot)
 {
     SegTriRecord h = segtri_intersect(g_p0, g_p1, tri_vertex(slot, 0u), tri_vertex(slot, 1u), tri_vertex(slot, 2u), g_ray);
-    if (!segtri_is_hit(h.kind)) {
+    h.seg = g_seg;
+    h.tri = triangle_index[slot];
+    return h;
+}
+
+bool bvh_visit(uint slot)
+{
+    float r;
+    if (!hits_slot(slot, r)) {
         return false;
     }
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
-    h.seg = g_seg;
-    h.tri = triangle_index[slot];
-    if (segtri_is_closer_any_order(h, g_best)) {
-        g_best = h;
+    // segtri_is_closer_any_order on (r, triangle index).
+    uint tri = triangle_index[slot];
+    if (g_best_slot == NO_SLOT || r < g_best_r || (r == g_best_r && tri < g_best_tri)) {
+        g_best_slot = slot;
+        g_best_tri = tri;
+        g_best_r = r;
     }
     return false;
 #elif defined(SEGTRI_BVH_MODE_ANY)
@@ -98,12 +132,10 @@ bool bvh_visit(uint slot)
     ++g_hits;
     return false;
 #else
-    h.seg = g_seg;
-    h.tri = triangle_index[slot];
     // The count pass saw the same pairs: g_out never passes g_out_end
     // (checked anyway, and against the binding's capacity).
     if (g_out < g_out_end && g_out < pc.out_capacity) {
-        hits[g_out] = h;
+        hits[g_out] = record_of(slot);
     }
     ++g_out;
     return g_out >= g_out_end;
@@ -121,15 +153,22 @@ void main()
     }
     g_p0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
     g_p1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
+    precise vec3 d = g_p1 - g_p0;
+    g_d = d;
     g_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
     g_seg = pc.seg_first + i;
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
-    g_best = segtri_no_hit(SEGTRI_KIND_DISJOINT);
+    g_best_slot = NO_SLOT;
     bool finished = bvh_traverse(g_p0, g_p1, g_ray, pc.node_count, pc.step_budget);
+    // The record of the closest hit, computed once (segtri_intersect, as
+    // the all-pairs closest kernel does).
+    SegTriRecord best = segtri_no_hit(SEGTRI_KIND_DISJOINT);
     if (!finished) {
-        g_best.kind = BVH_UNFINISHED;
+        best.kind = BVH_UNFINISHED;
+    } else if (g_best_slot != NO_SLOT) {
+        best = record_of(g_best_slot);
     }
-    closest[i] = g_best;
+    closest[i] = best;
 #elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
     g_hits = 0u;
     bool finished = bvh_traverse(g_p0, g_p1, g_ray, pc.node_count, pc.step_budget);

@@ -26,10 +26,11 @@ using detail::GpuBuffer;
 
 constexpr uint32_t workgroup_size = 64;
 constexpr uint32_t binding_count = 6;
-// Node steps per segment and dispatch on a CPU device: each step runs at
-// most 1 + BVH_MAX_LEAF + 1 loop iterations if llvmpipe keeps the leaf loop,
+// Node steps per segment and dispatch on a CPU device: a step costs at most
+// 3 loop iterations (shaders/common/bvh_traverse.glsl's three loops) and
+// BVH_MAX_LEAF more should llvmpipe keep the leaf loop, so 8000 steps stay
 // below its 65535 (pair_tiling.hpp). Other devices have no such cap.
-constexpr uint32_t cpu_device_step_budget = 10000;
+constexpr uint32_t cpu_device_step_budget = 8000;
 constexpr uint32_t gpu_step_budget = 1u << 30;
 
 // Grows `buffer` to hold at least `bytes` (contents are not kept).

@@ -80,23 +80,21 @@ bool bvh_traverse(vec3 p0, vec3 p1, bool ray, uint node_count, uint step_budget)
     }
     uint steps = 0u;
     bool done = false;
+    // "While-while" (Aila and Laine 2009, "Understanding the Efficiency of
+    // Ray Traversal on GPUs"): inner nodes in a loop of their own until the
+    // segment reaches a leaf, then the leaf: SIMD lanes (lavapipe's 8, a
+    // GPU's subgroup) then test triangles together rather than each in turn.
     while (!done) {
-        if (steps == step_budget) {
-            return false;
-        }
-        ++steps;
         BvhNode n = bvh_node(node);
-        bool descend = false;
-        if (n.count != 0u) {
-            BVH_UNROLL for (uint k = 0u; k < BVH_MAX_LEAF; ++k) {
-                if (!done && k < n.count) {
-                    done = bvh_visit(n.first + k);
-                }
+        while (!done && n.count == 0u) {
+            if (steps == step_budget) {
+                return false;
             }
-        } else {
+            ++steps;
             float end = min(fixed_end, bvh_end());
             float ea = bvh_box_entry(bvh_node(n.first), p0, d, inv, pad, end);
             float eb = bvh_box_entry(bvh_node(n.first + 1u), p0, d, inv, pad, end);
+            bool descend = false;
             if (ea != BVH_FAR && eb != BVH_FAR) {
                 bool a_first = ea <= eb;
                 stack_node[sp] = a_first ? n.first + 1u : n.first;
@@ -108,16 +106,43 @@ bool bvh_traverse(vec3 p0, vec3 p1, bool ray, uint node_count, uint step_budget)
                 node = ea != BVH_FAR ? n.first : n.first + 1u;
                 descend = true;
             }
+            // Else the nearest stacked node still wanted.
+            while (!descend && !done) {
+                if (sp == 0u) {
+                    done = true;
+                } else {
+                    --sp;
+                    if (stack_entry[sp] <= min(fixed_end, bvh_end())) {
+                        node = stack_node[sp];
+                        descend = true;
+                    }
+                }
+            }
+            if (!done) {
+                n = bvh_node(node);
+            }
         }
-        // Next: the child chosen, else the nearest stacked node still wanted.
-        while (!done && !descend) {
+        if (done) {
+            break;
+        }
+        if (steps == step_budget) {
+            return false;
+        }
+        ++steps;
+        BVH_UNROLL for (uint k = 0u; k < BVH_MAX_LEAF; ++k) {
+            if (!done && k < n.count) {
+                done = bvh_visit(n.first + k);
+            }
+        }
+        bool next = false;
+        while (!next && !done) {
             if (sp == 0u) {
                 done = true;
             } else {
                 --sp;
                 if (stack_entry[sp] <= min(fixed_end, bvh_end())) {
                     node = stack_node[sp];
-                    descend = true;
+                    next = true;
                 }
             }
         }

@@ -47,6 +47,6 @@ endif()
 # vkisect-bench itself (main.cpp): the suite, its verification and its reports.
 add_executable(vkisect_bench main.cpp benchmark_suite.cpp benchmark_record.cpp measurement.cpp verification.cpp
   report_table.cpp gbench_json.cpp throughput_plot.cpp machine_info.cpp first_query_latency.cpp
-  lavapipe_vector_width.cpp)
+  lavapipe_vector_width.cpp scene_benchmarks.cpp)
 set_target_properties(vkisect_bench PROPERTIES OUTPUT_NAME vkisect-bench RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(vkisect_bench PRIVATE vkisect_bench_peers vkisect_tools_common CLI11::CLI11 vkisect_build_flags)

@@ -18,6 +18,7 @@
 #include "machine_info.hpp"
 #include "peers.hpp"
 #include "report_table.hpp"
+#include "scene_benchmarks.hpp"
 #include "throughput_plot.hpp"
 
 #include <vkisect/vkisect.hpp>
@@ -113,6 +114,21 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember(std::vector<unsigned>(std::begin(lavapipe_vector_widths),
                                                     std::end(lavapipe_vector_widths))));
     app.add_flag("--list", list, "list the selected benchmarks' names and exit");
+    bool scenes = false;
+    SceneBenchOptions scene_options;
+    bool no_cgal = false;
+    app.add_flag("--scenes", scenes, "run the 3D scene benchmarks instead (a BVH over a UV sphere: build + "
+                                     "closest, build + any, few segments; against Embree and CGAL's AABB_tree)");
+    app.add_option("--scene-segments", scene_options.segments, "segments of the scene benchmarks")
+        ->check(CLI::Range(size_t(1), size_t(1) << 28))
+        ->capture_default_str();
+    app.add_option("--sphere-slices", scene_options.slices, "the sphere's slices")
+        ->check(CLI::Range(3, 100000))
+        ->capture_default_str();
+    app.add_option("--sphere-stacks", scene_options.stacks, "the sphere's stacks")
+        ->check(CLI::Range(2, 100000))
+        ->capture_default_str();
+    app.add_flag("--no-cgal", no_cgal, "scene benchmarks without CGAL (its queries take minutes at 1M segments)");
     app.footer(std::string("Kernels: seg2d_count, seg2d_hits, segtri_count, segtri_closest, segtri_any; "
                            "backends: gpu, cpu, loop, cgal (seg2d_count), embree (segtri_closest, segtri_any) where "
                            "built in.\n\n") +
@@ -171,6 +187,26 @@ int main(int argc, char** argv)
         }
         std::fflush(stdout);
 
+        if (scenes) {
+            scene_options.cgal = !no_cgal;
+            const std::vector<SceneBenchRow> rows = run_scene_benchmarks(context, scene_options, stderr);
+            print_scene_table(stdout, rows);
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::printf("\n%zu scene benchmarks in %.1f s\n", rows.size(), seconds);
+            for (const SceneBenchRow& r : rows) {
+                if (r.failed) {
+                    std::fprintf(stderr, "vkisect-bench: FAILED: %s/%s differs from the CPU scene\n",
+                                 r.benchmark.c_str(), r.backend.c_str());
+                    return 1;
+                }
+            }
+            if (!context.validation_messages().empty()) {
+                std::fprintf(stderr, "vkisect-bench: the validation layer reported: %s\n",
+                             context.validation_messages().front().c_str());
+                return 1;
+            }
+            return 0;
+        }
         const SuiteResults results = run_suite(context, options, stderr);
         print_table(stdout, results.records);
         print_notes(stdout, results.scene_notes);

@@ -107,6 +107,31 @@ bool have_cgal();
 // CGAL") when not built in.
 uint64_t cgal_seg2d_count(std::span<const Segment2D> a, std::span<const Segment2D> b, std::vector<uint32_t>& per_a);
 
+// The triangles in a CGAL AABB_tree (AABB_traits over
+// Exact_predicates_inexact_constructions_kernel triangles, built at
+// construction with accelerate_distance_queries off), queried per segment:
+// closest with first_intersection of the ray from P0 through P1, kept when
+// the hit lies within the segment; any with do_intersect(Segment_3). CGAL's
+// predicates are exact on the float inputs (converted to double exactly); its
+// constructed points are double (CGAL AABB Tree manual, "Queries"). Queries
+// split the segments over every core with OpenMP. Without CGAL the
+// constructor throws std::runtime_error("built without CGAL").
+class CgalAabbSegTri {
+public:
+    explicit CgalAabbSegTri(std::span<const Triangle3D> triangles);
+    ~CgalAabbSegTri();
+    CgalAabbSegTri(CgalAabbSegTri&&) noexcept;
+    CgalAabbSegTri& operator=(CgalAabbSegTri&&) noexcept;
+    double build_seconds() const;
+    // As EmbreeSegTri::closest: tri[i] = UINT32_MAX where segment i hits nothing.
+    void closest(std::span<const Segment3D> segments, std::vector<uint32_t>& tri) const;
+    void any(std::span<const Segment3D> segments, std::vector<uint8_t>& any) const;
+
+private:
+    struct Tree;
+    std::unique_ptr<Tree> tree_;
+};
+
 // --- Embree ------------------------------------------------------------------
 
 // Whether the Embree peer is built in.

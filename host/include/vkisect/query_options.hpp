@@ -49,7 +49,7 @@ struct QueryOptions {
     uint64_t max_pairs_per_dispatch = 0;
     uint64_t max_binding_bytes = 0;
     // GPU scenes: node steps a segment's traversal may take on the device
-    // before the host finishes it; 0 = the device's default (10,000 on CPU
+    // before the host finishes it; 0 = the device's default (8,000 on CPU
     // devices, whose llvmpipe caps a shader's loop iterations; unbounded on
     // others). Tests lower it to exercise the host's completion.
     uint32_t max_traversal_steps = 0;

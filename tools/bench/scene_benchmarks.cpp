@@ -1,0 +1,174 @@
+#include "scene_benchmarks.hpp"
+
+#include "peers.hpp"
+#include "scenes3d.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <functional>
+
+namespace vkisect::bench {
+namespace {
+
+double seconds_of(const std::function<void()>& f)
+{
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// What one segment's answer is, to compare backends: the closest hit's
+// triangle (UINT32_MAX for none), or any's 0 or 1.
+using Answers = std::vector<uint32_t>;
+
+Answers closest_answers(const std::vector<SegTriHit>& hits, size_t n)
+{
+    Answers a(n, UINT32_MAX);
+    for (const SegTriHit& h : hits) {
+        a[h.seg] = h.tri;
+    }
+    return a;
+}
+
+std::string agreement(const Answers& got, const Answers& want)
+{
+    size_t same = 0;
+    for (size_t i = 0; i < want.size(); ++i) {
+        same += got[i] == want[i] ? 1 : 0;
+    }
+    char text[96];
+    std::snprintf(text, sizeof text, "%zu of %zu segments agree", same, want.size());
+    return text;
+}
+
+struct Workload {
+    std::string name;
+    bool closest; // else any
+    std::span<const Segment3D> segments;
+};
+
+} // namespace
+
+std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBenchOptions& options,
+                                                std::FILE* progress)
+{
+    const std::vector<Triangle3D> sphere = tools::uv_sphere(options.slices, options.stacks, 0.5f, 0.5f, 0.5f, 0.35f);
+    const std::vector<Segment3D> segments = tools::sphere_workload_segments(options.segments, 1, 0.5f);
+    const std::vector<Segment3D> few = tools::sphere_workload_segments(options.few_segments, 2, 0.5f);
+    std::fprintf(progress, "scenes: sphere of %zu triangles, %zu and %zu segments\n", sphere.size(), segments.size(),
+                 few.size());
+    {
+        // The scene kernels' first dispatch compiles them (lavapipe): not timed.
+        auto warm = make_gpu_scene(context, tools::uv_sphere(16, 8, 0.5f, 0.5f, 0.5f, 0.35f));
+        warm->closest({few, false});
+        warm->any({few, false});
+    }
+    const std::vector<Workload> workloads = {
+        {"sphere_closest/" + std::to_string(segments.size()), true, segments},
+        {"sphere_any/" + std::to_string(segments.size()), false, segments},
+        {"sphere_closest/" + std::to_string(few.size()), true, few},
+    };
+    std::vector<SceneBenchRow> rows;
+    for (const Workload& w : workloads) {
+        const size_t n = w.segments.size();
+        Answers reference;
+        std::vector<SegTriHit> cpu_closest;
+        std::vector<uint32_t> cpu_any;
+        for (const char* backend : {"cpu", "gpu"}) {
+            SceneBenchRow row{w.name, backend, 0, 0, "", false};
+            std::unique_ptr<SegTriScene> scene;
+            row.build_seconds = seconds_of([&] {
+                scene = std::strcmp(backend, "gpu") == 0 ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
+            });
+            std::vector<SegTriHit> closest;
+            std::vector<uint32_t> any;
+            row.query_seconds = seconds_of([&] {
+                if (w.closest) {
+                    closest = scene->closest({w.segments, false});
+                } else {
+                    any = scene->any({w.segments, false});
+                }
+            });
+            if (std::strcmp(backend, "cpu") == 0) {
+                cpu_closest = closest;
+                cpu_any = any;
+                reference = w.closest ? closest_answers(closest, n) : any;
+                row.agreement = "reference";
+            } else {
+                bool same = w.closest ? closest.size() == cpu_closest.size() &&
+                                            std::memcmp(closest.data(), cpu_closest.data(),
+                                                        closest.size() * sizeof(SegTriHit)) == 0
+                                      : any == cpu_any;
+                row.agreement = same ? "identical to cpu" : "DIFFERS from cpu";
+                row.failed = !same;
+            }
+            rows.push_back(row);
+            std::fprintf(progress, "  %s/%s: build %.3f s, query %.3f s\n", w.name.c_str(), backend,
+                         row.build_seconds, row.query_seconds);
+        }
+        if (have_embree()) {
+            SceneBenchRow row{w.name, "embree", 0, 0, "", false};
+            std::optional<EmbreeSegTri> embree;
+            row.build_seconds = seconds_of([&] { embree.emplace(sphere); });
+            Answers got;
+            std::vector<float> r;
+            std::vector<uint8_t> any;
+            row.query_seconds = seconds_of([&] {
+                if (w.closest) {
+                    embree->closest(w.segments, got, r);
+                } else {
+                    embree->any(w.segments, any);
+                }
+            });
+            if (!w.closest) {
+                got.assign(any.begin(), any.end());
+            }
+            row.agreement = agreement(got, reference);
+            rows.push_back(row);
+            std::fprintf(progress, "  %s/embree: build %.3f s, query %.3f s\n", w.name.c_str(), row.build_seconds,
+                         row.query_seconds);
+        }
+        if (have_cgal() && options.cgal) {
+            SceneBenchRow row{w.name, "cgal", 0, 0, "", false};
+            std::optional<CgalAabbSegTri> cgal;
+            row.build_seconds = seconds_of([&] { cgal.emplace(sphere); });
+            Answers got;
+            std::vector<uint8_t> any;
+            row.query_seconds = seconds_of([&] {
+                if (w.closest) {
+                    cgal->closest(w.segments, got);
+                } else {
+                    cgal->any(w.segments, any);
+                }
+            });
+            if (!w.closest) {
+                got.assign(any.begin(), any.end());
+            }
+            row.agreement = agreement(got, reference);
+            rows.push_back(row);
+            std::fprintf(progress, "  %s/cgal: build %.3f s, query %.3f s\n", w.name.c_str(), row.build_seconds,
+                         row.query_seconds);
+        }
+    }
+    return rows;
+}
+
+void print_scene_table(std::FILE* out, const std::vector<SceneBenchRow>& rows)
+{
+    std::fprintf(out, "\n%-24s %-7s %10s %10s %10s %10s  %s\n", "scene benchmark", "backend", "build s", "query s",
+                 "total s", "/ gpu", "results");
+    for (const SceneBenchRow& r : rows) {
+        double gpu_total = 0;
+        for (const SceneBenchRow& g : rows) {
+            if (g.benchmark == r.benchmark && g.backend == "gpu") {
+                gpu_total = g.build_seconds + g.query_seconds;
+            }
+        }
+        const double total = r.build_seconds + r.query_seconds;
+        std::fprintf(out, "%-24s %-7s %10.3f %10.3f %10.3f %10.2f  %s\n", r.benchmark.c_str(), r.backend.c_str(),
+                     r.build_seconds, r.query_seconds, total, gpu_total > 0 ? total / gpu_total : 0.0,
+                     r.agreement.c_str());
+    }
+}
+
+} // namespace vkisect::bench
