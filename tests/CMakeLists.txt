@@ -168,6 +168,7 @@ vkisect_exit_test(usage_cli_seg2d_unknown_option vkisect_cli 2 "not expected: --
 vkisect_exit_test(usage_cli_segtri_no_file vkisect_cli 2 "SEGS is required" segtri)
 vkisect_exit_test(usage_cli_segtri_no_mesh vkisect_cli 2 "MESH is required" segtri segs.csv)
 vkisect_exit_test(usage_cli_segtri_bad_mode vkisect_cli 2 "--mode: bogus not in" segtri segs.csv mesh.obj --mode bogus)
+vkisect_exit_test(usage_cli_segtri_bad_accel vkisect_cli 2 "--accel: sometimes not in" segtri segs.csv mesh.obj --accel sometimes)
 vkisect_exit_test(usage_cli_segtri_unknown_option vkisect_cli 2 "not expected: --bogus" segtri segs.csv mesh.obj --bogus)
 vkisect_exit_test(usage_cli_demo_bad_mode vkisect_cli 2 "--mode: bogus not in" demo --mode bogus)
 vkisect_exit_test(usage_cli_demo_bad_uniform vkisect_cli 2 "Could not convert: --uniform" demo --uniform many)

@@ -1,11 +1,13 @@
 // The vkisect command line: output formats, empty inputs, and every error
 // path (exit status and a message naming the file and line).
+#include "scenes3d.hpp"
 #include "temp_dir_test.hpp"
 
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -173,8 +175,9 @@ TEST_F(Cli, SegTriOutputsForObjAndCsvMeshes)
     const std::string hit2 = "1,1,edge,0,0.25,0.5,0,2,2,0,0.25,0.5,0,2,2,0\n";
     for (const std::string& mesh : {file("square.obj", square_obj), file("square.csv", square_csv)}) {
         for (const char* backend : {"gpu", "cpu"}) {
-            SCOPED_TRACE(mesh + " " + backend);
-            std::string common = "segtri " + segs + " " + mesh + " --backend " + backend;
+          for (const char* accel : {"auto", "on", "off"}) {
+            SCOPED_TRACE(mesh + " " + backend + " --accel " + accel);
+            std::string common = "segtri " + segs + " " + mesh + " --backend " + backend + " --accel " + accel;
             Outcome hits = run(common);
             EXPECT_EQ(hits.status, 0) << hits.err;
             EXPECT_EQ(hits.out, segtri_header + hit0 + hit1 + hit2);
@@ -184,6 +187,41 @@ TEST_F(Cli, SegTriOutputsForObjAndCsvMeshes)
             EXPECT_EQ(run(common + " --mode count").out, "seg,hits\n0,1\n1,2\n2,0\n");
             EXPECT_EQ(run(common + " --mode pairs").out,
                       "seg,tri,kind\n0,0,disjoint\n0,1,inside\n1,0,edge\n1,1,edge\n2,0,disjoint\n2,1,disjoint\n");
+          }
+        }
+    }
+}
+
+// On a sphere of 3,540 triangles and 3,000 segments (auto picks the BVH):
+// every mode's output is byte for byte the same with --accel on, off and
+// auto on both backends; --timing reports the build on a line of its own.
+TEST_F(Cli, SegTriAccelChoicesWriteTheSameOutput)
+{
+    std::ostringstream tris, segs;
+    tris.precision(9);
+    segs.precision(9);
+    for (const vkisect::Triangle3D& t : vkisect::tools::uv_sphere(60, 30, 0.5f, 0.5f, 0.5f, 0.35f)) {
+        tris << t.x0 << ',' << t.y0 << ',' << t.z0 << ',' << t.x1 << ',' << t.y1 << ',' << t.z1 << ',' << t.x2 << ','
+             << t.y2 << ',' << t.z2 << '\n';
+    }
+    for (const vkisect::Segment3D& x : vkisect::tools::sphere_workload_segments(3000, 7, 0.5f)) {
+        segs << x.x0 << ',' << x.y0 << ',' << x.z0 << ',' << x.x1 << ',' << x.y1 << ',' << x.z1 << '\n';
+    }
+    const std::string common = "segtri " + file("segs.csv", segs.str()) + " " + file("tris.csv", tris.str());
+    for (const char* mode : {"hits", "closest", "any", "count"}) {
+        Outcome want = run(common + " --mode " + mode + " --backend cpu --accel off");
+        ASSERT_EQ(want.status, 0) << want.err;
+        EXPECT_GT(std::count(want.out.begin(), want.out.end(), '\n'), 500) << mode;
+        for (const char* backend : {"gpu", "cpu"}) {
+            for (const char* accel : {"auto", "on", "off"}) {
+                SCOPED_TRACE(std::string(mode) + " " + backend + " " + accel);
+                Outcome got = run(common + " --mode " + mode + " --backend " + backend + " --accel " + accel + " --timing");
+                EXPECT_EQ(got.status, 0) << got.err;
+                EXPECT_TRUE(got.out == want.out) << "outputs differ";
+                const bool built = got.err.find(" build: BVH of 3480 triangles") != std::string::npos;
+                EXPECT_EQ(built, std::string(accel) != "off") << got.err;
+                EXPECT_NE(got.err.find(std::string(" ") + mode + ": 1.044e+07 pairs in "), std::string::npos) << got.err;
+            }
         }
     }
 }

@@ -1,7 +1,8 @@
 // vkisect: command-line front end.
 //
 //   vkisect seg2d A.csv [B.csv] [--rays] [--mode hits|count|pairs] [--backend gpu|cpu] [-o OUT.csv]
-//   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend gpu|cpu] [-o OUT.csv]
+//   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend gpu|cpu]
+//                  [--accel auto|on|off] [-o OUT.csv]
 //   vkisect demo [--3d] [--uniform N] [--mode ...] [--backend gpu|cpu|both] [-o OUT.csv]
 //   vkisect info
 //   vkisect --version
@@ -29,7 +30,9 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
+#include <type_traits>
 
 namespace {
 
@@ -43,6 +46,7 @@ struct CommonOptions {
     bool rays = false;
     bool validation = false;
     bool timing = false;
+    std::string accel = "auto"; // segtri: auto, on (a BVH), off (all pairs)
 };
 
 // Pairs mode lists every pair; beyond this the output is not useful as CSV.
@@ -60,7 +64,7 @@ void add_common(CLI::App& cmd, CommonOptions& o, bool allow_both, const std::vec
     cmd.add_option("-o,--output", o.output, "write the CSV here instead of stdout");
     cmd.add_option("--device", o.device, "Vulkan device name substring (default: $VKISECT_DEVICE, then the best GPU, then lavapipe)");
     cmd.add_flag("--validation", o.validation, "enable VK_LAYER_KHRONOS_validation (also VKISECT_VALIDATION=1)");
-    cmd.add_flag("--timing", o.timing, "print the query time and pairs/s to stderr");
+    cmd.add_flag("--timing", o.timing, "print the query time and pairs/s to stderr (segtri with a BVH: the build on a line of its own)");
 }
 
 // Progress on stderr, only when it is a terminal, at most every 0.2 s.
@@ -100,6 +104,11 @@ public:
         }
         return gpu3d_ ? *gpu3d_ : *(gpu3d_ = make_gpu_segtri(context()));
     }
+    // A scene (the mesh and its BVH) for `name`'s backend.
+    std::unique_ptr<SegTriScene> scene(const std::string& name, std::span<const Triangle3D> triangles)
+    {
+        return name == "cpu" ? make_cpu_scene(triangles) : make_gpu_scene(context(), triangles);
+    }
     std::string device_name(const std::string& name) const
     {
         return name == "cpu" ? "C++ reference" : (context_ ? context_->device().name : "?");
@@ -136,9 +145,10 @@ struct Result {
 
 // Runs query(options) with progress on a terminal; returns its wall time in seconds.
 template <class QueryFn>
-double timed_query(std::string_view backend_name, QueryFn&& query)
+double timed_query(std::string_view backend_name, QueryFn&& query, Accel accel = Accel::automatic)
 {
     QueryOptions qo;
+    qo.accel = accel;
     qo.progress = terminal_progress(backend_name == "gpu" ? "vkisect gpu" : "vkisect cpu");
     auto t0 = std::chrono::steady_clock::now();
     query(qo);
@@ -319,23 +329,42 @@ struct SegTriResult {
     double seconds = 0;
 };
 
-SegTriResult run_segtri(SegTriBackend& backend, const SegTriQuery& q, const std::string& mode)
+// Runs `mode` on a backend or a scene (the same five query names; a scene
+// has no pairs()). With a backend, `accel` says how it finds its pairs.
+template <class Queries>
+SegTriResult run_segtri(Queries& queries, std::string_view backend_name, const SegTriQuery& q, const std::string& mode,
+                        Accel accel)
 {
     SegTriResult r;
-    r.seconds = timed_query(backend.name(), [&](const QueryOptions& qo) {
-        if (mode == "hits") {
-            r.hits = backend.hits(q, qo);
-        } else if (mode == "closest") {
-            r.hits = backend.closest(q, qo);
-        } else if (mode == "any") {
-            r.counts = backend.any(q, qo);
-        } else if (mode == "count") {
-            r.counts = backend.count(q, qo);
+    auto query = [&]() -> auto {
+        if constexpr (std::is_base_of_v<SegTriScene, Queries>) {
+            return SceneQuery{q.segments, q.rays};
         } else {
-            r.kinds = backend.pairs(q, qo);
+            return q;
         }
-    });
+    }();
+    r.seconds = timed_query(
+        backend_name,
+        [&](const QueryOptions& qo) {
+            if (mode == "hits") {
+                r.hits = queries.hits(query, qo);
+            } else if (mode == "closest") {
+                r.hits = queries.closest(query, qo);
+            } else if (mode == "any") {
+                r.counts = queries.any(query, qo);
+            } else if (mode == "count") {
+                r.counts = queries.count(query, qo);
+            } else if constexpr (!std::is_base_of_v<SegTriScene, Queries>) {
+                r.kinds = queries.pairs(query, qo);
+            }
+        },
+        accel);
     return r;
+}
+
+SegTriResult run_segtri(SegTriBackend& backend, const SegTriQuery& q, const std::string& mode)
+{
+    return run_segtri(backend, backend.name(), q, mode, Accel::automatic);
 }
 
 void write_segtri_result(const SegTriResult& r, const SegTriQuery& q, const CommonOptions& o)
@@ -353,6 +382,9 @@ void write_segtri_result(const SegTriResult& r, const SegTriQuery& q, const Comm
     });
 }
 
+// --accel: on builds a scene (a BVH) and queries it, off tests all pairs,
+// auto does what vkisect::bvh_pays_off says. --mode pairs always tests all
+// pairs. --timing reports the build and the query on a line each.
 int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, const CommonOptions& o)
 {
     std::vector<Segment3D> segments = tools::read_segments3d(segments_path);
@@ -360,7 +392,24 @@ int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, c
     SegTriQuery q{segments, triangles, o.rays};
     check_pair_limit(q.pair_count(), o.mode);
     Backends backends(o);
-    SegTriResult r = run_segtri(backends.segtri(o.backend), q, o.mode);
+    const bool use_bvh =
+        o.mode != "pairs" && (o.accel == "on" || (o.accel == "auto" && bvh_pays_off(segments.size(), triangles.size())));
+    SegTriResult r;
+    if (use_bvh) {
+        auto t0 = std::chrono::steady_clock::now();
+        std::unique_ptr<SegTriScene> scene = backends.scene(o.backend, triangles);
+        double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (o.timing) {
+            const SceneInfo& info = scene->info();
+            std::fprintf(stderr, "vkisect: %s (%s) build: BVH of %llu triangles (%llu nodes, depth %u, %.3g MB) in %.3f s\n",
+                         o.backend.c_str(), backends.device_name(o.backend).c_str(),
+                         static_cast<unsigned long long>(info.triangles), static_cast<unsigned long long>(info.nodes),
+                         info.depth, double(info.bytes) / 1e6, build);
+        }
+        r = run_segtri(*scene, o.backend, q, o.mode, Accel::bvh);
+    } else {
+        r = run_segtri(backends.segtri(o.backend), o.backend, q, o.mode, Accel::all_pairs);
+    }
     if (o.timing) {
         report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), r.seconds, o.mode);
     }
@@ -468,6 +517,11 @@ int main(int argc, char** argv)
     add_common(*segtri, segtri_options, false, segtri_modes,
                "hits (every intersecting pair), closest (smallest r per segment), any (0 or 1 per segment), "
                "count (hits per segment), pairs (kind of every pair)");
+    segtri->add_option("--accel", segtri_options.accel,
+                       "how pairs are found: on (a BVH over the mesh, built first), off (every pair), auto (the BVH "
+                       "where it is measured to pay off); the output is the same with each; pairs mode tests every pair")
+        ->check(CLI::IsMember({"auto", "on", "off"}))
+        ->capture_default_str();
 
     CommonOptions demo_options;
     demo_options.backend = "both";
