@@ -43,11 +43,12 @@ struct Box {
 };
 
 struct Primitive {
-    Box box;         // padded, as bvh_types.glsl states
-    vec3 centroid;   // of the unpadded bounds
+    Box box;       // padded, as bvh_types.glsl states
+    vec3 centroid; // of the unpadded bounds
+    uint32_t id;   // index in the caller's array
 };
 
-Primitive primitive(const Triangle3D& t)
+Primitive primitive(const Triangle3D& t, uint32_t id)
 {
     vec3 a(t.x0, t.y0, t.z0), b(t.x1, t.y1, t.z1), c(t.x2, t.y2, t.z2);
     Box box;
@@ -62,64 +63,84 @@ Primitive primitive(const Triangle3D& t)
     p.centroid = (box.lo + box.hi) * 0.5f;
     p.box.lo = box.lo - vec3(pad);
     p.box.hi = box.hi + vec3(pad);
+    p.id = id;
     return p;
 }
 
-// One subtree under construction: its nodes, numbered from 0 locally.
+// A range of primitives with its bounds and the bounds of its centroids.
+struct Range {
+    size_t begin, end;
+    Box bounds, centroids;
+};
+
+Range range_of(const std::vector<Primitive>& prims, size_t begin, size_t end)
+{
+    Range r{begin, end, {}, {}};
+    for (size_t i = begin; i < end; ++i) {
+        r.bounds.grow(prims[i].box);
+        r.centroids.grow(prims[i].centroid);
+    }
+    return r;
+}
+
+// Builds subtrees over `prims`, which it permutes in place into slot order
+// (the primitives themselves, not indices: every pass reads them in order).
 struct Builder {
-    const std::vector<Primitive>& prims;
-    std::vector<uint32_t>& ids; // permuted in place into slot order
-    unsigned threads;
+    std::vector<Primitive>& prims;
 
     struct Subtree {
         std::vector<shared::BvhNode> nodes;
         uint32_t depth = 0;
     };
 
-    // Splits [begin, end) and returns the index of the first element of the
-    // right part, or begin when it should stay a leaf.
-    size_t split(size_t begin, size_t end, uint32_t depth, const Box& bounds)
+    // Splits r into `left` and `right`; false when r should stay a leaf.
+    bool split(const Range& r, uint32_t depth, Range& left, Range& right)
     {
-        const size_t n = end - begin;
+        const size_t n = r.end - r.begin;
         if (n <= 2) {
-            return begin; // a leaf (BVH_MAX_LEAF >= 2)
+            return false; // a leaf (BVH_MAX_LEAF >= 2)
         }
-        Box centroids;
-        for (size_t i = begin; i < end; ++i) {
-            centroids.grow(prims[ids[i]].centroid);
-        }
-        vec3 extent = centroids.hi - centroids.lo;
+        vec3 extent = r.centroids.hi - r.centroids.lo;
         int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
-        if (extent[axis] <= 0.0f) {
-            // Every centroid at one point: halve by slot, or keep a small leaf.
-            return n <= shared::BVH_MAX_LEAF ? begin : begin + n / 2;
+        if (extent[axis] <= 0.0f || depth >= sah_depth_limit) {
+            // Every centroid at one point (halve by slot, or keep a small
+            // leaf), or deep: the median of the largest centroid axis.
+            if (extent[axis] <= 0.0f && n <= shared::BVH_MAX_LEAF) {
+                return false;
+            }
+            const size_t mid = r.begin + n / 2;
+            if (extent[axis] > 0.0f) {
+                std::nth_element(prims.begin() + r.begin, prims.begin() + mid, prims.begin() + r.end,
+                                 [&](const Primitive& a, const Primitive& b) { return a.centroid[axis] < b.centroid[axis]; });
+            }
+            left = range_of(prims, r.begin, mid);
+            right = range_of(prims, mid, r.end);
+            return true;
         }
-        if (depth >= sah_depth_limit) {
-            size_t mid = begin + n / 2;
-            std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end, [&](uint32_t a, uint32_t b) {
-                return prims[a].centroid[axis] < prims[b].centroid[axis];
-            });
-            return mid;
-        }
-        std::array<Box, bin_count> bin_box{};
-        std::array<size_t, bin_count> bin_n{};
+        struct Bin {
+            Box bounds, centroids;
+            size_t n = 0;
+        };
+        std::array<Bin, bin_count> bins{};
         const float scale = float(bin_count) / extent[axis];
-        auto bin_of = [&](uint32_t id) {
-            int b = int((prims[id].centroid[axis] - centroids.lo[axis]) * scale);
+        const float lo = r.centroids.lo[axis];
+        auto bin_of = [&](const Primitive& p) {
+            int b = int((p.centroid[axis] - lo) * scale);
             return uint32_t(std::clamp(b, 0, int(bin_count) - 1));
         };
-        for (size_t i = begin; i < end; ++i) {
-            uint32_t b = bin_of(ids[i]);
-            bin_box[b].grow(prims[ids[i]].box);
-            ++bin_n[b];
+        for (size_t i = r.begin; i < r.end; ++i) {
+            Bin& b = bins[bin_of(prims[i])];
+            b.bounds.grow(prims[i].box);
+            b.centroids.grow(prims[i].centroid);
+            ++b.n;
         }
         // SAH cost of splitting after bin k: sweep from both sides.
         std::array<float, bin_count> left_cost{};
         Box acc;
         size_t count = 0;
         for (uint32_t k = 0; k + 1 < bin_count; ++k) {
-            acc.grow(bin_box[k]);
-            count += bin_n[k];
+            acc.grow(bins[k].bounds);
+            count += bins[k].n;
             left_cost[k] = count == 0 ? 0.0f : acc.half_area() * float(count);
         }
         acc = Box{};
@@ -127,8 +148,8 @@ struct Builder {
         float best_cost = std::numeric_limits<float>::max();
         uint32_t best_k = 0;
         for (uint32_t k = bin_count - 1; k > 0; --k) {
-            acc.grow(bin_box[k]);
-            count += bin_n[k];
+            acc.grow(bins[k].bounds);
+            count += bins[k].n;
             float cost = left_cost[k - 1] + (count == 0 ? 0.0f : acc.half_area() * float(count));
             if (cost < best_cost) {
                 best_cost = cost;
@@ -137,63 +158,60 @@ struct Builder {
         }
         // Leaf or split (traversal step 1, triangle test 1, relative to the parent's area).
         const float leaf_cost = float(n);
-        const float split_cost = 1.0f + best_cost / std::max(bounds.half_area(), std::numeric_limits<float>::min());
+        const float split_cost = 1.0f + best_cost / std::max(r.bounds.half_area(), std::numeric_limits<float>::min());
         if (n <= shared::BVH_MAX_LEAF && leaf_cost <= split_cost) {
-            return begin;
+            return false;
         }
-        auto mid = std::partition(ids.begin() + begin, ids.begin() + end,
-                                  [&](uint32_t id) { return bin_of(id) <= best_k; });
-        size_t m = size_t(mid - ids.begin());
-        if (m == begin || m == end) {
-            m = begin + n / 2; // unreachable with a non-empty extent; kept as a safe split
+        auto mid = std::partition(prims.begin() + r.begin, prims.begin() + r.end,
+                                  [&](const Primitive& p) { return bin_of(p) <= best_k; });
+        const size_t m = size_t(mid - prims.begin());
+        left = Range{r.begin, m, {}, {}};
+        right = Range{m, r.end, {}, {}};
+        for (uint32_t k = 0; k < bin_count; ++k) {
+            Range& side = k <= best_k ? left : right;
+            if (bins[k].n != 0) {
+                side.bounds.grow(bins[k].bounds);
+                side.centroids.grow(bins[k].centroids);
+            }
         }
-        return m;
+        // The lowest and the highest bin are never empty, so neither side is.
+        return true;
     }
 
-    Box bounds_of(size_t begin, size_t end) const
-    {
-        Box b;
-        for (size_t i = begin; i < end; ++i) {
-            b.grow(prims[ids[i]].box);
-        }
-        return b;
-    }
-
-    // Builds [begin, end) into `tree` at node `index` (already allocated).
-    void build(Subtree& tree, uint32_t index, size_t begin, size_t end, uint32_t depth, const Box& bounds,
-               unsigned spare_threads)
+    // Builds range r into `tree` at node `index` (already allocated);
+    // subtrees of parallel_subtree primitives or more on both sides go to
+    // threads while `spare_threads` remain.
+    void build(Subtree& tree, uint32_t index, const Range& r, uint32_t depth, unsigned spare_threads)
     {
         tree.depth = std::max(tree.depth, depth);
-        size_t mid = split(begin, end, depth, bounds);
+        Range left, right;
+        const bool inner = split(r, depth, left, right);
         shared::BvhNode& node = tree.nodes[index];
-        node.lo = bounds.lo;
-        node.hi = bounds.hi;
-        if (mid == begin) {
-            node.first = static_cast<uint32_t>(begin);
-            node.count = static_cast<uint32_t>(end - begin);
+        node.lo = r.bounds.lo;
+        node.hi = r.bounds.hi;
+        if (!inner) {
+            node.first = static_cast<uint32_t>(r.begin);
+            node.count = static_cast<uint32_t>(r.end - r.begin);
             return;
         }
         const uint32_t child = static_cast<uint32_t>(tree.nodes.size());
-        tree.nodes[index].first = child;
-        tree.nodes[index].count = 0;
-        tree.nodes.resize(tree.nodes.size() + 2);
-        Box left = bounds_of(begin, mid);
-        Box right = bounds_of(mid, end);
-        if (spare_threads > 0 && end - mid >= parallel_subtree && mid - begin >= parallel_subtree) {
+        node.first = child;
+        node.count = 0;
+        tree.nodes.resize(tree.nodes.size() + 2); // invalidates `node`
+        if (spare_threads > 0 && right.end - right.begin >= parallel_subtree &&
+            left.end - left.begin >= parallel_subtree) {
             // The right subtree on another thread, into nodes of its own,
             // appended after the left one's.
             Subtree right_tree;
             right_tree.nodes.resize(1);
             const unsigned right_threads = spare_threads / 2;
-            auto done = std::async(std::launch::async, [&] {
-                build(right_tree, 0, mid, end, depth + 1, right, right_threads);
-            });
-            build(tree, child, begin, mid, depth + 1, left, spare_threads - 1 - right_threads);
+            auto done = std::async(std::launch::async, [&] { build(right_tree, 0, right, depth + 1, right_threads); });
+            build(tree, child, left, depth + 1, spare_threads - 1 - right_threads);
             done.get();
             append(tree, child + 1, right_tree);
         } else {
-            build(tree, child, begin, mid, depth + 1, left, spare_threads);
-            build(tree, child + 1, mid, end, depth + 1, right, spare_threads);
+            build(tree, child, left, depth + 1, spare_threads);
+            build(tree, child + 1, right, depth + 1, spare_threads);
         }
     }
 
@@ -228,23 +246,20 @@ BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads)
     threads = threads != 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
     std::vector<Primitive> prims(n);
     for (size_t i = 0; i < n; ++i) {
-        prims[i] = primitive(triangles[i]);
+        prims[i] = primitive(triangles[i], static_cast<uint32_t>(i));
     }
-    std::vector<uint32_t> ids(n);
-    for (size_t i = 0; i < n; ++i) {
-        ids[i] = static_cast<uint32_t>(i);
-    }
-    Builder builder{prims, ids, threads};
+    Builder builder{prims};
     Builder::Subtree tree;
     tree.nodes.reserve(n);
     tree.nodes.resize(1);
-    builder.build(tree, 0, 0, n, 0, builder.bounds_of(0, n), threads - 1);
+    builder.build(tree, 0, range_of(prims, 0, n), 0, threads - 1);
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
     out.triangles.resize(n);
-    out.triangle_index = std::move(ids);
+    out.triangle_index.resize(n);
     for (size_t slot = 0; slot < n; ++slot) {
-        out.triangles[slot] = triangles[out.triangle_index[slot]];
+        out.triangle_index[slot] = prims[slot].id;
+        out.triangles[slot] = triangles[prims[slot].id];
     }
     return out;
 }
