@@ -75,7 +75,7 @@ set_tests_properties(hello_seg2d PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
   FAIL_REGULAR_EXPRESSION "validation")
 add_test(NAME hello_segtri COMMAND hello_segtri)
 set_tests_properties(hello_segtri PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
-  PASS_REGULAR_EXPRESSION "segment 0 x triangle 0: edge 2 at \\(0.5, 0.5, 0\\), r = 0.5\nsegment 0 x triangle 1: edge 0 at \\(0.5, 0.5, 0\\), r = 0.5\nray 0: triangle 1, inside, r = 2, s = 0.25, t = 0.5\n"
+  PASS_REGULAR_EXPRESSION "segment 0 x triangle 0: edge 2 at \\(0.5, 0.5, 0\\), r = 0.5\nsegment 0 x triangle 1: edge 0 at \\(0.5, 0.5, 0\\), r = 0.5\nray 0: triangle 1, inside, r = 2, s = 0.25, t = 0.5\nscene of 2 triangles: segment 0 hits 2\n"
   FAIL_REGULAR_EXPRESSION "validation")
 
 # The accuracy tool runs end to end on a small scene (its figures are in

@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 
 namespace vkisect::test {
 namespace {
@@ -106,6 +107,17 @@ void expect_scene_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs,
     EXPECT_GT(want_hits.size(), 50u) << name << ": a set with few hits tests little";
 }
 
+void expect_invalid(const std::function<void()>& f, const std::string& message)
+{
+    try {
+        f();
+        ADD_FAILURE() << "accepted; want an error naming " << message;
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::invalid_input);
+        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+}
+
 TEST(SegTriBvhCpu, SceneEqualsAllPairsOnEverySet)
 {
     auto cpu = make_cpu_segtri();
@@ -170,17 +182,6 @@ TEST(SegTriBvhCpu, EmptyScenesAndQueries)
     EXPECT_TRUE(scene->count({{}, false}).empty());
 }
 
-void expect_invalid(const std::function<void()>& f, const std::string& message)
-{
-    try {
-        f();
-        ADD_FAILURE() << "accepted; want an error naming " << message;
-    } catch (const Error& e) {
-        EXPECT_EQ(e.code(), ErrorCode::invalid_input);
-        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-    }
-}
-
 TEST(SegTriBvhCpu, RejectsNonFiniteInput)
 {
     std::vector<Triangle3D> t = {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, NAN, 1, 0, 0, 0, 1, 0}};
@@ -190,13 +191,25 @@ TEST(SegTriBvhCpu, RejectsNonFiniteInput)
     expect_invalid([&] { scene->closest({s, false}); }, "segments[1].y1 is infinite");
 }
 
+// The crossover as measured (BENCHMARKS.md, "BVH or all pairs").
+TEST(SegTriBvhCpu, AutomaticChoiceFollowsTheMeasuredCrossover)
+{
+    EXPECT_TRUE(bvh_pays_off("cpu", 64, 16));
+    EXPECT_FALSE(bvh_pays_off("cpu", 100000, 8));
+    EXPECT_TRUE(bvh_pays_off("gpu", 16384, 1024));
+    EXPECT_FALSE(bvh_pays_off("gpu", 16384, 256));
+    EXPECT_TRUE(bvh_pays_off("gpu", 1024, 256));
+    EXPECT_FALSE(bvh_pays_off("gpu", 4096, 64));
+    EXPECT_TRUE(bvh_pays_off("gpu", 256, 64));
+}
+
 TEST(SegTriBvhCpu, AccelChoicesGiveTheSameResults)
 {
     auto cpu = make_cpu_segtri();
     Set set{"sphere", tools::sphere_workload_segments(3000, 41, 0.5f), tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f),
             false};
     SegTriQuery q{set.segments, set.triangles, false};
-    ASSERT_TRUE(bvh_pays_off(set.segments.size(), set.triangles.size())); // automatic is the BVH here
+    ASSERT_TRUE(bvh_pays_off("cpu", set.segments.size(), set.triangles.size())); // automatic is the BVH here
     std::vector<SegTriHit> want = cpu->hits(q, accel(Accel::all_pairs));
     for (Accel a : {Accel::automatic, Accel::bvh}) {
         expect_identical<SegTriHit>(cpu->hits(q, accel(a)), want, "hits");
@@ -206,7 +219,62 @@ TEST(SegTriBvhCpu, AccelChoicesGiveTheSameResults)
     }
 }
 
+// The sphere under a smooth deformation (each vertex moved by a function of
+// its position, so shared vertices stay shared), flattened in places and
+// moved by up to a third of its radius.
+std::vector<Triangle3D> deformed(std::vector<Triangle3D> t, float phase)
+{
+    auto move = [phase](float& x, float& y, float& z) {
+        const float dx = 0.1f * std::sin(7 * y + phase), dy = 0.08f * std::cos(5 * z - phase),
+                    dz = 0.12f * std::sin(3 * x + 2 * phase);
+        x += dx;
+        y += dy;
+        z = z > 0.7f ? 0.7f : z + dz; // a flat cap: coplanar triangles
+    };
+    for (Triangle3D& tr : t) {
+        move(tr.x0, tr.y0, tr.z0);
+        move(tr.x1, tr.y1, tr.z1);
+        move(tr.x2, tr.y2, tr.z2);
+    }
+    return t;
+}
+
+// Refit after the mesh moves, twice, against all pairs on the moved mesh;
+// a refit with the wrong count or NaN is refused and leaves the scene as it was.
+void expect_refit_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs, const std::vector<Triangle3D>& mesh)
+{
+    const std::vector<Segment3D> segments = tools::sphere_workload_segments(1500, 81, 0.5f);
+    for (float phase : {0.5f, 2.0f}) {
+        std::vector<Triangle3D> moved = deformed(mesh, phase);
+        scene.refit(moved);
+        expect_scene_equals_all_pairs(scene, all_pairs, Set{"refit", segments, moved, false});
+        expect_scene_equals_all_pairs(scene, all_pairs, Set{"refit, rays", segments, moved, true});
+        std::vector<Triangle3D> fewer(moved.begin(), moved.end() - 1);
+        expect_invalid([&] { scene.refit(fewer); }, "refit: the scene holds " + std::to_string(mesh.size()));
+        std::vector<Triangle3D> bad = moved;
+        bad[7].y1 = NAN;
+        expect_invalid([&] { scene.refit(bad); }, "triangles[7].y1 is NaN");
+        expect_scene_equals_all_pairs(scene, all_pairs, Set{"after refused refits", segments, moved, false});
+    }
+}
+
+TEST(SegTriBvhCpu, RefitFollowsTheMovedMesh)
+{
+    const std::vector<Triangle3D> mesh = tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f);
+    auto scene = make_cpu_scene(mesh);
+    auto cpu = make_cpu_segtri();
+    expect_refit_equals_all_pairs(*scene, *cpu, mesh);
+}
+
 class SegTriBvhGpu : public GpuTest {};
+
+TEST_F(SegTriBvhGpu, RefitFollowsTheMovedMesh)
+{
+    const std::vector<Triangle3D> mesh = tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f);
+    auto scene = make_gpu_scene(context(), mesh);
+    auto gpu = make_gpu_segtri(context());
+    expect_refit_equals_all_pairs(*scene, *gpu, mesh);
+}
 
 TEST_F(SegTriBvhGpu, SceneEqualsAllPairsOnEverySet)
 {
@@ -271,6 +339,7 @@ TEST_F(SegTriBvhGpu, AccelChoicesGiveTheSameResults)
     Set set{"sphere", tools::sphere_workload_segments(3000, 61, 0.5f), tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f),
             false};
     SegTriQuery q{set.segments, set.triangles, false};
+    ASSERT_TRUE(bvh_pays_off("gpu", set.segments.size(), set.triangles.size()));
     std::vector<SegTriHit> want = gpu->hits(q, accel(Accel::all_pairs));
     for (Accel a : {Accel::automatic, Accel::bvh}) {
         expect_identical<SegTriHit>(gpu->hits(q, accel(a)), want, "hits");

@@ -87,6 +87,7 @@ TEST_F(SegTriGpu, ProgressReachesTheTotal)
     std::vector<Segment3D> s = tools::uniform_segments3d(300, 13);
     std::vector<Triangle3D> t = tools::uniform_triangles(700, 14);
     QueryOptions options;
+    options.accel = Accel::all_pairs; // the all-pairs tiles report progress (test_segtri_bvh: the scenes)
     options.max_pairs_per_dispatch = 4096;
     uint64_t last_done = 0, last_total = 0, calls = 0;
     options.progress = [&](uint64_t done, uint64_t total) {

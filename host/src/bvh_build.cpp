@@ -264,4 +264,27 @@ BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads)
     return out;
 }
 
+void refit_bvh(std::span<shared::BvhNode> nodes, std::span<Triangle3D> slot_triangles,
+               std::span<const uint32_t> triangle_index, std::span<const Triangle3D> triangles)
+{
+    for (size_t slot = 0; slot < slot_triangles.size(); ++slot) {
+        slot_triangles[slot] = triangles[triangle_index[slot]];
+    }
+    for (size_t i = nodes.size(); i-- > 0;) {
+        shared::BvhNode& n = nodes[i];
+        Box box;
+        if (n.count != 0) {
+            for (uint32_t k = 0; k < n.count; ++k) {
+                box.grow(primitive(slot_triangles[n.first + k], 0).box);
+            }
+        } else {
+            for (uint32_t child : {n.first, n.first + 1}) {
+                box.grow(Box{nodes[child].lo, nodes[child].hi});
+            }
+        }
+        n.lo = box.lo;
+        n.hi = box.hi;
+    }
+}
+
 } // namespace vkisect::detail

@@ -40,4 +40,12 @@ struct BvhData {
 // centroid axis, so that depth stays within 28 + 32 (BVH_MAX_DEPTH).
 BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads = 0);
 
+// Refit: the same tree over moved triangles (same count, same order as the
+// build's input: `triangles[i]` replaces the build's triangle i). Writes each
+// slot's triangle and every node's box (leaves from their padded triangle
+// boxes, inner nodes from their children, which always follow their parent),
+// in place: host vectors or a mapped device buffer. O(nodes + triangles).
+void refit_bvh(std::span<shared::BvhNode> nodes, std::span<Triangle3D> slot_triangles,
+               std::span<const uint32_t> triangle_index, std::span<const Triangle3D> triangles);
+
 } // namespace vkisect::detail

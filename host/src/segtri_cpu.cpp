@@ -27,7 +27,7 @@ public:
     std::vector<SegTriHit> hits(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
-        if (detail::use_bvh(q, options)) {
+        if (detail::use_bvh(name(), q, options)) {
             return make_cpu_scene(q.triangles, threads_)->hits({q.segments, q.rays}, options);
         }
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
@@ -47,7 +47,7 @@ public:
     std::vector<SegTriHit> closest(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
-        if (detail::use_bvh(q, options)) {
+        if (detail::use_bvh(name(), q, options)) {
             return make_cpu_scene(q.triangles, threads_)->closest({q.segments, q.rays}, options);
         }
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
@@ -71,7 +71,7 @@ public:
     std::vector<uint32_t> any(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
-        if (detail::use_bvh(q, options)) {
+        if (detail::use_bvh(name(), q, options)) {
             return make_cpu_scene(q.triangles, threads_)->any({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> found(q.segments.size(), 0);
@@ -86,7 +86,7 @@ public:
     std::vector<uint32_t> count(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
-        if (detail::use_bvh(q, options)) {
+        if (detail::use_bvh(name(), q, options)) {
             return make_cpu_scene(q.triangles, threads_)->count({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> counts(q.segments.size(), 0);

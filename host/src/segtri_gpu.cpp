@@ -46,7 +46,7 @@ public:
     std::vector<SegTriHit> hits(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
-        if (detail::use_bvh(q, options)) {
+        if (detail::use_bvh(name(), q, options)) {
             return make_gpu_scene(context_, q.triangles)->hits({q.segments, q.rays}, options);
         }
         std::vector<SegTriHit> out;
@@ -61,7 +61,7 @@ public:
     std::vector<SegTriHit> closest(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
-        if (detail::use_bvh(q, options)) {
+        if (detail::use_bvh(name(), q, options)) {
             return make_gpu_scene(context_, q.triangles)->closest({q.segments, q.rays}, options);
         }
         std::vector<SegTriHit> best(q.segments.size());
@@ -73,7 +73,7 @@ public:
     std::vector<uint32_t> any(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
-        if (detail::use_bvh(q, options)) {
+        if (detail::use_bvh(name(), q, options)) {
             return make_gpu_scene(context_, q.triangles)->any({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> found(q.segments.size(), 0);
@@ -84,7 +84,7 @@ public:
     std::vector<uint32_t> count(const SegTriQuery& q, const QueryOptions& options) override
     {
         detail::validate(q);
-        if (detail::use_bvh(q, options)) {
+        if (detail::use_bvh(name(), q, options)) {
             return make_gpu_scene(context_, q.triangles)->count({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> counts(q.segments.size(), 0);

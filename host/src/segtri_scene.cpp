@@ -1,6 +1,10 @@
 // Backend-independent parts of the triangle scenes.
 #include "segtri_scene_common.hpp"
 
+#include <vkisect/error.hpp>
+
+#include <string>
+
 namespace vkisect {
 
 namespace detail {
@@ -14,6 +18,15 @@ BvhData build_scene_bvh(std::span<const Triangle3D> triangles, unsigned threads)
 {
     validate(SegTriQuery{{}, triangles, false});
     return build_bvh(triangles, threads);
+}
+
+void validate_refit(std::span<const Triangle3D> triangles, uint64_t scene_triangles)
+{
+    if (triangles.size() != scene_triangles) {
+        throw Error(ErrorCode::invalid_input, "refit: the scene holds " + std::to_string(scene_triangles) +
+                                                  " triangles, the refit gives " + std::to_string(triangles.size()));
+    }
+    validate(SegTriQuery{{}, triangles, false});
 }
 
 SceneInfo scene_info(const BvhData& bvh, double build_seconds)
@@ -30,11 +43,17 @@ SceneInfo scene_info(const BvhData& bvh, double build_seconds)
 
 } // namespace detail
 
-bool bvh_pays_off(uint64_t segments, uint64_t triangles)
+bool bvh_pays_off(std::string_view backend, uint64_t segments, uint64_t triangles)
 {
-    // Measured crossover (BENCHMARKS.md, "BVH or all pairs"): below these
-    // sizes the all-pairs kernels answer first.
-    return triangles >= 64 && segments * triangles >= (uint64_t(1) << 20);
+    // tools/bench/probes/accel_crossover.cpp: the C++ traversal beat the
+    // C++ all-pairs loop at every size measured (16 to 4096 triangles, 64
+    // to 16384 segments); the all-pairs kernels on lavapipe, which hold 16
+    // to 32 segments per invocation against each triangle, stay ahead for
+    // many segments against few triangles.
+    if (backend == "cpu") {
+        return triangles >= 16;
+    }
+    return triangles >= 1024 || (triangles >= 256 && segments <= 1024) || (triangles >= 16 && segments <= 256);
 }
 
 } // namespace vkisect

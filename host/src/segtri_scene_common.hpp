@@ -18,15 +18,19 @@ BvhData build_scene_bvh(std::span<const Triangle3D> triangles, unsigned threads)
 
 SceneInfo scene_info(const BvhData& bvh, double build_seconds);
 
-// Whether a backend answers `query` through a BVH built for it (options.accel).
-inline bool use_bvh(const SegTriQuery& query, const QueryOptions& options)
+// Validates the triangles of a refit: finite, and as many as the scene holds.
+void validate_refit(std::span<const Triangle3D> triangles, uint64_t scene_triangles);
+
+// Whether `backend` ("gpu", "cpu") answers `query` through a BVH built for
+// it (options.accel).
+inline bool use_bvh(std::string_view backend, const SegTriQuery& query, const QueryOptions& options)
 {
     switch (options.accel) {
     case Accel::all_pairs: return false;
     case Accel::bvh: return true;
     case Accel::automatic: break;
     }
-    return bvh_pays_off(query.segments.size(), query.triangles.size());
+    return bvh_pays_off(backend, query.segments.size(), query.triangles.size());
 }
 
 struct SceneTimer {

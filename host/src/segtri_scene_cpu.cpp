@@ -64,6 +64,12 @@ public:
         return counts;
     }
 
+    void refit(std::span<const Triangle3D> triangles) override
+    {
+        detail::validate_refit(triangles, bvh_.triangles.size());
+        detail::refit_bvh(bvh_.nodes, bvh_.triangles, bvh_.triangle_index, triangles);
+    }
+
 private:
     // row(chunk, i) for every segment i, on every thread; progress counts
     // segments as pairs with every triangle decided.

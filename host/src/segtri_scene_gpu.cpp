@@ -187,6 +187,16 @@ public:
         return out;
     }
 
+    // The device buffers are host-visible and mapped, and no query runs
+    // while the query mutex is held: refit writes them in place.
+    void refit(std::span<const Triangle3D> triangles) override
+    {
+        detail::validate_refit(triangles, info_.triangles);
+        std::lock_guard lock(ctx_.query_mutex);
+        detail::refit_bvh({nodes_.as<shared::BvhNode>(), info_.nodes}, {triangles_.as<Triangle3D>(), info_.triangles},
+                          {index_.as<const uint32_t>(), info_.triangles}, triangles);
+    }
+
 private:
     // Segments of one dispatch: their records (64 bytes at most) and the
     // fill kernel's offsets within one binding, their workgroups within

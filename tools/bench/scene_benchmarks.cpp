@@ -41,9 +41,11 @@ std::string agreement(const Answers& got, const Answers& want)
     return text;
 }
 
+enum class Mode { closest, any, count };
+
 struct Workload {
     std::string name;
-    bool closest; // else any
+    Mode mode;
     std::span<const Segment3D> segments;
 };
 
@@ -64,16 +66,17 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
         warm->any({few, false});
     }
     const std::vector<Workload> workloads = {
-        {"sphere_closest/" + std::to_string(segments.size()), true, segments},
-        {"sphere_any/" + std::to_string(segments.size()), false, segments},
-        {"sphere_closest/" + std::to_string(few.size()), true, few},
+        {"sphere_closest/" + std::to_string(segments.size()), Mode::closest, segments},
+        {"sphere_any/" + std::to_string(segments.size()), Mode::any, segments},
+        {"sphere_count/" + std::to_string(segments.size()), Mode::count, segments},
+        {"sphere_closest/" + std::to_string(few.size()), Mode::closest, few},
     };
     std::vector<SceneBenchRow> rows;
     for (const Workload& w : workloads) {
         const size_t n = w.segments.size();
         Answers reference;
         std::vector<SegTriHit> cpu_closest;
-        std::vector<uint32_t> cpu_any;
+        std::vector<uint32_t> cpu_flags; // any or count
         for (const char* backend : {"cpu", "gpu"}) {
             SceneBenchRow row{w.name, backend, 0, 0, "", false};
             std::unique_ptr<SegTriScene> scene;
@@ -81,30 +84,35 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
                 scene = std::strcmp(backend, "gpu") == 0 ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
             });
             std::vector<SegTriHit> closest;
-            std::vector<uint32_t> any;
+            std::vector<uint32_t> flags;
             row.query_seconds = seconds_of([&] {
-                if (w.closest) {
+                if (w.mode == Mode::closest) {
                     closest = scene->closest({w.segments, false});
+                } else if (w.mode == Mode::any) {
+                    flags = scene->any({w.segments, false});
                 } else {
-                    any = scene->any({w.segments, false});
+                    flags = scene->count({w.segments, false});
                 }
             });
             if (std::strcmp(backend, "cpu") == 0) {
                 cpu_closest = closest;
-                cpu_any = any;
-                reference = w.closest ? closest_answers(closest, n) : any;
+                cpu_flags = flags;
+                reference = w.mode == Mode::closest ? closest_answers(closest, n) : flags;
                 row.agreement = "reference";
             } else {
-                bool same = w.closest ? closest.size() == cpu_closest.size() &&
-                                            std::memcmp(closest.data(), cpu_closest.data(),
-                                                        closest.size() * sizeof(SegTriHit)) == 0
-                                      : any == cpu_any;
+                bool same = w.mode == Mode::closest ? closest.size() == cpu_closest.size() &&
+                                                          std::memcmp(closest.data(), cpu_closest.data(),
+                                                                      closest.size() * sizeof(SegTriHit)) == 0
+                                                    : flags == cpu_flags;
                 row.agreement = same ? "identical to cpu" : "DIFFERS from cpu";
                 row.failed = !same;
             }
             rows.push_back(row);
             std::fprintf(progress, "  %s/%s: build %.3f s, query %.3f s\n", w.name.c_str(), backend,
                          row.build_seconds, row.query_seconds);
+        }
+        if (w.mode == Mode::count) {
+            continue; // Embree and CGAL's peers answer closest and any
         }
         if (have_embree()) {
             SceneBenchRow row{w.name, "embree", 0, 0, "", false};
@@ -114,13 +122,13 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
             std::vector<float> r;
             std::vector<uint8_t> any;
             row.query_seconds = seconds_of([&] {
-                if (w.closest) {
+                if (w.mode == Mode::closest) {
                     embree->closest(w.segments, got, r);
                 } else {
                     embree->any(w.segments, any);
                 }
             });
-            if (!w.closest) {
+            if (w.mode != Mode::closest) {
                 got.assign(any.begin(), any.end());
             }
             row.agreement = agreement(got, reference);
@@ -135,13 +143,13 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
             Answers got;
             std::vector<uint8_t> any;
             row.query_seconds = seconds_of([&] {
-                if (w.closest) {
+                if (w.mode == Mode::closest) {
                     cgal->closest(w.segments, got);
                 } else {
                     cgal->any(w.segments, any);
                 }
             });
-            if (!w.closest) {
+            if (w.mode != Mode::closest) {
                 got.assign(any.begin(), any.end());
             }
             row.agreement = agreement(got, reference);

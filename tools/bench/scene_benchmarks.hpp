@@ -7,6 +7,7 @@
 // directions uniform on the sphere (tools/common/scenes3d.hpp). Benchmarks:
 //   sphere_closest/N   build + closest hit of N segments
 //   sphere_any/N       build + any hit of N segments
+//   sphere_count/N     build + hits per segment of N segments (vkisect only)
 //   sphere_closest/few build + closest of `few_segments` segments
 // each for vkisect's GPU scene (the context's device), its CPU scene, Embree
 // (2 threads: every core) and CGAL's AABB_tree, each structure built anew for

@@ -393,7 +393,7 @@ int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, c
     check_pair_limit(q.pair_count(), o.mode);
     Backends backends(o);
     const bool use_bvh =
-        o.mode != "pairs" && (o.accel == "on" || (o.accel == "auto" && bvh_pays_off(segments.size(), triangles.size())));
+        o.mode != "pairs" && (o.accel == "on" || (o.accel == "auto" && bvh_pays_off(o.backend, segments.size(), triangles.size())));
     SegTriResult r;
     if (use_bvh) {
         auto t0 = std::chrono::steady_clock::now();

@@ -26,6 +26,11 @@ int main()
             std::printf("ray %u: triangle %u, %s, r = %g, s = %g, t = %g\n", h.seg, h.tri,
                         std::string(vkisect::to_string(h.kind)).c_str(), h.r, h.s, h.t);
         }
+        // A scene keeps the mesh and its BVH on the device for many queries.
+        auto scene = vkisect::make_gpu_scene(context, mesh);
+        std::vector<uint32_t> counts = scene->count({segments});
+        std::printf("scene of %llu triangles: segment 0 hits %u\n",
+                    static_cast<unsigned long long>(scene->info().triangles), counts[0]);
     } catch (const vkisect::Error& e) {
         std::fprintf(stderr, "vkisect: %s\n", e.what());
         return 1;

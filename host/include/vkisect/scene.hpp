@@ -59,6 +59,15 @@ public:
     virtual std::vector<SegTriHit> closest(const SceneQuery& query, const QueryOptions& options = {}) = 0;
     virtual std::vector<uint32_t> any(const SceneQuery& query, const QueryOptions& options = {}) = 0;
     virtual std::vector<uint32_t> count(const SceneQuery& query, const QueryOptions& options = {}) = 0;
+
+    // Refit after the mesh moved (same triangles, same order, new
+    // coordinates: `triangles` has as many as the scene was built from):
+    // keeps the tree, refits every box, in O(triangles) on the host, without
+    // a new build. Results stay equal to all pairs on the moved mesh; their
+    // speed degrades as the motion breaks up the build's clusters (rebuild
+    // then). Throws Error(invalid_input) for another triangle count or
+    // non-finite coordinates, leaving the scene as it was.
+    virtual void refit(std::span<const Triangle3D> triangles) = 0;
 };
 
 // The BVH is built on the host (binned SAH, every core), then uploaded to
@@ -70,8 +79,12 @@ std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Tr
 std::unique_ptr<SegTriScene> make_cpu_scene(std::span<const Triangle3D> triangles, unsigned threads = 0);
 
 // Accel::automatic's choice: whether building a BVH for one query of
-// `segments` x `triangles` is expected to be faster than testing every pair
-// (the crossover measured in BENCHMARKS.md).
-bool bvh_pays_off(uint64_t segments, uint64_t triangles);
+// `segments` x `triangles` on `backend` ("gpu" or "cpu", SegTriBackend::name)
+// is expected to be faster than testing every pair, from the crossover
+// measured on lavapipe and the C++ backend (BENCHMARKS.md, "BVH or all
+// pairs"): on the CPU backend from 16 triangles on; on the GPU backend from
+// 1024 triangles, from 256 with at most 1024 segments, or from 16 with at
+// most 256 segments.
+bool bvh_pays_off(std::string_view backend, uint64_t segments, uint64_t triangles);
 
 } // namespace vkisect
