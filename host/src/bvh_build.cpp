@@ -47,6 +47,7 @@ struct Primitive {
     vec3 centroid; // of the unpadded bounds
     uint32_t id;   // index in the caller's array
 };
+static_assert(sizeof(Primitive) == 40); // the working set bvh_build.hpp states
 
 Primitive primitive(const Triangle3D& t, uint32_t id)
 {

@@ -25,7 +25,8 @@ static_assert(sizeof(shared::BvhDispatch) == 32);
 // A built BVH: nodes depth first (root 0, children adjacent), the triangles
 // in slot order, and each slot's index in the caller's array.
 // Memory: 36 + 4 bytes per triangle, and 32 per node: fewer than 2 n nodes
-// for n triangles (a leaf holds 1 to BVH_MAX_LEAF of them).
+// for n triangles (a leaf holds 1 to BVH_MAX_LEAF of them). The build's
+// working set is one 40-byte Primitive per triangle.
 struct BvhData {
     std::vector<shared::BvhNode> nodes;
     std::vector<Triangle3D> triangles; // slot order

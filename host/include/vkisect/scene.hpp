@@ -25,9 +25,10 @@ class Context;
 
 // What a scene holds. Memory: each triangle 36 bytes (a copy, in BVH order)
 // plus 4 (its index in the caller's array), each node 32 bytes, fewer than
-// two nodes per triangle (measured: about 0.6 per triangle on meshes, so
-// about 60 bytes per triangle in all; BENCHMARKS.md). A GPU scene keeps them
-// in device buffers (host-visible), a CPU scene in host memory.
+// two nodes per triangle (measured: 0.99 per triangle on the 998,000-triangle
+// sphere, 72 bytes per triangle in all; BENCHMARKS.md). A GPU scene keeps
+// them in device buffers (host-visible), a CPU scene in host memory; the
+// build needs about 44 bytes per triangle more, on the host, while it runs.
 struct SceneInfo {
     uint64_t triangles = 0;
     uint64_t nodes = 0;
