@@ -85,3 +85,9 @@ foreach(mode IN ITEMS CLOSEST ANY COUNT FILL)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_spv
                        DEFINES SEGTRI_BVH_MODE_${mode})
 endforeach()
+# The scene's device refit from an engine's indexed mesh.
+foreach(mode IN ITEMS GATHER LEVEL)
+  string(TOLOWER ${mode} lower)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/bvh_refit.comp NAME bvh_refit_${lower}_spv
+                       DEFINES BVH_REFIT_MODE_${mode})
+endforeach()

@@ -19,7 +19,8 @@
 // Bindings: 0 segments (6 floats each, vkisect::Segment3D), 1 the scene's
 // triangles in slot order (9 floats each), 2 per-segment results (fill: the
 // offsets, one more than the segments bound), 3 hit records (fill), 4 the
-// BVH nodes, 5 each slot's triangle index.
+// BVH nodes, 5 each slot's triangle index, 6 the number of segments of the
+// query (a uint: the host API's UINT32_MAX, or the record API's count).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 
@@ -43,6 +44,7 @@ layout(std430, set = 0, binding = 3) writeonly buffer Hits { SegTriRecord hits[]
 #endif
 layout(std430, set = 0, binding = 4) readonly buffer Nodes { BvhNode nodes[]; };
 layout(std430, set = 0, binding = 5) readonly buffer TriangleIndex { uint triangle_index[]; };
+layout(std430, set = 0, binding = 6) readonly buffer SegmentTotal { uint seg_total; };
 
 // The segment being traversed, and the mode's state (bvh_visit updates it).
 vec3 g_p0;
@@ -148,7 +150,8 @@ bool bvh_visit(uint slot)
 void main()
 {
     uint i = gl_GlobalInvocationID.x;
-    if (i >= pc.seg_count) {
+    uint seg_end = min(pc.seg_count, seg_total > pc.seg_first ? seg_total - pc.seg_first : 0u);
+    if (i >= seg_end) {
         return;
     }
     g_p0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);

@@ -13,8 +13,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstring>
+#include <functional>
+#include <map>
 
 namespace vkisect::test {
 namespace {
@@ -346,6 +350,165 @@ TEST_F(RecordTest, InvalidArgumentsAreNamed)
 // from the timestamps of each submit (lavapipe has them), reset by every
 // query that gets it; the CPU backends report no device work.
 using QueryStatsTest = GpuTest;
+
+// An indexed mesh from triangles whose shared vertices are equal bit for bit
+// (the UV sphere's): each distinct position once, at a 16-byte stride (an
+// engine's position plus one more attribute).
+struct IndexedSphere {
+    std::vector<float> vertices; // x, y, z, w per vertex
+    std::vector<uint32_t> indices;
+    uint32_t vertex_count() const { return static_cast<uint32_t>(vertices.size() / 4); }
+};
+
+IndexedSphere indexed(const std::vector<Triangle3D>& triangles)
+{
+    IndexedSphere m;
+    std::map<std::array<float, 3>, uint32_t> ids;
+    for (const Triangle3D& t : triangles) {
+        const float* f = &t.x0;
+        for (int k = 0; k < 3; ++k) {
+            std::array<float, 3> p{f[3 * k], f[3 * k + 1], f[3 * k + 2]};
+            auto [it, added] = ids.emplace(p, static_cast<uint32_t>(ids.size()));
+            if (added) {
+                m.vertices.insert(m.vertices.end(), {p[0], p[1], p[2], 1.0f});
+            }
+            m.indices.push_back(it->second);
+        }
+    }
+    return m;
+}
+
+std::vector<Triangle3D> triangles_of(const IndexedSphere& m)
+{
+    std::vector<Triangle3D> out;
+    for (size_t k = 0; k < m.indices.size(); k += 3) {
+        const float* a = &m.vertices[4 * m.indices[k]];
+        const float* b = &m.vertices[4 * m.indices[k + 1]];
+        const float* c = &m.vertices[4 * m.indices[k + 2]];
+        out.push_back({a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]});
+    }
+    return out;
+}
+
+// Each vertex moved by a smooth function of its position (shared vertices stay shared).
+void move_vertices(IndexedSphere& m, float phase)
+{
+    for (size_t v = 0; v < m.vertices.size(); v += 4) {
+        float& x = m.vertices[v];
+        float& y = m.vertices[v + 1];
+        float& z = m.vertices[v + 2];
+        const float dx = 0.1f * std::sin(7 * y + phase), dy = 0.08f * std::cos(5 * z - phase),
+                    dz = 0.12f * std::sin(3 * x + 2 * phase);
+        x += dx;
+        y += dy;
+        z += dz;
+    }
+}
+
+// An engine's loop: a scene from its indexed mesh; each frame it moves the
+// vertices in its own buffer and records a refit and the queries; then the
+// scene's host queries and the recorded ones equal all pairs on the moved
+// mesh, and the recorded ones stop at the count in the engine's buffer.
+TEST_F(RecordTest, SceneRefitFromTheEngineMeshAndRecordedQueriesEqualAllPairs)
+{
+    IndexedSphere mesh = indexed(tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f));
+    ASSERT_LT(mesh.vertex_count(), mesh.indices.size() / 3); // shared vertices
+    auto scene = make_gpu_scene(context(), IndexedMesh{mesh.vertices, 16, mesh.indices});
+    auto gpu = make_gpu_segtri(context());
+    QueryOptions all_pairs;
+    all_pairs.accel = Accel::all_pairs;
+    const std::vector<Segment3D> s = tools::sphere_workload_segments(700, 91, 0.5f);
+    const uint32_t counted = 650; // the engine's count of segments this frame
+    GpuBuffer vertices = buffer_of<float>(mesh.vertices);
+    GpuBuffer indices = buffer_of<uint32_t>(mesh.indices);
+    GpuBuffer segments = buffer_of<Segment3D>(s);
+    GpuBuffer count = buffer_of<uint32_t>(std::vector<uint32_t>{counted});
+    for (float phase : {0.0f, 0.7f, 2.0f}) {
+        SCOPED_TRACE(phase);
+        if (phase != 0.0f) {
+            move_vertices(mesh, phase);
+            std::memcpy(vertices.data(), mesh.vertices.data(), mesh.vertices.size() * sizeof(float));
+        }
+        const std::vector<Triangle3D> t = triangles_of(mesh);
+        GpuBuffer closest = filled(s.size() * sizeof(SegTriHit), 0xab);
+        GpuBuffer counts = filled(s.size() * sizeof(uint32_t), 0xab);
+        GpuBuffer any = filled(s.size() * sizeof(uint32_t), 0xab);
+        run([&](Recorder& r, VkCommandBuffer cb) {
+            if (phase != 0.0f) {
+                r.scene_refit(cb, *scene, {span(vertices), mesh.vertex_count(), 16, span(indices)});
+            }
+            SceneBuffers in{span(segments), {static_cast<uint32_t>(s.size()), span(count)}, false};
+            r.scene_closest(cb, *scene, in, span(closest));
+            r.scene_count(cb, *scene, in, span(counts));
+            r.scene_any(cb, *scene, in, span(any));
+        });
+        SegTriQuery q{s, t, false};
+        expect_identical<SegTriHit>(scene->hits({s, false}), gpu->hits(q, all_pairs), "hits after refit");
+        std::vector<uint32_t> want_counts = gpu->count(q, all_pairs);
+        std::vector<uint32_t> want_any = gpu->any(q, all_pairs);
+        EXPECT_EQ(scene->count({s, false}), want_counts);
+        std::vector<uint32_t> got_counts = read<uint32_t>(counts, s.size());
+        std::vector<uint32_t> got_any = read<uint32_t>(any, s.size());
+        const std::vector<SegTriHit> got_closest = read<SegTriHit>(closest, s.size());
+        std::vector<SegTriHit> want_closest(s.size());
+        for (const SegTriHit& h : gpu->closest(q, all_pairs)) {
+            want_closest[h.seg] = h;
+        }
+        for (size_t i = 0; i < s.size(); ++i) {
+            if (i < counted) {
+                EXPECT_EQ(got_counts[i], want_counts[i]) << i;
+                EXPECT_EQ(got_any[i], want_any[i]) << i;
+                if (is_hit(got_closest[i].kind) || is_hit(want_closest[i].kind)) {
+                    EXPECT_EQ(std::memcmp(&got_closest[i], &want_closest[i], sizeof(SegTriHit)), 0)
+                        << i << ": " << describe(got_closest[i]) << " want " << describe(want_closest[i]);
+                } else {
+                    EXPECT_EQ(got_closest[i].kind, SegTriKind::disjoint) << i;
+                }
+            } else {
+                EXPECT_EQ(got_counts[i], 0xabababab) << i << ": past the count, left as it was";
+                EXPECT_EQ(got_closest[i].seg, 0xabababab) << i;
+            }
+        }
+        EXPECT_GT(std::count_if(want_counts.begin(), want_counts.end(), [](uint32_t n) { return n > 0; }), 100);
+    }
+}
+
+TEST_F(RecordTest, SceneArgumentsAreChecked)
+{
+    std::vector<Triangle3D> t = tools::lattice_cube(2);
+    auto cpu_scene = make_cpu_scene(t);
+    auto scene = make_gpu_scene(context(), t);
+    GpuBuffer vertices = filled(4096, 0);
+    GpuBuffer indices = filled(t.size() * 12, 0);
+    GpuBuffer out = filled(4096, 0);
+    std::vector<Segment3D> s(10, Segment3D{0, 0, 0, 1, 1, 1});
+    GpuBuffer segments = buffer_of<Segment3D>(s);
+    Recorder r(context());
+    VkCommandBuffer cb = VK_NULL_HANDLE; // refused before anything is recorded
+    auto expect_error = [&](const std::function<void()>& f, const std::string& message) {
+        try {
+            f();
+            ADD_FAILURE() << "accepted; want " << message;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ErrorCode::invalid_input);
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+        }
+    };
+    SceneBuffers in{span(segments), {10, std::nullopt}, false};
+    expect_error([&] { r.scene_count(cb, *cpu_scene, in, span(out)); }, "Recorder::scene_count: the scene is not a GPU scene");
+    expect_error([&] { r.scene_refit(cb, *scene, {span(vertices), 100, 8, span(indices)}); },
+                 "vertex_stride is 8 bytes");
+    expect_error([&] { r.scene_refit(cb, *scene, {span(vertices), 100, 12, span(indices, 12)}); },
+                 "Recorder::scene_refit: indices.range is 12 bytes; " + std::to_string(t.size() * 12) + " are needed");
+    expect_error([&] { r.scene_refit(cb, *scene, {span(vertices), 1000, 12, span(indices)}); },
+                 "vertices.range is 4096 bytes; 12000 are needed");
+    expect_error([&] { r.scene_closest(cb, *scene, in, span(out, 64)); }, "output.range is 64 bytes; 640 are needed");
+    std::vector<float> v = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    std::vector<uint32_t> bad = {0, 1, 3};
+    expect_error([&] { make_gpu_scene(context(), IndexedMesh{v, 12, bad}); }, "indices[2] is 3, past the 3 vertices");
+    std::vector<uint32_t> two = {0, 1};
+    expect_error([&] { make_cpu_scene(IndexedMesh{v, 12, two}); }, "2 indices are not a whole number of triangles");
+}
 
 TEST_F(QueryStatsTest, GpuQueriesCountTheirSubmitsAndTimeThemOnTheDevice)
 {

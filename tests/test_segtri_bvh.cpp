@@ -66,25 +66,6 @@ std::vector<Set> bvh_sets()
     return out;
 }
 
-// Bit for bit: the same records in the same order.
-template <class T>
-void expect_identical(std::span<const T> got, std::span<const T> want, const std::string& label)
-{
-    ASSERT_EQ(got.size(), want.size()) << label << ": size";
-    size_t reported = 0;
-    for (size_t k = 0; k < got.size() && reported < 10; ++k) {
-        if (std::memcmp(&got[k], &want[k], sizeof(T)) != 0) {
-            if constexpr (std::is_same_v<T, SegTriHit>) {
-                ADD_FAILURE() << label << ": record " << k << " differs:\n  got  " << describe(got[k])
-                              << "\n  want " << describe(want[k]);
-            } else {
-                ADD_FAILURE() << label << ": element " << k << " is " << got[k] << ", want " << want[k];
-            }
-            ++reported;
-        }
-    }
-}
-
 QueryOptions accel(Accel a, QueryOptions options = {})
 {
     options.accel = a;
@@ -171,7 +152,7 @@ TEST(SegTriBvhCpu, SceneOwnsItsTrianglesAndServesManyQueries)
 
 TEST(SegTriBvhCpu, EmptyScenesAndQueries)
 {
-    auto empty = make_cpu_scene({});
+    auto empty = make_cpu_scene(std::span<const Triangle3D>{});
     std::vector<Segment3D> s = {{0, 0, 0, 1, 1, 1}};
     EXPECT_TRUE(empty->hits({s, false}).empty());
     EXPECT_TRUE(empty->closest({s, true}).empty());
@@ -351,7 +332,7 @@ TEST_F(SegTriBvhGpu, AccelChoicesGiveTheSameResults)
 
 TEST_F(SegTriBvhGpu, EmptyScenesQueriesAndBadInput)
 {
-    auto empty = make_gpu_scene(context(), {});
+    auto empty = make_gpu_scene(context(), std::span<const Triangle3D>{});
     std::vector<Segment3D> s = {{0, 0, 0, 1, 1, 1}};
     EXPECT_TRUE(empty->hits({s, false}).empty());
     EXPECT_TRUE(empty->closest({s, true}).empty());

@@ -10,8 +10,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 namespace vkisect::test {
 
@@ -126,6 +128,25 @@ inline void expect_same_segtri_hits(std::span<const SegTriHit> got, std::span<co
         }
         if (!same) {
             ADD_FAILURE() << label << ": hit " << k << " differs:\n  got  " << describe(g) << "\n  want " << describe(w);
+            ++reported;
+        }
+    }
+}
+
+// Bit for bit: the same records in the same order.
+template <class T>
+void expect_identical(std::span<const T> got, std::span<const T> want, const std::string& label)
+{
+    ASSERT_EQ(got.size(), want.size()) << label << ": size";
+    size_t reported = 0;
+    for (size_t k = 0; k < got.size() && reported < 10; ++k) {
+        if (std::memcmp(&got[k], &want[k], sizeof(T)) != 0) {
+            if constexpr (std::is_same_v<T, SegTriHit>) {
+                ADD_FAILURE() << label << ": record " << k << " differs:\n  got  " << describe(got[k])
+                              << "\n  want " << describe(want[k]);
+            } else {
+                ADD_FAILURE() << label << ": element " << k << " is " << got[k] << ", want " << want[k];
+            }
             ++reported;
         }
     }

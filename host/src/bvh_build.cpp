@@ -52,18 +52,11 @@ static_assert(sizeof(Primitive) == 40); // the working set bvh_build.hpp states
 Primitive primitive(const Triangle3D& t, uint32_t id)
 {
     vec3 a(t.x0, t.y0, t.z0), b(t.x1, t.y1, t.z1), c(t.x2, t.y2, t.z2);
-    Box box;
-    box.grow(a);
-    box.grow(b);
-    box.grow(c);
-    vec3 extent = box.hi - box.lo;
-    vec3 magnitude = glm::max(glm::abs(box.lo), glm::abs(box.hi));
-    float pad = std::max({extent.x, extent.y, extent.z}) * shared::BVH_TRIANGLE_PAD_EXTENT +
-                std::max({magnitude.x, magnitude.y, magnitude.z}) * shared::BVH_TRIANGLE_PAD_MAGNITUDE;
+    shared::BvhBox padded = shared::bvh_triangle_box(a, b, c);
     Primitive p;
-    p.centroid = (box.lo + box.hi) * 0.5f;
-    p.box.lo = box.lo - vec3(pad);
-    p.box.hi = box.hi + vec3(pad);
+    p.centroid = (glm::min(a, glm::min(b, c)) + glm::max(a, glm::max(b, c))) * 0.5f;
+    p.box.lo = padded.lo;
+    p.box.hi = padded.hi;
     p.id = id;
     return p;
 }

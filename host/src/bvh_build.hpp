@@ -6,13 +6,24 @@
 
 #include <vkisect/segtri.hpp>
 
+#include <glm/glm.hpp>
+
 #include <cstdint>
 #include <span>
 #include <vector>
 
 namespace vkisect::shared {
+using glm::abs;
+using glm::max;
+using glm::min;
 using glm::vec3;
 #include "common/bvh_types.glsl"
+namespace {
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include "common/bvh_box.glsl"
+#pragma GCC diagnostic pop
+} // namespace
 } // namespace vkisect::shared
 
 namespace vkisect::detail {
@@ -21,6 +32,7 @@ static_assert(sizeof(shared::BvhNode) == 32);
 static_assert(offsetof(shared::BvhNode, first) == 12 && offsetof(shared::BvhNode, hi) == 16);
 static_assert(offsetof(shared::BvhNode, count) == 28);
 static_assert(sizeof(shared::BvhDispatch) == 32);
+static_assert(sizeof(shared::BvhRefitDispatch) == 32);
 
 // A built BVH: nodes depth first (root 0, children adjacent), the triangles
 // in slot order, and each slot's index in the caller's array.

@@ -4,6 +4,8 @@
 
 #include "pair_gpu.hpp"
 
+#include <bvh_refit_gather_spv.h>
+#include <bvh_refit_level_spv.h>
 #include <hit_scan_spv.h>
 #include <seg2d_count_spv.h>
 #include <seg2d_fill_spv.h>
@@ -59,12 +61,15 @@ inline const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_grou
 inline const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
 
 // The scene kernels (shaders/segtri_bvh.comp): one segment per invocation,
-// bindings of their own (six), BvhDispatch push constants; dispatched
+// bindings of their own (seven), BvhDispatch push constants; dispatched
 // through record_dispatch.
 inline const PairKernel segtri_bvh_closest_kernel{11, segtri_bvh_closest_spv};
 inline const PairKernel segtri_bvh_any_kernel{12, segtri_bvh_any_spv};
 inline const PairKernel segtri_bvh_count_kernel{13, segtri_bvh_count_spv};
 inline const PairKernel segtri_bvh_fill_kernel{14, segtri_bvh_fill_spv};
+// The scene's device refit (shaders/bvh_refit.comp), BvhRefitDispatch push constants.
+inline const PairKernel bvh_refit_gather_kernel{15, bvh_refit_gather_spv};
+inline const PairKernel bvh_refit_level_kernel{16, bvh_refit_level_spv};
 
 inline const HitKernels seg2d_hit_kernels{seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel};
 inline const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, segtri_finish_kernel};

@@ -1,12 +1,16 @@
 // vkisect::Recorder: the host API's tiles (pair_gpu.hpp), recorded into the
 // caller's command buffer on the caller's buffers; hits with the offsets
 // computed on the device (shaders/hit_scan.comp).
+#include "bvh_build.hpp"
 #include "kernels.hpp"
 #include "pair_gpu.hpp"
+#include "segtri_scene_gpu.hpp"
 
 #include <vkisect/error.hpp>
 #include <vkisect/record.hpp>
 
+#include <algorithm>
+#include <array>
 #include <string>
 
 namespace vkisect {
@@ -162,6 +166,80 @@ struct Recorder::Impl {
         return src;
     }
 
+    // A scene kernel over the segments of `in`, in dispatches of at most
+    // the device's workgroup count, each starting at a multiple of 64
+    // segments (offsets aligned for any minStorageBufferOffsetAlignment up to
+    // 1536 bytes of segments, 4096 of closest records).
+    void scene_query(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, const PairKernel& kernel,
+                     const BufferSpan& out, uint64_t record_bytes, const char* call)
+    {
+        detail::GpuSceneView v = detail::gpu_scene_view(scene, ctx, call);
+        const uint64_t n = in.segment_count.max;
+        check(call, "segments", in.segments, n * sizeof(Segment3D));
+        check(call, "output", out, n * record_bytes);
+        PairSpan count = count_span(call, "segment_count.count", in.segment_count);
+        std::lock_guard lock(ctx.query_mutex);
+        const uint64_t per_dispatch = uint64_t(ctx.properties.limits.maxComputeWorkGroupCount[0]) * 64;
+        for (uint64_t first = 0; first < n; first += per_dispatch) {
+            const uint64_t m = std::min(per_dispatch, n - first);
+            shared::BvhDispatch pc{};
+            pc.seg_first = static_cast<uint32_t>(first);
+            pc.seg_count = static_cast<uint32_t>(m);
+            pc.flags = in.rays ? shared::PAIR_FLAG_A_RAYS : 0u;
+            pc.node_count = v.node_count;
+            pc.step_budget = tiling.max_traversal_steps != 0 ? tiling.max_traversal_steps : v.step_budget;
+            std::array<VkDescriptorBufferInfo, 7> b{};
+            b[0] = {in.segments.buffer, in.segments.offset + first * sizeof(Segment3D), m * sizeof(Segment3D)};
+            b[1] = v.triangles;
+            b[2] = {out.buffer, out.offset + first * record_bytes, m * record_bytes};
+            b[4] = v.nodes;
+            b[5] = v.triangle_index;
+            b[6] = {count.buffer, count.offset, sizeof(uint32_t)};
+            detail::record_dispatch(ctx, cb, arena, kernel, b, &pc, sizeof pc, static_cast<uint32_t>((m + 63) / 64));
+        }
+    }
+
+    void scene_refit(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)
+    {
+        const char* call = "scene_refit";
+        detail::GpuSceneView v = detail::gpu_scene_view(scene, ctx, call);
+        if (mesh.vertex_stride < 12 || mesh.vertex_stride % 4 != 0) {
+            throw Error(ErrorCode::invalid_input, std::string("Recorder::scene_refit: vertex_stride is ") +
+                                                      std::to_string(mesh.vertex_stride) +
+                                                      " bytes; it must be a multiple of 4, at least 12");
+        }
+        const uint64_t vertex_bytes =
+            mesh.vertex_count == 0 ? 0 : uint64_t(mesh.vertex_count - 1) * mesh.vertex_stride + 12;
+        check(call, "vertices", mesh.vertices, vertex_bytes);
+        check(call, "indices", mesh.indices, uint64_t(v.triangle_count) * 3 * sizeof(uint32_t));
+        if (v.triangle_count == 0) {
+            return;
+        }
+        std::lock_guard lock(ctx.query_mutex);
+        std::array<VkDescriptorBufferInfo, 6> b{};
+        b[0] = {mesh.vertices.buffer, mesh.vertices.offset, std::max<VkDeviceSize>(vertex_bytes, 4)};
+        b[1] = {mesh.indices.buffer, mesh.indices.offset, uint64_t(v.triangle_count) * 3 * sizeof(uint32_t)};
+        b[2] = v.triangles;
+        b[3] = v.nodes;
+        b[4] = v.triangle_index;
+        b[5] = v.levels;
+        const uint64_t per_dispatch = uint64_t(ctx.properties.limits.maxComputeWorkGroupCount[0]) * 64;
+        auto dispatch = [&](const PairKernel& kernel, uint64_t first, uint64_t count) {
+            for (uint64_t at = 0; at < count; at += per_dispatch) {
+                shared::BvhRefitDispatch pc{};
+                pc.first = static_cast<uint32_t>(first + at);
+                pc.count = static_cast<uint32_t>(std::min(per_dispatch, count - at));
+                pc.vertex_stride = mesh.vertex_stride / 4;
+                pc.vertex_count = mesh.vertex_count;
+                detail::record_dispatch(ctx, cb, arena, kernel, b, &pc, sizeof pc, (pc.count + 63) / 64);
+            }
+        };
+        dispatch(detail::bvh_refit_gather_kernel, 0, v.triangle_count);
+        for (const auto& [first, count] : v.level_ranges) {
+            dispatch(detail::bvh_refit_level_kernel, first, count);
+        }
+    }
+
     PairSources seg2d_sources(const Seg2DBuffers& in, const char* call)
     {
         check(call, "a", in.a, uint64_t(in.a_count.max) * sizeof(Segment2D));
@@ -240,6 +318,26 @@ void Recorder::seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan
     impl_->hits(cb, detail::seg2d_hit_kernels, impl_->seg2d_sources(in, "seg2d_hits"),
                 in.a_count.max, in.self ? in.a_count.max : in.b_count.max, in.self, hits, capacity, sizeof(Hit2D),
                 counter, "seg2d_hits");
+}
+
+void Recorder::scene_refit(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)
+{
+    impl_->scene_refit(cb, scene, mesh);
+}
+
+void Recorder::scene_closest(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan closest)
+{
+    impl_->scene_query(cb, scene, in, detail::segtri_bvh_closest_kernel, closest, sizeof(SegTriHit), "scene_closest");
+}
+
+void Recorder::scene_any(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan any)
+{
+    impl_->scene_query(cb, scene, in, detail::segtri_bvh_any_kernel, any, sizeof(uint32_t), "scene_any");
+}
+
+void Recorder::scene_count(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan counts)
+{
+    impl_->scene_query(cb, scene, in, detail::segtri_bvh_count_kernel, counts, sizeof(uint32_t), "scene_count");
 }
 
 void Recorder::reset()

@@ -29,6 +29,35 @@ void validate_refit(std::span<const Triangle3D> triangles, uint64_t scene_triang
     validate(SegTriQuery{{}, triangles, false});
 }
 
+std::vector<Triangle3D> triangles_of(const IndexedMesh& mesh)
+{
+    if (mesh.vertex_stride < 12 || mesh.vertex_stride % 4 != 0) {
+        throw Error(ErrorCode::invalid_input, "IndexedMesh: vertex_stride is " + std::to_string(mesh.vertex_stride) +
+                                                  " bytes; it must be a multiple of 4, at least 12");
+    }
+    if (mesh.indices.size() % 3 != 0) {
+        throw Error(ErrorCode::invalid_input, "IndexedMesh: " + std::to_string(mesh.indices.size()) +
+                                                  " indices are not a whole number of triangles");
+    }
+    const size_t stride = mesh.vertex_stride / 4;
+    const size_t vertices = mesh.vertices.size() < 3 ? 0 : (mesh.vertices.size() - 3) / stride + 1;
+    std::vector<Triangle3D> out(mesh.indices.size() / 3);
+    float* f = reinterpret_cast<float*>(out.data());
+    static_assert(sizeof(Triangle3D) == 9 * sizeof(float));
+    for (size_t k = 0; k < mesh.indices.size(); ++k) {
+        const uint32_t v = mesh.indices[k];
+        if (v >= vertices) {
+            throw Error(ErrorCode::invalid_input, "IndexedMesh: indices[" + std::to_string(k) + "] is " +
+                                                      std::to_string(v) + ", past the " + std::to_string(vertices) +
+                                                      " vertices");
+        }
+        for (size_t c = 0; c < 3; ++c) {
+            f[3 * k + c] = mesh.vertices[v * stride + c];
+        }
+    }
+    return out;
+}
+
 SceneInfo scene_info(const BvhData& bvh, double build_seconds)
 {
     SceneInfo info;

@@ -18,6 +18,10 @@ BvhData build_scene_bvh(std::span<const Triangle3D> triangles, unsigned threads)
 
 SceneInfo scene_info(const BvhData& bvh, double build_seconds);
 
+// The triangles of an indexed mesh; throws Error(invalid_input) for a bad
+// stride, an index count not a multiple of 3, or an index past the vertices.
+std::vector<Triangle3D> triangles_of(const IndexedMesh& mesh);
+
 // Validates the triangles of a refit: finite, and as many as the scene holds.
 void validate_refit(std::span<const Triangle3D> triangles, uint64_t scene_triangles);
 

@@ -93,4 +93,9 @@ std::unique_ptr<SegTriScene> make_cpu_scene(std::span<const Triangle3D> triangle
     return std::make_unique<CpuSegTriScene>(triangles, threads);
 }
 
+std::unique_ptr<SegTriScene> make_cpu_scene(const IndexedMesh& mesh, unsigned threads)
+{
+    return make_cpu_scene(detail::triangles_of(mesh), threads);
+}
+
 } // namespace vkisect

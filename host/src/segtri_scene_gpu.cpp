@@ -9,6 +9,7 @@
 #include "kernels.hpp"
 #include "pair_gpu.hpp"
 #include "segtri_scene_common.hpp"
+#include "segtri_scene_gpu.hpp"
 
 #include <vkisect/error.hpp>
 #include <vkisect/scene.hpp>
@@ -25,7 +26,7 @@ namespace {
 using detail::GpuBuffer;
 
 constexpr uint32_t workgroup_size = 64;
-constexpr uint32_t binding_count = 6;
+constexpr uint32_t binding_count = 7;
 // Node steps per segment and dispatch on a CPU device: a step costs at most
 // 3 loop iterations (shaders/common/bvh_traverse.glsl's three loops) and
 // BVH_MAX_LEAF more should llvmpipe keep the leaf loop, so 8000 steps stay
@@ -72,6 +73,9 @@ public:
         index_ = upload(ctx_, bvh.triangle_index.data(), bvh.triangle_index.size() * sizeof(uint32_t));
         view_ = detail::BvhView{nodes_.as<const shared::BvhNode>(), triangles_.as<const Triangle3D>(),
                                 index_.as<const uint32_t>(), static_cast<uint32_t>(bvh.nodes.size())};
+        levels_ = node_levels(bvh.nodes, level_ranges_);
+        no_limit_ = GpuBuffer(ctx_, sizeof(uint32_t));
+        *no_limit_.as<uint32_t>() = UINT32_MAX;
         step_budget_ = ctx_.info.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? cpu_device_step_budget : gpu_step_budget;
         info_ = detail::scene_info(bvh, timer.seconds());
     }
@@ -234,6 +238,7 @@ private:
         }
         b[4] = nodes_.range(0, nodes_.size());
         b[5] = index_.range(0, index_.size());
+        b[6] = no_limit_.range(0, sizeof(uint32_t));
         ctx_.submit_and_wait(
             [&](VkCommandBuffer cb) {
                 detail::record_dispatch(ctx_, cb, arena_, kernel, b, &pc, sizeof pc,
@@ -289,9 +294,58 @@ private:
         return out;
     }
 
+public:
+    detail::GpuSceneView device_view(const Context::Impl& ctx, const char* call)
+    {
+        if (&ctx != &ctx_) {
+            throw Error(ErrorCode::invalid_input,
+                        std::string("Recorder::") + call + ": the scene was made on another context");
+        }
+        detail::GpuSceneView v;
+        v.nodes = nodes_.range(0, nodes_.size());
+        v.triangles = triangles_.range(0, triangles_.size());
+        v.triangle_index = index_.range(0, index_.size());
+        v.levels = levels_.range(0, levels_.size());
+        v.triangle_count = static_cast<uint32_t>(info_.triangles);
+        v.node_count = static_cast<uint32_t>(info_.nodes);
+        v.step_budget = step_budget_;
+        v.level_ranges = level_ranges_;
+        return v;
+    }
+
+private:
+    // Every node index ordered by depth, the deepest first, and each depth's
+    // (first entry, count): the device refit's order (children before parents).
+    GpuBuffer node_levels(const std::vector<shared::BvhNode>& nodes,
+                          std::vector<std::pair<uint32_t, uint32_t>>& ranges)
+    {
+        std::vector<uint32_t> depth(nodes.size(), 0);
+        uint32_t deepest = 0;
+        for (size_t i = 0; i < nodes.size(); ++i) { // parents come before their children
+            if (nodes[i].count == 0) {
+                depth[nodes[i].first] = depth[nodes[i].first + 1] = depth[i] + 1;
+                deepest = std::max(deepest, depth[i] + 1);
+            }
+        }
+        std::vector<std::vector<uint32_t>> by_depth(nodes.empty() ? 0 : deepest + 1);
+        for (size_t i = 0; i < nodes.size(); ++i) {
+            by_depth[depth[i]].push_back(static_cast<uint32_t>(i));
+        }
+        std::vector<uint32_t> order;
+        order.reserve(nodes.size());
+        ranges.clear();
+        for (size_t d = by_depth.size(); d-- > 0;) {
+            ranges.emplace_back(static_cast<uint32_t>(order.size()), static_cast<uint32_t>(by_depth[d].size()));
+            order.insert(order.end(), by_depth[d].begin(), by_depth[d].end());
+        }
+        return upload(ctx_, order.data(), order.size() * sizeof(uint32_t));
+    }
+
     Context::Impl& ctx_;
     detail::DescriptorArena arena_;
-    GpuBuffer nodes_, triangles_, index_;
+    GpuBuffer nodes_, triangles_, index_, levels_;
+    GpuBuffer no_limit_; // binding 6 of the host API's dispatches: UINT32_MAX
+    std::vector<std::pair<uint32_t, uint32_t>> level_ranges_;
     // Query buffers, kept and grown for later queries (used under the query mutex).
     GpuBuffer segments_, per_segment_, hits_;
     detail::BvhView view_;
@@ -304,6 +358,20 @@ private:
 std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles)
 {
     return std::make_unique<GpuSegTriScene>(context.impl(), triangles);
+}
+
+std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, const IndexedMesh& mesh)
+{
+    return make_gpu_scene(context, detail::triangles_of(mesh));
+}
+
+detail::GpuSceneView detail::gpu_scene_view(SegTriScene& scene, const Context::Impl& ctx, const char* call)
+{
+    auto* gpu = dynamic_cast<GpuSegTriScene*>(&scene);
+    if (gpu == nullptr) {
+        throw Error(ErrorCode::invalid_input, std::string("Recorder::") + call + ": the scene is not a GPU scene");
+    }
+    return gpu->device_view(ctx, call);
 }
 
 } // namespace vkisect

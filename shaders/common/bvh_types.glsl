@@ -49,7 +49,9 @@ const float BVH_FAR = 3.40282347e38f; // a ray's end: the largest float
 // budget (counts, any flags, a closest record's kind): the host finishes it.
 const uint BVH_UNFINISHED = 0xffffffffu;
 
-// Push constants of the BVH traversal kernels (std430, 32 bytes).
+// Push constants of the BVH traversal kernels (std430, 32 bytes). The
+// segments processed end at seg_count or where the count in binding 6 ends
+// (the record API's ElementCount), whichever comes first.
 struct BvhDispatch {
     uint seg_first;        // global index of segment 0 of the bound segment range
     uint seg_count;        // segments bound
@@ -59,6 +61,18 @@ struct BvhDispatch {
     uint out_base;         // fill: subtracted from each offset (hits of earlier sub-ranges)
     uint out_capacity;     // fill: records the hit binding holds
     uint reserved;
+};
+
+// Push constants of the refit kernels (shaders/bvh_refit.comp; std430, 32 bytes).
+struct BvhRefitDispatch {
+    uint first;          // gather: first slot; level: first entry of the level list
+    uint count;          // slots or nodes of this dispatch
+    uint vertex_stride;  // gather: floats from one vertex position to the next
+    uint vertex_count;   // gather: vertices in the vertex buffer (an index at or past it gives NaN)
+    uint reserved0;
+    uint reserved1;
+    uint reserved2;
+    uint reserved3;
 };
 
 #endif

@@ -95,6 +95,34 @@ struct Seg2DBuffers {
     bool a_rays = false;
 };
 
+class SegTriScene;
+
+// The segments of a recorded scene query (a GPU scene, vkisect/scene.hpp).
+struct SceneBuffers {
+    BufferSpan segments;
+    ElementCount segment_count;
+    bool rays = false;
+};
+
+// An engine's indexed mesh in its device buffers: vertex v's position is
+// the three floats at byte offset v * vertex_stride of `vertices` (a
+// multiple of 4, at least 12), `vertex_count` vertices; triangle t is
+// vertices indices[3 t .. 3 t + 2] (uint32). The index buffer holds as many
+// triangles as the scene, in the scene's triangle order.
+struct IndexedMeshBuffers {
+    BufferSpan vertices;
+    uint32_t vertex_count = 0;
+    uint32_t vertex_stride = 12;
+    BufferSpan indices;
+};
+
+// A recorded scene query marks a segment whose traversal took more node
+// steps than the device allows (8000 on CPU devices, whose llvmpipe caps a
+// shader's loop iterations; unbounded on GPUs) with this value instead of
+// its result: as its count or any flag, or as its closest record's kind.
+// The host API finishes such segments on the host; recorded queries cannot.
+inline constexpr uint32_t scene_unfinished = 0xffffffffu;
+
 class Recorder {
 public:
     // The context must outlive the recorder, and the recorder every command
@@ -128,6 +156,24 @@ public:
                      BufferSpan counter);
     void seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan hits, uint32_t capacity,
                     BufferSpan counter);
+
+    // Scenes (a GPU scene of this recorder's context).
+    //
+    // Refit after the engine moved the mesh's vertices (same topology): the
+    // scene's triangles are gathered from `mesh` and every box refit from
+    // them, one dispatch for the triangles and one per tree level, with
+    // compute-to-compute barriers between them. The recorded commands write
+    // the scene's own buffers when they execute: no query on the scene (host
+    // or recorded) may run meanwhile, and the scene must outlive them. The
+    // coordinates must be finite (the device cannot check them); an index at
+    // or past vertex_count makes its triangle NaN, which nothing hits.
+    void scene_refit(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh);
+    // Per-segment results of the scene, as its host API's, into `out`
+    // (closest: SegTriHit per segment, kind disjoint for no hit; any, count:
+    // uint32 per segment); see scene_unfinished.
+    void scene_closest(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan closest);
+    void scene_any(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan any);
+    void scene_count(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan counts);
 
     // Releases the descriptor sets and scratch buffers of everything recorded
     // so far. Call when those command buffers have completed (or were never

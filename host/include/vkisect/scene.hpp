@@ -37,6 +37,17 @@ struct SceneInfo {
     double build_seconds = 0; // host time of the build (and, on the GPU, the upload)
 };
 
+// An engine's indexed mesh in host memory: vertex v's position is the three
+// floats at byte offset v * vertex_stride of `vertices` (a multiple of 4, at
+// least 12: positions interleaved with other attributes are fine), and
+// triangle t is vertices indices[3 t], indices[3 t + 1], indices[3 t + 2].
+// Triangle t of the scene (its index in results) is that triangle.
+struct IndexedMesh {
+    std::span<const float> vertices;
+    uint32_t vertex_stride = 12;
+    std::span<const uint32_t> indices;
+};
+
 // The segments of one scene query; with rays, each is a ray (r >= 0).
 struct SceneQuery {
     std::span<const Segment3D> segments;
@@ -78,6 +89,12 @@ public:
 std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles);
 // The same BVH, traversed in C++ on `threads` threads (0: every core).
 std::unique_ptr<SegTriScene> make_cpu_scene(std::span<const Triangle3D> triangles, unsigned threads = 0);
+// From an indexed mesh (an index past the vertices, a bad stride or an index
+// count not a multiple of 3 throws Error(invalid_input) naming it). A GPU
+// scene built so can be refit on the device from the engine's own vertex
+// and index buffers (Recorder::scene_refit, vkisect/record.hpp).
+std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, const IndexedMesh& mesh);
+std::unique_ptr<SegTriScene> make_cpu_scene(const IndexedMesh& mesh, unsigned threads = 0);
 
 // Accel::automatic's choice: whether building a BVH for one query of
 // `segments` x `triangles` on `backend` ("gpu" or "cpu", SegTriBackend::name)
