@@ -8,6 +8,10 @@
 //   use, which vkisect reads on the device), then vkisect's closest-hit and
 //   all-hits queries (vkisect::Recorder), then a second pass of its own
 //   (copying the results and the hit counter back to the host);
+// - a moving mesh: a scene (mesh and BVH) built once from the engine's
+//   indexed height field; each frame the engine writes new heights into its
+//   own vertex buffer, and records vkisect's refit of the scene from that
+//   buffer and the rays' closest hits, in the same command buffer;
 // - it submits once, waits, and checks every result against vkisect's C++
 //   reference. Exit status 0 only if everything agrees and the validation
 //   layer (when on) said nothing.
@@ -58,6 +62,115 @@ bool same_hit(const vkisect::SegTriHit& g, const vkisect::SegTriHit& w)
 }
 
 std::vector<std::string> validation_messages; // the engine's, kept after it is gone
+
+// A (n + 1) x (n + 1) height field as an engine keeps it: positions x, y, z
+// and one more float a vertex (16-byte stride), two triangles a cell.
+struct IndexedField {
+    std::vector<float> vertices;
+    std::vector<uint32_t> indices;
+};
+
+IndexedField moving_field(int n, float time)
+{
+    IndexedField f;
+    for (int y = 0; y <= n; ++y) {
+        for (int x = 0; x <= n; ++x) {
+            float z = 2.0f * std::sin(0.4f * float(x) + time) * std::cos(0.3f * float(y) - 0.5f * time);
+            f.vertices.insert(f.vertices.end(), {float(x), float(y), z, 1.0f});
+        }
+    }
+    auto at = [n](int x, int y) { return static_cast<uint32_t>(y * (n + 1) + x); };
+    for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+            f.indices.insert(f.indices.end(), {at(x, y), at(x + 1, y), at(x + 1, y + 1)});
+            f.indices.insert(f.indices.end(), {at(x, y), at(x + 1, y + 1), at(x, y + 1)});
+        }
+    }
+    return f;
+}
+
+std::vector<vkisect::Triangle3D> triangles_of(const IndexedField& f)
+{
+    std::vector<vkisect::Triangle3D> out;
+    for (size_t k = 0; k < f.indices.size(); k += 3) {
+        const float* a = &f.vertices[4 * f.indices[k]];
+        const float* b = &f.vertices[4 * f.indices[k + 1]];
+        const float* c = &f.vertices[4 * f.indices[k + 2]];
+        out.push_back({a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]});
+    }
+    return out;
+}
+
+// Frames of a moving mesh: returns the number of rays whose closest hit
+// differs from the C++ reference on that frame's mesh, over every frame.
+int moving_mesh_frames(Engine& engine, vkisect::Context& context, vkisect::Recorder& recorder,
+                       const std::vector<vkisect::Segment3D>& rays)
+{
+    const int n = 32;
+    IndexedField field = moving_field(n, 0.0f);
+    auto scene = vkisect::make_gpu_scene(context, vkisect::IndexedMesh{field.vertices, 16, field.indices});
+    const VkBufferUsageFlags storage =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    const VkDeviceSize vertex_bytes = field.vertices.size() * sizeof(float);
+    const VkDeviceSize index_bytes = field.indices.size() * sizeof(uint32_t);
+    const VkDeviceSize ray_bytes = rays.size() * sizeof(vkisect::Segment3D);
+    const VkDeviceSize closest_bytes = rays.size() * sizeof(vkisect::SegTriHit);
+    Buffer& staging = engine.buffer(vertex_bytes + index_bytes + ray_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+    Buffer& vertices = engine.buffer(vertex_bytes, storage, false);
+    Buffer& indices = engine.buffer(index_bytes, storage, false);
+    Buffer& ray_buffer = engine.buffer(ray_bytes, storage, false);
+    Buffer& closest = engine.buffer(closest_bytes, storage, false);
+    Buffer& readback = engine.buffer(closest_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    std::memcpy(static_cast<char*>(staging.mapped) + vertex_bytes, field.indices.data(), index_bytes);
+    std::memcpy(static_cast<char*>(staging.mapped) + vertex_bytes + index_bytes, rays.data(), ray_bytes);
+    auto cpu = vkisect::make_cpu_segtri();
+    int wrong = 0;
+    for (int frame = 0; frame < 4; ++frame) {
+        field = moving_field(n, 0.35f * float(frame));
+        std::memcpy(staging.mapped, field.vertices.data(), vertex_bytes);
+        VkCommandBuffer cb = engine.begin();
+        // The engine's pass: this frame's vertices (and, once, indices and rays).
+        VkBufferCopy copies[] = {{0, 0, vertex_bytes}, {vertex_bytes, 0, index_bytes},
+                                 {vertex_bytes + index_bytes, 0, ray_bytes}};
+        vkCmdCopyBuffer(cb, staging.buffer, vertices.buffer, 1, &copies[0]);
+        if (frame == 0) {
+            vkCmdCopyBuffer(cb, staging.buffer, indices.buffer, 1, &copies[1]);
+            vkCmdCopyBuffer(cb, staging.buffer, ray_buffer.buffer, 1, &copies[2]);
+        }
+        Engine::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+        const uint32_t vertex_count = static_cast<uint32_t>(field.vertices.size() / 4);
+        recorder.scene_refit(cb, *scene, {{vertices.buffer, 0, vertex_bytes}, vertex_count, 16,
+                                          {indices.buffer, 0, index_bytes}});
+        vkisect::SceneBuffers in{{ray_buffer.buffer, 0, ray_bytes}, {static_cast<uint32_t>(rays.size()), std::nullopt},
+                                 true};
+        recorder.scene_closest(cb, *scene, in, {closest.buffer, 0, closest_bytes});
+        Engine::barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+        VkBufferCopy back{0, 0, closest_bytes};
+        vkCmdCopyBuffer(cb, closest.buffer, readback.buffer, 1, &back);
+        Engine::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+                        VK_ACCESS_HOST_READ_BIT);
+        engine.submit_and_wait(cb);
+        recorder.reset();
+
+        const std::vector<vkisect::Triangle3D> mesh = triangles_of(field);
+        std::vector<vkisect::SegTriHit> want = cpu->closest({rays, mesh, true});
+        const auto* got = static_cast<const vkisect::SegTriHit*>(readback.mapped);
+        size_t k = 0, hit = 0;
+        for (uint32_t i = 0; i < rays.size(); ++i) {
+            bool has = k < want.size() && want[k].seg == i;
+            if (has != vkisect::is_hit(got[i].kind) || (has && !same_hit(got[i], want[k]))) {
+                ++wrong;
+            }
+            hit += has ? 1 : 0;
+            k += has ? 1 : 0;
+        }
+        std::printf("engine: moving mesh, frame %d: %zu triangles refit on the device, %zu of %zu rays hit\n", frame,
+                    mesh.size(), hit, rays.size());
+    }
+    return wrong;
+}
 
 int run()
 {
@@ -162,6 +275,16 @@ int run()
     std::printf("engine: %u of %u rays x %zu triangles on %s: %zu closest hits, %u hits (counter), %s\n", rays_used,
                 max_rays, mesh.size(), context->device().name.c_str(), want_closest.size(), gpu_counter.hits,
                 wrong == 0 && hits_equal && counter_ok ? "equal to the CPU reference" : "DIFFERENT from the CPU reference");
+    std::vector<vkisect::Segment3D> field_rays(2000);
+    std::uniform_real_distribution<float> over(0.0f, 32.0f);
+    for (vkisect::Segment3D& r : field_rays) {
+        float x = over(rng), y = over(rng);
+        r = {x, y, 10.0f, x + tilt(rng), y + tilt(rng), 9.0f};
+    }
+    const int moving_wrong = moving_mesh_frames(engine, *context, recorder, field_rays);
+    std::printf("engine: moving mesh: %s\n", moving_wrong == 0 ? "every frame equal to the CPU reference"
+                                                                 : "DIFFERENT from the CPU reference");
+    wrong += moving_wrong;
     // vkisect's objects go first, then the engine's; the layer reports at
     // vkDestroyDevice anything left behind.
     recorder_owner.reset();
