@@ -4,6 +4,7 @@
 #include "scenes3d.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <functional>
 
@@ -158,12 +159,62 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
                          row.query_seconds);
         }
     }
+    // Refit: the sphere deformed (each vertex moved by a smooth function of
+    // its position), the scenes refit (build column) then queried for the
+    // closest hits; Embree builds the deformed mesh anew.
+    std::vector<Triangle3D> moved = sphere;
+    for (Triangle3D& t : moved) {
+        float* f = &t.x0;
+        for (int k = 0; k < 3; ++k) {
+            float& x = f[3 * k];
+            float& y = f[3 * k + 1];
+            float& z = f[3 * k + 2];
+            const float dx = 0.05f * std::sin(9 * y), dy = 0.05f * std::cos(7 * z), dz = 0.05f * std::sin(5 * x);
+            x += dx;
+            y += dy;
+            z += dz;
+        }
+    }
+    const std::string refit_name = "sphere_refit_closest/" + std::to_string(segments.size());
+    std::vector<SegTriHit> cpu_closest;
+    Answers reference;
+    for (const char* backend : {"cpu", "gpu"}) {
+        const bool gpu = std::strcmp(backend, "gpu") == 0;
+        std::unique_ptr<SegTriScene> scene = gpu ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
+        SceneBenchRow row{refit_name, backend, 0, 0, "", false};
+        row.build_seconds = seconds_of([&] { scene->refit(moved); });
+        std::vector<SegTriHit> closest;
+        row.query_seconds = seconds_of([&] { closest = scene->closest({segments, false}); });
+        if (!gpu) {
+            cpu_closest = closest;
+            reference = closest_answers(closest, segments.size());
+            row.agreement = "reference (refit on the host)";
+        } else {
+            const bool same = closest.size() == cpu_closest.size() &&
+                              std::memcmp(closest.data(), cpu_closest.data(), closest.size() * sizeof(SegTriHit)) == 0;
+            row.agreement = same ? "identical to cpu (refit on the host)" : "DIFFERS from cpu";
+            row.failed = !same;
+        }
+        rows.push_back(row);
+        std::fprintf(progress, "  %s/%s: refit %.3f s, query %.3f s\n", refit_name.c_str(), backend, row.build_seconds,
+                     row.query_seconds);
+    }
+    if (have_embree()) {
+        SceneBenchRow row{refit_name, "embree", 0, 0, "", false};
+        std::optional<EmbreeSegTri> embree;
+        row.build_seconds = seconds_of([&] { embree.emplace(moved); });
+        Answers got;
+        std::vector<float> r;
+        row.query_seconds = seconds_of([&] { embree->closest(segments, got, r); });
+        row.agreement = agreement(got, reference) + " (built anew)";
+        rows.push_back(row);
+    }
     return rows;
 }
 
 void print_scene_table(std::FILE* out, const std::vector<SceneBenchRow>& rows)
 {
-    std::fprintf(out, "\n%-24s %-7s %10s %10s %10s %10s  %s\n", "scene benchmark", "backend", "build s", "query s",
+    std::fprintf(out, "\n%-30s %-7s %10s %10s %10s %10s  %s\n", "scene benchmark", "backend", "build s", "query s",
                  "total s", "/ gpu", "results");
     for (const SceneBenchRow& r : rows) {
         double gpu_total = 0;
@@ -173,7 +224,7 @@ void print_scene_table(std::FILE* out, const std::vector<SceneBenchRow>& rows)
             }
         }
         const double total = r.build_seconds + r.query_seconds;
-        std::fprintf(out, "%-24s %-7s %10.3f %10.3f %10.3f %10.2f  %s\n", r.benchmark.c_str(), r.backend.c_str(),
+        std::fprintf(out, "%-30s %-7s %10.3f %10.3f %10.3f %10.2f  %s\n", r.benchmark.c_str(), r.backend.c_str(),
                      r.build_seconds, r.query_seconds, total, gpu_total > 0 ? total / gpu_total : 0.0,
                      r.agreement.c_str());
     }

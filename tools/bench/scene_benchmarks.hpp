@@ -9,6 +9,9 @@
 //   sphere_any/N       build + any hit of N segments
 //   sphere_count/N     build + hits per segment of N segments (vkisect only)
 //   sphere_closest/few build + closest of `few_segments` segments
+//   sphere_refit_closest/N  the sphere deformed: vkisect's scenes refit
+//                      (SegTriScene::refit, on the host; the "build" column),
+//                      Embree built anew, then the closest hits of N segments
 // each for vkisect's GPU scene (the context's device), its CPU scene, Embree
 // (2 threads: every core) and CGAL's AABB_tree, each structure built anew for
 // each benchmark. vkisect's GPU results must equal its CPU scene's bit for
