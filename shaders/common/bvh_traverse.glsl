@@ -106,7 +106,11 @@ bool bvh_traverse(vec3 p0, vec3 p1, bool ray, uint node_count, uint step_budget)
                 node = ea != BVH_FAR ? n.first : n.first + 1u;
                 descend = true;
             }
-            // Else the nearest stacked node still wanted.
+            // Else the nearest stacked node still wanted. (This pop is
+            // written twice, here and after the leaf, on purpose: popping
+            // inside the inner loop keeps a lane descending with the others;
+            // one shared pop after the leaf measured 1.2 to 1.5 times slower
+            // on lavapipe, BENCHMARKS.md.)
             while (!descend && !done) {
                 if (sp == 0u) {
                     done = true;
