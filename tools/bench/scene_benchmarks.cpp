@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <optional>
+#include <type_traits>
 
 namespace vkisect::bench {
 namespace {
@@ -65,6 +67,7 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
         auto warm = make_gpu_scene(context, tools::uv_sphere(16, 8, 0.5f, 0.5f, 0.5f, 0.35f));
         warm->closest({few, false});
         warm->any({few, false});
+        warm->count({few, false});
     }
     const std::vector<Workload> workloads = {
         {"sphere_closest/" + std::to_string(segments.size()), Mode::closest, segments},
@@ -115,18 +118,23 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
         if (w.mode == Mode::count) {
             continue; // Embree and CGAL's peers answer closest and any
         }
-        if (have_embree()) {
-            SceneBenchRow row{w.name, "embree", 0, 0, "", false};
-            std::optional<EmbreeSegTri> embree;
-            row.build_seconds = seconds_of([&] { embree.emplace(sphere); });
+        // A peer: its build, then closest (the triangle per segment) or any.
+        auto run_peer = [&](const char* name, auto build) {
+            SceneBenchRow row{w.name, name, 0, 0, "", false};
+            std::optional<decltype(build())> peer;
+            row.build_seconds = seconds_of([&] { peer.emplace(build()); });
             Answers got;
             std::vector<float> r;
             std::vector<uint8_t> any;
             row.query_seconds = seconds_of([&] {
                 if (w.mode == Mode::closest) {
-                    embree->closest(w.segments, got, r);
+                    if constexpr (std::is_same_v<decltype(build()), EmbreeSegTri>) {
+                        peer->closest(w.segments, got, r);
+                    } else {
+                        peer->closest(w.segments, got);
+                    }
                 } else {
-                    embree->any(w.segments, any);
+                    peer->any(w.segments, any);
                 }
             });
             if (w.mode != Mode::closest) {
@@ -134,29 +142,14 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
             }
             row.agreement = agreement(got, reference);
             rows.push_back(row);
-            std::fprintf(progress, "  %s/embree: build %.3f s, query %.3f s\n", w.name.c_str(), row.build_seconds,
+            std::fprintf(progress, "  %s/%s: build %.3f s, query %.3f s\n", w.name.c_str(), name, row.build_seconds,
                          row.query_seconds);
+        };
+        if (have_embree()) {
+            run_peer("embree", [&] { return EmbreeSegTri(sphere); });
         }
         if (have_cgal() && options.cgal) {
-            SceneBenchRow row{w.name, "cgal", 0, 0, "", false};
-            std::optional<CgalAabbSegTri> cgal;
-            row.build_seconds = seconds_of([&] { cgal.emplace(sphere); });
-            Answers got;
-            std::vector<uint8_t> any;
-            row.query_seconds = seconds_of([&] {
-                if (w.mode == Mode::closest) {
-                    cgal->closest(w.segments, got);
-                } else {
-                    cgal->any(w.segments, any);
-                }
-            });
-            if (w.mode != Mode::closest) {
-                got.assign(any.begin(), any.end());
-            }
-            row.agreement = agreement(got, reference);
-            rows.push_back(row);
-            std::fprintf(progress, "  %s/cgal: build %.3f s, query %.3f s\n", w.name.c_str(), row.build_seconds,
-                         row.query_seconds);
+            run_peer("cgal", [&] { return CgalAabbSegTri(sphere); });
         }
     }
     // Refit: the sphere deformed (each vertex moved by a smooth function of
