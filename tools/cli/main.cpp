@@ -8,6 +8,7 @@
 //   vkisect --version
 //
 // Exit status 0 on success, 1 on an error (message on stderr), 2 on bad usage.
+#include "cli_app.hpp"
 #include "command_line.hpp"
 #include "csv_input.hpp"
 #include "csv_output.hpp"
@@ -38,34 +39,12 @@ namespace {
 
 using namespace vkisect;
 
-struct CommonOptions {
-    std::string mode = "hits";
-    std::string backend = "gpu";
-    std::string output;
-    std::string device;
-    bool rays = false;
-    bool validation = false;
-    bool timing = false;
-    std::string accel = "auto"; // segtri: auto, on (a BVH), off (all pairs)
-};
+using tools::cli::CommonOptions;
+using tools::cli::seg2d_modes;
+using tools::cli::segtri_modes;
 
 // Pairs mode lists every pair; beyond this the output is not useful as CSV.
 constexpr uint64_t max_listed_pairs = 100'000'000;
-
-const std::vector<std::string> seg2d_modes = {"hits", "count", "pairs"};
-const std::vector<std::string> segtri_modes = {"hits", "closest", "any", "count", "pairs"};
-
-void add_common(CLI::App& cmd, CommonOptions& o, bool allow_both, const std::vector<std::string>& modes,
-                const char* mode_help)
-{
-    cmd.add_option("--mode", o.mode, mode_help)->check(CLI::IsMember(modes));
-    cmd.add_option("--backend", o.backend, allow_both ? "gpu, cpu, or both (compared pair for pair)" : "gpu or cpu")
-        ->check(allow_both ? CLI::IsMember({"gpu", "cpu", "both"}) : CLI::IsMember({"gpu", "cpu"}));
-    cmd.add_option("-o,--output", o.output, "write the CSV here instead of stdout");
-    cmd.add_option("--device", o.device, "Vulkan device name substring (default: $VKISECT_DEVICE, then the best GPU, then lavapipe)");
-    cmd.add_flag("--validation", o.validation, "enable VK_LAYER_KHRONOS_validation (also VKISECT_VALIDATION=1)");
-    cmd.add_flag("--timing", o.timing, "print the query time and pairs/s to stderr (segtri with a BVH: the build on a line of its own)");
-}
 
 // Progress on stderr, only when it is a terminal, at most every 0.2 s.
 ProgressFn terminal_progress(const char* label)
@@ -492,68 +471,23 @@ int cmd_info(const std::string& device)
 
 int main(int argc, char** argv)
 {
-    CLI::App app{"vkisect: segment and ray intersections on Vulkan compute shaders"};
-    app.set_version_flag("--version", "vkisect " + std::string(vkisect::version()));
-    app.require_subcommand(1);
-
-    CommonOptions seg2d_options;
-    std::string a_path;
-    std::string b_path;
-    CLI::App* seg2d = app.add_subcommand("seg2d", "2D segments (rows x0,y0,x1,y1) of A against B, or A against itself");
-    seg2d->add_option("A", a_path, "CSV of segments (or rays with --rays)")->required();
-    seg2d->add_option("B", b_path, "CSV of segments; without it, A against itself (pairs i < j)");
-    seg2d->add_flag("--rays", seg2d_options.rays, "rows of A are rays: origin, then a point giving the direction");
-    add_common(*seg2d, seg2d_options, false, seg2d_modes,
-               "hits (every intersecting pair), count (hits per A row), pairs (kind of every pair)");
-
-    CommonOptions segtri_options;
-    std::string segments_path;
-    std::string mesh_path;
-    CLI::App* segtri = app.add_subcommand("segtri", "3D segments (rows x0,y0,z0,x1,y1,z1) against a triangle mesh");
-    segtri->add_option("SEGS", segments_path, "CSV of segments (or rays with --rays)")->required();
-    segtri->add_option("MESH", mesh_path, "Wavefront OBJ (.obj: v and f, polygons fan-triangulated) or CSV of triangles (9 numbers a row)")
-        ->required();
-    segtri->add_flag("--rays", segtri_options.rays, "rows are rays: origin, then a point giving the direction");
-    add_common(*segtri, segtri_options, false, segtri_modes,
-               "hits (every intersecting pair), closest (smallest r per segment), any (0 or 1 per segment), "
-               "count (hits per segment), pairs (kind of every pair)");
-    segtri->add_option("--accel", segtri_options.accel,
-                       "how pairs are found: on (a BVH over the mesh, built first), off (every pair), auto (the BVH "
-                       "where it is measured to pay off); the output is the same with each; pairs mode tests every pair")
-        ->check(CLI::IsMember({"auto", "on", "off"}))
-        ->capture_default_str();
-
-    CommonOptions demo_options;
-    demo_options.backend = "both";
-    CLI::App* demo = app.add_subcommand("demo", "run a built-in default scene on GPU and CPU and compare them");
-    demo->add_flag("--rays", demo_options.rays, "treat the scene's rows as rays");
-    bool demo_3d = false;
-    demo->add_flag("--3d", demo_3d, "the 3D scene (segments x triangles) instead of the 2D one");
-    size_t uniform_n = 0;
-    demo->add_option("--uniform", uniform_n, "instead of the default scene: N uniform segments against N others "
-                                             "(with --3d: N triangles) (a benchmark)");
-    add_common(*demo, demo_options, true, segtri_modes, "as for seg2d, or with --3d as for segtri");
-
-    std::string info_device;
-    CLI::App* info = app.add_subcommand("info", "list the Vulkan devices and which one is chosen");
-    info->add_option("--device", info_device, "device name substring to choose");
-
-    if (std::optional<int> status = vkisect::tools::parse_command_line(app, argc, argv)) {
+    vkisect::tools::cli::CliApp cli(vkisect::version());
+    if (std::optional<int> status = vkisect::tools::parse_command_line(cli.app, argc, argv)) {
         return *status;
     }
 
     try {
-        if (seg2d->parsed()) {
-            return cmd_seg2d(a_path, b_path, seg2d_options);
+        if (cli.seg2d->parsed()) {
+            return cmd_seg2d(cli.a_path, cli.b_path, cli.seg2d_options);
         }
-        if (segtri->parsed()) {
-            return cmd_segtri(segments_path, mesh_path, segtri_options);
+        if (cli.segtri->parsed()) {
+            return cmd_segtri(cli.segments_path, cli.mesh_path, cli.segtri_options);
         }
-        if (demo->parsed()) {
-            return demo_3d ? cmd_demo3d(demo_options, uniform_n) : cmd_demo2d(demo_options, uniform_n);
+        if (cli.demo->parsed()) {
+            return cli.demo_3d ? cmd_demo3d(cli.demo_options, cli.uniform_n) : cmd_demo2d(cli.demo_options, cli.uniform_n);
         }
-        if (info->parsed()) {
-            return cmd_info(info_device);
+        if (cli.info->parsed()) {
+            return cmd_info(cli.info_device);
         }
     } catch (const tools::InputError& e) {
         std::fprintf(stderr, "vkisect: %s\n", e.what());
