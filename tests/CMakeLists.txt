@@ -208,3 +208,7 @@ if(TARGET vkisect_view)
   vkisect_exit_test(usage_view_segtri_unknown_option vkisect_view 2 "not expected: --bogus" segtri segs.csv mesh.obj --bogus)
   vkisect_exit_test(usage_view_3d_with_files vkisect_view 2 "--3d picks the built-in 3D scene" --3d seg2d a.csv)
 endif()
+
+# libFuzzer runs of the readers and the CLI's parsing (label fuzz), with
+# -DVKISECT_BUILD_FUZZERS=ON (tools/setup.sh sets it).
+include(${PROJECT_SOURCE_DIR}/tools/fuzz/fuzz_tests.cmake)

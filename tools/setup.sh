@@ -13,6 +13,7 @@ packages=(
   gnuplot-nox                                                 # vkisect-bench --plot
   libglfw3-dev libstb-dev xvfb xauth                          # vkisect-view: window, PNG screenshots; its window test (xvfb-run needs xauth)
   libcgal-dev libembree-dev                                   # optional: vkisect-bench's CGAL and Embree baselines
+  clang libclang-rt-14-dev                                    # tools/fuzz: libFuzzer targets, the fuzz tests
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -26,5 +27,5 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DVKISECT_BUILD_FUZZERS=ON >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"
