@@ -23,7 +23,7 @@ inline std::vector<Set> sets()
     out.push_back({"uniform", tools::uniform_segments3d(1500, 1), tools::uniform_triangles(2000, 2), false});
     out.push_back({"uniform rays", tools::uniform_segments3d(600, 3), tools::uniform_triangles(1500, 4), true});
     out.push_back({"large triangles", tools::uniform_segments3d(800, 5, 0.5f), tools::uniform_triangles(700, 6, 0.4f), false});
-    tools::SegTriScene adversarial = tools::adversarial_segtri_scene(4, 7);
+    tools::SegTriSet adversarial = tools::adversarial_segtri_scene(4, 7);
     out.push_back({"adversarial lattice", adversarial.segments, adversarial.triangles, false});
     out.push_back({"adversarial lattice rays", adversarial.segments, adversarial.triangles, true});
     out.push_back({"aimed at a closed mesh", tools::aimed_segments(6, 2000, 8), tools::lattice_cube(6), false});

@@ -44,7 +44,7 @@ TEST(BorrowedContext, QueriesRunOnTheEnginesDeviceAndNothingIsLeftBehind)
         std::vector<Segment2D> a = tools::uniform_segments(700, 1);
         Seg2DQuery q2 = Seg2DQuery::within(a);
         expect_same_hits(make_gpu_seg2d(context)->hits(q2), make_cpu_seg2d()->hits(q2), a, "2D on a lent device");
-        tools::SegTriScene scene = tools::adversarial_segtri_scene(3, 2);
+        tools::SegTriSet scene = tools::adversarial_segtri_scene(3, 2);
         SegTriQuery q3{scene.segments, scene.triangles, false};
         expect_same_segtri_hits(make_gpu_segtri(context)->closest(q3), make_cpu_segtri()->closest(q3),
                                 scene.segments, scene.triangles, "3D on a lent device");
@@ -93,7 +93,7 @@ TEST(ContextThreads, TwoThreadsQueryOneContext)
     auto gpu3d = make_gpu_segtri(context);
     std::vector<Segment2D> a = tools::clustered_segments(800, 5);
     std::vector<uint32_t> want2d = make_cpu_seg2d()->count(Seg2DQuery::within(a));
-    tools::SegTriScene scene = tools::adversarial_segtri_scene(3, 6);
+    tools::SegTriSet scene = tools::adversarial_segtri_scene(3, 6);
     SegTriQuery q3{scene.segments, scene.triangles, true};
     std::vector<SegTriHit> want3d = make_cpu_segtri()->hits(q3);
     std::atomic<int> wrong{0};

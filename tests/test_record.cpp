@@ -118,7 +118,7 @@ TEST_F(RecordTest, FinelyTiledRecordingEqualsTheHostApi)
     QueryOptions tiny;
     tiny.max_pairs_per_dispatch = 4096;
     tiny.max_binding_bytes = 18432; // 288 hits, 512 triangles, 768 segments per binding
-    tools::SegTriScene scene = tools::adversarial_segtri_scene(7, 21);
+    tools::SegTriSet scene = tools::adversarial_segtri_scene(7, 21);
     const std::vector<Segment3D>& s = scene.segments;
     const std::vector<Triangle3D>& t = scene.triangles;
     ASSERT_GT(t.size(), 512u);

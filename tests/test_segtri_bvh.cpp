@@ -279,7 +279,7 @@ TEST_F(SegTriBvhGpu, SceneEqualsAllPairsTiledAndCutShort)
 {
     auto gpu = make_gpu_segtri(context());
     std::vector<Set> tiled;
-    tools::SegTriScene adversarial = tools::adversarial_segtri_scene(7, 9);
+    tools::SegTriSet adversarial = tools::adversarial_segtri_scene(7, 9);
     tiled.push_back({"adversarial", adversarial.segments, adversarial.triangles, false});
     tiled.push_back({"sphere rays", tools::sphere_workload_segments(1200, 51, 0.5f),
                      tools::uv_sphere(30, 15, 0.5f, 0.5f, 0.5f, 0.35f), true});

@@ -148,7 +148,7 @@ TEST(SegTriCpu, EndpointsOnThePlaneAreReportedBitForBit)
 // ACCURACY.md measures; here they are only required to be plane hits.
 TEST(SegTriCpu, AgreesWithTheExactOracleWhereTheMethodIsExact)
 {
-    tools::SegTriScene scene = tools::adversarial_segtri_scene(4, 7);
+    tools::SegTriSet scene = tools::adversarial_segtri_scene(4, 7);
     auto cpu = make_cpu_segtri();
     for (bool rays : {false, true}) {
         SegTriQuery q{scene.segments, scene.triangles, rays};
@@ -189,7 +189,7 @@ TEST(SegTriCpu, AgreesWithTheExactOracleWhereTheMethodIsExact)
 
 TEST(SegTriCpu, QueriesAreConsistent)
 {
-    tools::SegTriScene scene = tools::adversarial_segtri_scene(3, 11);
+    tools::SegTriSet scene = tools::adversarial_segtri_scene(3, 11);
     auto cpu = make_cpu_segtri(2);
     for (bool rays : {false, true}) {
         SegTriQuery q{scene.segments, scene.triangles, rays};

@@ -55,7 +55,7 @@ TEST_F(SegTriGpu, EqualsCpuWhenTiledFinely)
     QueryOptions tiny;
     tiny.max_pairs_per_dispatch = 4096;
     tiny.max_binding_bytes = 18432; // 288 hits, 512 triangles, 768 segments per binding
-    tools::SegTriScene adversarial = tools::adversarial_segtri_scene(7, 9);
+    tools::SegTriSet adversarial = tools::adversarial_segtri_scene(7, 9);
     std::vector<Set> tiled;
     tiled.push_back({"adversarial, tiled", adversarial.segments, adversarial.triangles, false});
     tiled.push_back({"aimed, tiled", tools::aimed_segments(8, 900, 10), tools::lattice_cube(8), false});

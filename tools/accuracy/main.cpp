@@ -300,7 +300,7 @@ void check_size(const SegTriQuery& q, const char* what)
 
 void adversarial(Backends& backends, const Options& o)
 {
-    tools::SegTriScene scene = tools::adversarial_segtri_scene(o.cells, o.seed);
+    tools::SegTriSet scene = tools::adversarial_segtri_scene(o.cells, o.seed);
     SegTriQuery q{scene.segments, scene.triangles, false};
     check_size(q, "the adversarial scene");
     std::printf("\nA. Adversarial lattice scene: adversarial_segtri_scene(cells %d, seed %llu): %zu segments x %zu "

@@ -406,7 +406,7 @@ int cmd_demo3d(const CommonOptions& o, size_t uniform_n)
     std::vector<Segment3D> segments;
     std::vector<Triangle3D> triangles;
     if (uniform_n == 0) {
-        tools::SegTriScene scene = tools::adversarial_segtri_scene(6, 1);
+        tools::SegTriSet scene = tools::adversarial_segtri_scene(6, 1);
         segments = std::move(scene.segments);
         triangles = std::move(scene.triangles);
         std::vector<Segment3D> aimed = tools::aimed_segments(6, 2000, 2);

@@ -208,11 +208,11 @@ std::vector<Segment3D> aimed_segments(int cells, size_t n, uint64_t seed)
     return out;
 }
 
-SegTriScene adversarial_segtri_scene(int cells, uint64_t seed)
+SegTriSet adversarial_segtri_scene(int cells, uint64_t seed)
 {
     Rng rng(seed);
     const int max = 2 * cells;
-    SegTriScene scene;
+    SegTriSet scene;
     scene.triangles = lattice_cube(cells);
     // Degenerate triangles: collinear (distinct, and with two equal vertices) and points.
     for (int k = 0; k < 6; ++k) {

@@ -41,7 +41,7 @@ std::vector<Segment3D> sphere_workload_segments(size_t n, uint64_t seed, float l
 // overlap heavily, the case a BVH handles worst.
 std::vector<Triangle3D> clustered_triangles(size_t n, size_t clusters, uint64_t seed);
 
-struct SegTriScene {
+struct SegTriSet {
     std::vector<Segment3D> segments;
     std::vector<Triangle3D> triangles;
 };
@@ -54,6 +54,6 @@ struct SegTriScene {
 // inside faces, off the surface), segments starting or ending on a face, and
 // random lattice segments. Every product the method forms before its one
 // division is exact in float32.
-SegTriScene adversarial_segtri_scene(int cells, uint64_t seed);
+SegTriSet adversarial_segtri_scene(int cells, uint64_t seed);
 
 } // namespace vkisect::tools
