@@ -47,9 +47,10 @@ constexpr size_t max_arguments = 64;
 
 extern "C" int LLVMFuzzerInitialize(int*, char***)
 {
-    static NullBuffer null;
-    std::cout.rdbuf(&null);
-    std::cerr.rdbuf(&null);
+    // Never destroyed: the streams flush it at exit, after static destructors.
+    static NullBuffer* null = new NullBuffer;
+    std::cout.rdbuf(null);
+    std::cerr.rdbuf(null);
     return 0;
 }
 
