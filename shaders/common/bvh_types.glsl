@@ -26,7 +26,7 @@ struct BvhNode {
     uint count; // leaf: triangles (1 to BVH_MAX_LEAF); inner node: 0
 };
 
-const uint BVH_MAX_LEAF = 4u;
+const uint BVH_MAX_LEAF = 2u; // 2 measured fastest on lavapipe (BENCHMARKS.md: 2, 4 and 8)
 // Traversal stack entries. The builder keeps every leaf at depth
 // BVH_MAX_DEPTH or less, and the traversal pushes at most one node per
 // level, so the stack never overflows.
