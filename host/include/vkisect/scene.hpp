@@ -25,8 +25,8 @@ class Context;
 
 // What a scene holds. Memory: each triangle 36 bytes (a copy, in BVH order)
 // plus 4 (its index in the caller's array), each node 32 bytes, fewer than
-// two nodes per triangle (measured: 0.99 per triangle on the 998,000-triangle
-// sphere, 72 bytes per triangle in all; BENCHMARKS.md). A GPU scene keeps
+// two nodes per triangle (measured: 1.12 per triangle on the 998,000-triangle
+// sphere, 76 bytes per triangle in all; BENCHMARKS.md). A GPU scene keeps
 // them in device buffers (host-visible), a CPU scene in host memory; the
 // build needs about 44 bytes per triangle more, on the host, while it runs.
 struct SceneInfo {
