@@ -326,13 +326,9 @@ TEST_F(RecordTest, InvalidArgumentsAreNamed)
     GpuBuffer sb = buffer_of<Segment3D>(s), tb = buffer_of<Triangle3D>(t), out = filled(64 * 4, 0);
     Recorder recorder(context());
     auto expect_error = [&](SegTriBuffers in, BufferSpan counts, const std::string& text) {
-        try {
-            context().impl().submit_and_wait([&](VkCommandBuffer cb) { recorder.segtri_count(cb, in, counts); });
-            ADD_FAILURE() << "accepted; expected: " << text;
-        } catch (const Error& e) {
-            EXPECT_EQ(e.code(), ErrorCode::invalid_input);
-            EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-        }
+        expect_invalid_input(
+            [&] { context().impl().submit_and_wait([&](VkCommandBuffer cb) { recorder.segtri_count(cb, in, counts); }); },
+            text);
     };
     SegTriBuffers good{span(sb), {64, std::nullopt}, span(tb), {64, std::nullopt}, false};
     SegTriBuffers null_segments = good;
@@ -485,29 +481,20 @@ TEST_F(RecordTest, SceneArgumentsAreChecked)
     GpuBuffer segments = buffer_of<Segment3D>(s);
     Recorder r(context());
     VkCommandBuffer cb = VK_NULL_HANDLE; // refused before anything is recorded
-    auto expect_error = [&](const std::function<void()>& f, const std::string& message) {
-        try {
-            f();
-            ADD_FAILURE() << "accepted; want " << message;
-        } catch (const Error& e) {
-            EXPECT_EQ(e.code(), ErrorCode::invalid_input);
-            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-        }
-    };
     SceneBuffers in{span(segments), {10, std::nullopt}, false};
-    expect_error([&] { r.scene_count(cb, *cpu_scene, in, span(out)); }, "Recorder::scene_count: the scene is not a GPU scene");
-    expect_error([&] { r.scene_refit(cb, *scene, {span(vertices), 100, 8, span(indices)}); },
+    expect_invalid_input([&] { r.scene_count(cb, *cpu_scene, in, span(out)); }, "Recorder::scene_count: the scene is not a GPU scene");
+    expect_invalid_input([&] { r.scene_refit(cb, *scene, {span(vertices), 100, 8, span(indices)}); },
                  "vertex_stride is 8 bytes");
-    expect_error([&] { r.scene_refit(cb, *scene, {span(vertices), 100, 12, span(indices, 12)}); },
+    expect_invalid_input([&] { r.scene_refit(cb, *scene, {span(vertices), 100, 12, span(indices, 12)}); },
                  "Recorder::scene_refit: indices.range is 12 bytes; " + std::to_string(t.size() * 12) + " are needed");
-    expect_error([&] { r.scene_refit(cb, *scene, {span(vertices), 1000, 12, span(indices)}); },
+    expect_invalid_input([&] { r.scene_refit(cb, *scene, {span(vertices), 1000, 12, span(indices)}); },
                  "vertices.range is 4096 bytes; 12000 are needed");
-    expect_error([&] { r.scene_closest(cb, *scene, in, span(out, 64)); }, "output.range is 64 bytes; 640 are needed");
+    expect_invalid_input([&] { r.scene_closest(cb, *scene, in, span(out, 64)); }, "output.range is 64 bytes; 640 are needed");
     std::vector<float> v = {0, 0, 0, 1, 0, 0, 0, 1, 0};
     std::vector<uint32_t> bad = {0, 1, 3};
-    expect_error([&] { make_gpu_scene(context(), IndexedMesh{v, 12, bad}); }, "indices[2] is 3, past the 3 vertices");
+    expect_invalid_input([&] { make_gpu_scene(context(), IndexedMesh{v, 12, bad}); }, "indices[2] is 3, past the 3 vertices");
     std::vector<uint32_t> two = {0, 1};
-    expect_error([&] { make_cpu_scene(IndexedMesh{v, 12, two}); }, "2 indices are not a whole number of triangles");
+    expect_invalid_input([&] { make_cpu_scene(IndexedMesh{v, 12, two}); }, "2 indices are not a whole number of triangles");
 }
 
 TEST_F(QueryStatsTest, GpuQueriesCountTheirSubmitsAndTimeThemOnTheDevice)

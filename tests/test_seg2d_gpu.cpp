@@ -192,16 +192,11 @@ TEST_F(Seg2DGpu, ProgressReachesTheTotal)
     auto gpu = make_gpu_seg2d(context());
     QueryOptions options;
     options.max_pairs_per_dispatch = 65536;
-    uint64_t last_done = 0, last_total = 0, calls = 0;
-    options.progress = [&](uint64_t done, uint64_t total) {
-        EXPECT_GE(done, last_done);
-        last_done = done;
-        last_total = total;
-        ++calls;
-    };
+    ProgressLog log;
+    log.install(options);
     gpu->count(Seg2DQuery::within(a), options);
-    EXPECT_GT(calls, 1u);
-    EXPECT_EQ(last_done, last_total);
+    EXPECT_GT(log.calls, 1u);
+    EXPECT_EQ(log.last_done, log.last_total);
 }
 
 TEST(Seg2DContext, UnknownDeviceNameIsAClearError)

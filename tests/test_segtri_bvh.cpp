@@ -88,17 +88,6 @@ void expect_scene_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs,
     EXPECT_GT(want_hits.size(), 50u) << name << ": a set with few hits tests little";
 }
 
-void expect_invalid(const std::function<void()>& f, const std::string& message)
-{
-    try {
-        f();
-        ADD_FAILURE() << "accepted; want an error naming " << message;
-    } catch (const Error& e) {
-        EXPECT_EQ(e.code(), ErrorCode::invalid_input);
-        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-    }
-}
-
 TEST(SegTriBvhCpu, SceneEqualsAllPairsOnEverySet)
 {
     auto cpu = make_cpu_segtri();
@@ -166,10 +155,10 @@ TEST(SegTriBvhCpu, EmptyScenesAndQueries)
 TEST(SegTriBvhCpu, RejectsNonFiniteInput)
 {
     std::vector<Triangle3D> t = {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, NAN, 1, 0, 0, 0, 1, 0}};
-    expect_invalid([&] { make_cpu_scene(t); }, "triangles[1].z0 is NaN");
+    expect_invalid_input([&] { make_cpu_scene(t); }, "triangles[1].z0 is NaN");
     auto scene = make_cpu_scene(tools::lattice_cube(2));
     std::vector<Segment3D> s = {{0, 0, 0, 1, 1, 1}, {0, 0, 0, 1, INFINITY, 1}};
-    expect_invalid([&] { scene->closest({s, false}); }, "segments[1].y1 is infinite");
+    expect_invalid_input([&] { scene->closest({s, false}); }, "segments[1].y1 is infinite");
 }
 
 // The crossover as measured (BENCHMARKS.md, "BVH or all pairs").
@@ -231,10 +220,10 @@ void expect_refit_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs,
         expect_scene_equals_all_pairs(scene, all_pairs, Set{"refit", segments, moved, false});
         expect_scene_equals_all_pairs(scene, all_pairs, Set{"refit, rays", segments, moved, true});
         std::vector<Triangle3D> fewer(moved.begin(), moved.end() - 1);
-        expect_invalid([&] { scene.refit(fewer); }, "refit: the scene holds " + std::to_string(mesh.size()));
+        expect_invalid_input([&] { scene.refit(fewer); }, "refit: the scene holds " + std::to_string(mesh.size()));
         std::vector<Triangle3D> bad = moved;
         bad[7].y1 = NAN;
-        expect_invalid([&] { scene.refit(bad); }, "triangles[7].y1 is NaN");
+        expect_invalid_input([&] { scene.refit(bad); }, "triangles[7].y1 is NaN");
         expect_scene_equals_all_pairs(scene, all_pairs, Set{"after refused refits", segments, moved, false});
     }
 }
@@ -342,9 +331,9 @@ TEST_F(SegTriBvhGpu, EmptyScenesQueriesAndBadInput)
     EXPECT_TRUE(scene->hits({{}, false}).empty());
     EXPECT_TRUE(scene->closest({{}, false}).empty());
     std::vector<Triangle3D> bad = {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, NAN, 1, 0, 0, 0, 1, 0}};
-    expect_invalid([&] { make_gpu_scene(context(), bad); }, "triangles[1].z0 is NaN");
+    expect_invalid_input([&] { make_gpu_scene(context(), bad); }, "triangles[1].z0 is NaN");
     std::vector<Segment3D> bad_s = {{0, 0, 0, 1, 1, 1}, {0, NAN, 0, 1, 1, 1}};
-    expect_invalid([&] { scene->count({bad_s, false}); }, "segments[1].y0 is NaN");
+    expect_invalid_input([&] { scene->count({bad_s, false}); }, "segments[1].y0 is NaN");
 }
 
 TEST_F(SegTriBvhGpu, ProgressReachesTheTotal)
@@ -353,17 +342,12 @@ TEST_F(SegTriBvhGpu, ProgressReachesTheTotal)
     std::vector<Segment3D> s = tools::sphere_workload_segments(1000, 71, 0.5f);
     QueryOptions options;
     options.max_binding_bytes = 19200;
-    uint64_t last_done = 0, last_total = 0, calls = 0;
-    options.progress = [&](uint64_t done, uint64_t total) {
-        EXPECT_GE(done, last_done);
-        last_done = done;
-        last_total = total;
-        ++calls;
-    };
+    ProgressLog log;
+    log.install(options);
     scene->hits({s, false}, options);
-    EXPECT_GT(calls, 1u);
-    EXPECT_EQ(last_done, last_total);
-    EXPECT_EQ(last_total, uint64_t(1000) * scene->info().triangles);
+    EXPECT_GT(log.calls, 1u);
+    EXPECT_EQ(log.last_done, log.last_total);
+    EXPECT_EQ(log.last_total, uint64_t(1000) * scene->info().triangles);
 }
 
 } // namespace

@@ -89,17 +89,12 @@ TEST_F(SegTriGpu, ProgressReachesTheTotal)
     QueryOptions options;
     options.accel = Accel::all_pairs; // the all-pairs tiles report progress (test_segtri_bvh: the scenes)
     options.max_pairs_per_dispatch = 4096;
-    uint64_t last_done = 0, last_total = 0, calls = 0;
-    options.progress = [&](uint64_t done, uint64_t total) {
-        EXPECT_GE(done, last_done);
-        last_done = done;
-        last_total = total;
-        ++calls;
-    };
+    ProgressLog log;
+    log.install(options);
     make_gpu_segtri(context())->count({s, t, false}, options);
-    EXPECT_GT(calls, 1u);
-    EXPECT_EQ(last_done, last_total);
-    EXPECT_GE(last_total, uint64_t(300) * 700);
+    EXPECT_GT(log.calls, 1u);
+    EXPECT_EQ(log.last_done, log.last_total);
+    EXPECT_GE(log.last_total, uint64_t(300) * 700);
 }
 
 TEST_F(SegTriGpu, RejectsNonFiniteInputBeforeDispatch)

@@ -2,6 +2,8 @@
 // results with a stated ULP bound.
 #pragma once
 
+#include <vkisect/error.hpp>
+#include <vkisect/query_options.hpp>
 #include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
 
@@ -11,6 +13,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -130,6 +133,34 @@ inline void expect_same_segtri_hits(std::span<const SegTriHit> got, std::span<co
             ADD_FAILURE() << label << ": hit " << k << " differs:\n  got  " << describe(g) << "\n  want " << describe(w);
             ++reported;
         }
+    }
+}
+
+// Records a query's progress calls: install() sets options.progress, which
+// then checks that `done` never decreases; calls, last_done and last_total
+// say what arrived.
+struct ProgressLog {
+    uint64_t calls = 0, last_done = 0, last_total = 0;
+    void install(QueryOptions& options)
+    {
+        options.progress = [this](uint64_t done, uint64_t total) {
+            EXPECT_GE(done, last_done);
+            last_done = done;
+            last_total = total;
+            ++calls;
+        };
+    }
+};
+
+// f() must throw Error(invalid_input) whose what() contains `message`.
+inline void expect_invalid_input(const std::function<void()>& f, const std::string& message)
+{
+    try {
+        f();
+        ADD_FAILURE() << "accepted; want an error naming " << message;
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::invalid_input);
+        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
     }
 }
 
