@@ -1,5 +1,8 @@
 // Every compiled kernel and its context pipeline slot, for the host API
-// backends and the Recorder alike.
+// backends and the Recorder alike. The kernels have internal linkage, as the
+// SPIR-V arrays of the generated headers do: an inline (external) variable
+// referring to a translation unit's own array would be an ODR violation (the
+// asan-ubsan build's linker discarded the arrays it referred to).
 #pragma once
 
 #include "pair_gpu.hpp"
@@ -48,30 +51,30 @@ static_assert(below_mesa_22_3_miscompile(segtri_a_per_invocation), "see the Mesa
 // through the stored hits (shaders/common/hit_finish.glsl).
 inline constexpr uint32_t finish_groups = 1024;
 
-inline const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation, 0, true};
-inline const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
-inline const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
-inline const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_count_a_per_invocation, 0, true};
-inline const PairKernel segtri_fill_kernel{4, segtri_fill_spv, 64 * segtri_a_per_invocation};
-inline const PairKernel segtri_pairs_kernel{5, segtri_pairs_spv};
-inline const PairKernel segtri_closest_kernel{6, segtri_closest_spv, 64 * segtri_a_per_invocation};
-inline const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_invocation, 0, true};
-inline const PairKernel hit_scan_kernel{8, hit_scan_spv, 64, 1};
-inline const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_groups};
-inline const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
+const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation, 0, true};
+const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
+const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
+const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_count_a_per_invocation, 0, true};
+const PairKernel segtri_fill_kernel{4, segtri_fill_spv, 64 * segtri_a_per_invocation};
+const PairKernel segtri_pairs_kernel{5, segtri_pairs_spv};
+const PairKernel segtri_closest_kernel{6, segtri_closest_spv, 64 * segtri_a_per_invocation};
+const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_invocation, 0, true};
+const PairKernel hit_scan_kernel{8, hit_scan_spv, 64, 1};
+const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_groups};
+const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
 
 // The scene kernels (shaders/segtri_bvh.comp): one segment per invocation,
 // bindings of their own (seven), BvhDispatch push constants; dispatched
 // through record_dispatch.
-inline const PairKernel segtri_bvh_closest_kernel{11, segtri_bvh_closest_spv};
-inline const PairKernel segtri_bvh_any_kernel{12, segtri_bvh_any_spv};
-inline const PairKernel segtri_bvh_count_kernel{13, segtri_bvh_count_spv};
-inline const PairKernel segtri_bvh_fill_kernel{14, segtri_bvh_fill_spv};
+const PairKernel segtri_bvh_closest_kernel{11, segtri_bvh_closest_spv};
+const PairKernel segtri_bvh_any_kernel{12, segtri_bvh_any_spv};
+const PairKernel segtri_bvh_count_kernel{13, segtri_bvh_count_spv};
+const PairKernel segtri_bvh_fill_kernel{14, segtri_bvh_fill_spv};
 // The scene's device refit (shaders/bvh_refit.comp), BvhRefitDispatch push constants.
-inline const PairKernel bvh_refit_gather_kernel{15, bvh_refit_gather_spv};
-inline const PairKernel bvh_refit_level_kernel{16, bvh_refit_level_spv};
+const PairKernel bvh_refit_gather_kernel{15, bvh_refit_gather_spv};
+const PairKernel bvh_refit_level_kernel{16, bvh_refit_level_spv};
 
-inline const HitKernels seg2d_hit_kernels{seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel};
-inline const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, segtri_finish_kernel};
+const HitKernels seg2d_hit_kernels{seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel};
+const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, segtri_finish_kernel};
 
 } // namespace vkisect::detail
