@@ -38,19 +38,29 @@ static_assert(sizeof(Triangle3D) == sizeof(triangle_fields) / sizeof(char*) * si
 
 } // namespace
 
+// The coordinates of a set as floats. Not &data()->x0: data() is null for an
+// empty span, and member access through null is undefined (UBSan reports it);
+// the structs are standard-layout, so a pointer to one is a pointer to its
+// first float.
+template <class T>
+const float* floats_of(std::span<const T> set)
+{
+    return reinterpret_cast<const float*>(set.data());
+}
+
 void validate(const Seg2DQuery& query)
 {
-    validate_set(&query.a.data()->x0, query.a.size(), segment2d_fields, "A", "segments");
+    validate_set(floats_of(query.a), query.a.size(), segment2d_fields, "A", "segments");
     if (query.self && !query.b.empty()) {
         throw Error(ErrorCode::invalid_input, "a within() query takes no B set");
     }
-    validate_set(&query.b.data()->x0, query.b.size(), segment2d_fields, "B", "segments");
+    validate_set(floats_of(query.b), query.b.size(), segment2d_fields, "B", "segments");
 }
 
 void validate(const SegTriQuery& query)
 {
-    validate_set(&query.segments.data()->x0, query.segments.size(), segment3d_fields, "segments", "segments");
-    validate_set(&query.triangles.data()->x0, query.triangles.size(), triangle_fields, "triangles", "triangles");
+    validate_set(floats_of(query.segments), query.segments.size(), segment3d_fields, "segments", "segments");
+    validate_set(floats_of(query.triangles), query.triangles.size(), triangle_fields, "triangles", "triangles");
 }
 
 } // namespace vkisect::detail
