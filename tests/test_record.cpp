@@ -390,14 +390,7 @@ std::vector<Triangle3D> triangles_of(const IndexedSphere& m)
 void move_vertices(IndexedSphere& m, float phase)
 {
     for (size_t v = 0; v < m.vertices.size(); v += 4) {
-        float& x = m.vertices[v];
-        float& y = m.vertices[v + 1];
-        float& z = m.vertices[v + 2];
-        const float dx = 0.1f * std::sin(7 * y + phase), dy = 0.08f * std::cos(5 * z - phase),
-                    dz = 0.12f * std::sin(3 * x + 2 * phase);
-        x += dx;
-        y += dy;
-        z += dz;
+        tools::move_smoothly(m.vertices[v], m.vertices[v + 1], m.vertices[v + 2], phase);
     }
 }
 

@@ -195,11 +195,9 @@ TEST(SegTriBvhCpu, AccelChoicesGiveTheSameResults)
 std::vector<Triangle3D> deformed(std::vector<Triangle3D> t, float phase)
 {
     auto move = [phase](float& x, float& y, float& z) {
-        const float dx = 0.1f * std::sin(7 * y + phase), dy = 0.08f * std::cos(5 * z - phase),
-                    dz = 0.12f * std::sin(3 * x + 2 * phase);
-        x += dx;
-        y += dy;
-        z = z > 0.7f ? 0.7f : z + dz; // a flat cap: coplanar triangles
+        const bool capped = z > 0.7f;
+        tools::move_smoothly(x, y, z, phase);
+        z = capped ? 0.7f : z; // a flat cap: coplanar triangles
     };
     for (Triangle3D& tr : t) {
         move(tr.x0, tr.y0, tr.z0);

@@ -156,6 +156,15 @@ std::vector<Triangle3D> clustered_triangles(size_t n, size_t clusters, uint64_t 
     return out;
 }
 
+void move_smoothly(float& x, float& y, float& z, float phase)
+{
+    const float dx = 0.1f * std::sin(7 * y + phase), dy = 0.08f * std::cos(5 * z - phase),
+                dz = 0.12f * std::sin(3 * x + 2 * phase);
+    x += dx;
+    y += dy;
+    z += dz;
+}
+
 std::vector<Segment3D> uniform_segments3d(size_t n, uint64_t seed, float max_length)
 {
     Rng rng(seed);

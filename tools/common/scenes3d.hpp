@@ -41,6 +41,11 @@ std::vector<Segment3D> sphere_workload_segments(size_t n, uint64_t seed, float l
 // overlap heavily, the case a BVH handles worst.
 std::vector<Triangle3D> clustered_triangles(size_t n, size_t clusters, uint64_t seed);
 
+// A smooth motion of the point (x, y, z), a function of the point and of
+// `phase` alone (so vertices shared by triangles stay shared), by up to 0.12
+// along each axis: the moving meshes of the refit tests.
+void move_smoothly(float& x, float& y, float& z, float phase);
+
 struct SegTriSet {
     std::vector<Segment3D> segments;
     std::vector<Triangle3D> triangles;
