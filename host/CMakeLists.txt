@@ -1,5 +1,6 @@
 add_library(vkisect
   src/bvh_build.cpp
+  src/bvh_gpu.cpp
   src/context.cpp
   src/error.cpp
   src/gpu_buffer.cpp
@@ -74,7 +75,7 @@ function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
 endfunction()
 
 vkisect_embed_kernel_family(seg2d ${VKISECT_SEG2D_COUNT_A_PER_INVOCATION} ${VKISECT_SEG2D_A_PER_INVOCATION}
-  COUNT FILL FINISH PAIRS)
+  COUNT FILL FINISH PAIRS CLOSEST)
 vkisect_embed_kernel_family(segtri ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION} ${VKISECT_SEGTRI_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST ANY)
 
@@ -84,6 +85,12 @@ foreach(mode IN ITEMS CLOSEST ANY COUNT FILL)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_spv
                        DEFINES SEGTRI_BVH_MODE_${mode})
+endforeach()
+# The 2D broad phase: A through the BVH of B.
+foreach(mode IN ITEMS CLOSEST COUNT FILL)
+  string(TOLOWER ${mode} lower)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_bvh.comp NAME seg2d_bvh_${lower}_spv
+                       DEFINES SEG2D_BVH_MODE_${mode})
 endforeach()
 # The scene's device refit from an engine's indexed mesh.
 foreach(mode IN ITEMS GATHER LEVEL)

@@ -5,11 +5,15 @@
 //   SEG2D_MODE_FILL   hits[counts[i] - out_base + k].b = B index of the k-th hit of A element i, in B order
 //   SEG2D_MODE_FINISH the whole record of each hit stored by fill (common/hit_finish.glsl)
 //   SEG2D_MODE_PAIRS  kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
+//   SEG2D_MODE_CLOSEST closest[i] = the hit of A element i with the smallest t, ties to the smaller
+//                     B index (kind disjoint if none); with PAIR_FLAG_ACCUMULATE the existing record
+//                     (from earlier B tiles) competes; with PAIR_FLAG_SELF B is A and the pair (i, i)
+//                     is skipped (every other pair is tested: the host binds the whole of B)
 // Bindings and push constants follow the pair-kernel convention of
 // host/src/pair_gpu.hpp; indices i, j are local to the bound ranges and
 // PairDispatch gives their global origins. Count and fill hold several A
 // elements per invocation (below); finish steps through the stored hits;
-// pairs runs one invocation per A element.
+// pairs and closest run one invocation per A element.
 // B is read straight from its buffer: every invocation reads the same
 // element at once (staging B through shared memory measured slower on
 // lavapipe, BENCHMARKS.md).
@@ -41,8 +45,10 @@ layout(std430, set = 0, binding = 6) readonly buffer Counter { HitCounter counte
 #include "common/hit_finish.glsl"
 #elif defined(SEG2D_MODE_PAIRS)
 layout(std430, set = 0, binding = 3) writeonly buffer Kinds { uint kinds[]; }; // binding 2 unused
+#elif defined(SEG2D_MODE_CLOSEST)
+layout(std430, set = 0, binding = 2) buffer Closest { Hit2DRecord closest[]; };
 #else
-#error "define one of SEG2D_MODE_COUNT, SEG2D_MODE_FILL, SEG2D_MODE_FINISH, SEG2D_MODE_PAIRS"
+#error "define one of SEG2D_MODE_COUNT, SEG2D_MODE_FILL, SEG2D_MODE_FINISH, SEG2D_MODE_PAIRS, SEG2D_MODE_CLOSEST"
 #endif
 
 
@@ -219,6 +225,51 @@ void main()
         h.b = pc.b_first + j;
         hits[index] = h;
     }
+}
+#elif defined(SEG2D_MODE_CLOSEST)
+void main()
+{
+    uint i = pc.a_begin + gl_GlobalInvocationID.x;
+    if (i >= pair_a_end()) {
+        return;
+    }
+    uint b_end = pair_b_end();
+    vec4 a = seg_a[i];
+    bool a_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
+    bool self = (pc.flags & PAIR_FLAG_SELF) != 0u;
+    uint a_global = pc.a_first + i;
+    Hit2DRecord best;
+    if ((pc.flags & PAIR_FLAG_ACCUMULATE) != 0u) {
+        best = closest[i];
+    } else {
+        best.a = a_global;
+        best.b = 0u;
+        best.kind = SEG2D_KIND_DISJOINT;
+        best.t = 0.0f;
+        best.u = 0.0f;
+        best.x = 0.0f;
+        best.y = 0.0f;
+        best.t_end = 0.0f;
+        best.u_end = 0.0f;
+        best.x_end = 0.0f;
+        best.y_end = 0.0f;
+    }
+    // One loop iteration per pair: the host keeps b_count below the
+    // loop-iteration cap of Mesa's llvmpipe (pair_tiling.hpp). The full
+    // record only for the pairs that meet.
+    for (uint j = 0u; j < b_end; ++j) {
+        vec4 b = seg_b[j];
+        uint b_global = pc.b_first + j;
+        if ((!self || b_global != a_global) && seg2d_meets(a.xy, a.zw, b.xy, b.zw, a_ray)) {
+            Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
+            h.a = a_global;
+            h.b = b_global;
+            if (seg2d_is_closer(h, best)) {
+                best = h;
+            }
+        }
+    }
+    closest[i] = best;
 }
 #else
 void main()

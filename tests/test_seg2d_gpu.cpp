@@ -5,6 +5,7 @@
 #include "gpu_fixture.hpp"
 #include "integer_oracle.hpp"
 #include "scenes.hpp"
+#include "seg2d_sets.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -15,37 +16,17 @@
 namespace vkisect::test {
 namespace {
 
-struct Set {
-    const char* name;
-    std::vector<Segment2D> a;
-    std::vector<Segment2D> b; // empty: within(a)
-    bool rays;
-};
-
-std::vector<Set> float_and_integer_sets()
+// This suite checks the all-pairs kernels (the broad phase has
+// test_seg2d_broad_phase.cpp): every query here asks for all pairs.
+QueryOptions all_pairs(QueryOptions options = {})
 {
-    std::vector<Set> sets;
-    sets.push_back({"uniform", tools::uniform_segments(2000, 1), {}, false});
-    sets.push_back({"clustered", tools::clustered_segments(1500, 2), {}, false});
-    sets.push_back({"offset 1e4, short", tools::offset_segments(2000, 3), {}, false});
-    sets.push_back({"adversarial integer", tools::adversarial_integer_segments(3000, 4), {}, false});
-    sets.push_back({"uniform A x B", tools::uniform_segments(1000, 5, 0.3f), tools::uniform_segments(1500, 6), false});
-    sets.push_back({"integer rays x segments", tools::adversarial_integer_segments(700, 7),
-                    tools::adversarial_integer_segments(2000, 8), true});
-    sets.push_back({"uniform rays x segments", tools::uniform_segments(500, 9), tools::uniform_segments(1500, 10), true});
-    // Few A, many B: the count kernel spreads B over 11 workgroup rows of
-    // 546 (the last 540) and adds their counts atomically.
-    sets.push_back({"few A x many B", tools::uniform_segments(50, 11, 0.5f), tools::uniform_segments(6000, 12), false});
-    return sets;
+    options.accel = Accel::all_pairs;
+    return options;
 }
 
-Seg2DQuery query_of(const Set& s)
+void expect_gpu_equals_cpu(Context& context, const Set& set, const QueryOptions& given)
 {
-    return s.b.empty() ? Seg2DQuery::within(s.a, s.rays) : Seg2DQuery::between(s.a, s.b, s.rays);
-}
-
-void expect_gpu_equals_cpu(Context& context, const Set& set, const QueryOptions& options)
-{
+    const QueryOptions options = all_pairs(given);
     auto gpu = make_gpu_seg2d(context);
     auto cpu = make_cpu_seg2d();
     Seg2DQuery q = query_of(set);
@@ -56,6 +37,7 @@ void expect_gpu_equals_cpu(Context& context, const Set& set, const QueryOptions&
     std::vector<Hit2D> cpu_hits = cpu->hits(q);
     expect_same_hits(gpu_hits, cpu_hits, set.a, set.name);
     expect_same_elements<uint32_t>(gpu->count(q, options), cpu->count(q), set.name);
+    expect_same_hits(gpu->closest(q, options), cpu->closest(q), set.a, set.name);
     EXPECT_FALSE(cpu_hits.empty()) << set.name << ": a set without hits tests little";
 }
 
@@ -110,7 +92,7 @@ TEST_F(Seg2DGpu, HitsBufferKeptAcrossQueriesHoldsOnlyEachQuerysRecords)
         const Seg2DQuery q = Seg2DQuery::within(*step.a);
         const std::vector<Hit2D> want = cpu->hits(q);
         ASSERT_FALSE(want.empty());
-        expect_same_hits(gpu->hits(q, step.options), want, *step.a, step.name);
+        expect_same_hits(gpu->hits(q, all_pairs(step.options)), want, *step.a, step.name);
     }
 }
 
@@ -153,9 +135,9 @@ TEST_F(Seg2DGpu, CountsEqualHitTallies)
 {
     std::vector<Segment2D> a = tools::clustered_segments(3000, 51);
     auto gpu = make_gpu_seg2d(context());
-    std::vector<uint32_t> counts = gpu->count(Seg2DQuery::within(a));
+    std::vector<uint32_t> counts = gpu->count(Seg2DQuery::within(a), all_pairs());
     std::vector<uint32_t> tally(a.size(), 0);
-    for (const Hit2D& h : gpu->hits(Seg2DQuery::within(a))) {
+    for (const Hit2D& h : gpu->hits(Seg2DQuery::within(a), all_pairs())) {
         ++tally[h.a];
     }
     EXPECT_EQ(counts, tally);
@@ -178,7 +160,7 @@ TEST_F(Seg2DGpu, RejectsNonFiniteInputNamingTheElement)
     auto gpu = make_gpu_seg2d(context());
     std::vector<Segment2D> a = {{0, 0, 1, 1}, {0, 0, 1, 1}, {0, 0, 1, -INFINITY}};
     try {
-        gpu->hits(Seg2DQuery::within(a));
+        gpu->hits(Seg2DQuery::within(a), all_pairs());
         FAIL() << "Inf accepted";
     } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::invalid_input);
@@ -194,7 +176,7 @@ TEST_F(Seg2DGpu, ProgressReachesTheTotal)
     options.max_pairs_per_dispatch = 65536;
     ProgressLog log;
     log.install(options);
-    gpu->count(Seg2DQuery::within(a), options);
+    gpu->count(Seg2DQuery::within(a), all_pairs(options));
     EXPECT_GT(log.calls, 1u);
     EXPECT_EQ(log.last_done, log.last_total);
 }

@@ -172,7 +172,7 @@ void expect_identical(std::span<const T> got, std::span<const T> want, const std
     size_t reported = 0;
     for (size_t k = 0; k < got.size() && reported < 10; ++k) {
         if (std::memcmp(&got[k], &want[k], sizeof(T)) != 0) {
-            if constexpr (std::is_same_v<T, SegTriHit>) {
+            if constexpr (std::is_same_v<T, SegTriHit> || std::is_same_v<T, Hit2D>) {
                 ADD_FAILURE() << label << ": record " << k << " differs:\n  got  " << describe(got[k])
                               << "\n  want " << describe(want[k]);
             } else {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <future>
 #include <thread>
 
@@ -49,14 +50,19 @@ struct Primitive {
 };
 static_assert(sizeof(Primitive) == 40); // the working set bvh_build.hpp states
 
-Primitive primitive(const Triangle3D& t, uint32_t id)
+shared::BvhBox triangle_box(const Triangle3D& t)
 {
-    vec3 a(t.x0, t.y0, t.z0), b(t.x1, t.y1, t.z1), c(t.x2, t.y2, t.z2);
-    shared::BvhBox padded = shared::bvh_triangle_box(a, b, c);
+    return shared::bvh_triangle_box(vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2));
+}
+
+// The padding is symmetric, so the padded box's centre is the centroid of
+// the exact bounds (up to rounding, which only moves a split).
+Primitive primitive(const shared::BvhBox& box, uint32_t id)
+{
     Primitive p;
-    p.centroid = (glm::min(a, glm::min(b, c)) + glm::max(a, glm::max(b, c))) * 0.5f;
-    p.box.lo = padded.lo;
-    p.box.hi = padded.hi;
+    p.centroid = (box.lo + box.hi) * 0.5f;
+    p.box.lo = box.lo;
+    p.box.hi = box.hi;
     p.id = id;
     return p;
 }
@@ -230,17 +236,16 @@ struct Builder {
 
 } // namespace
 
-BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads)
+BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& box_of, unsigned threads)
 {
-    BvhData out;
-    const size_t n = triangles.size();
+    BvhTree out;
     if (n == 0) {
         return out;
     }
     threads = threads != 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
     std::vector<Primitive> prims(n);
     for (size_t i = 0; i < n; ++i) {
-        prims[i] = primitive(triangles[i], static_cast<uint32_t>(i));
+        prims[i] = primitive(box_of(i), static_cast<uint32_t>(i));
     }
     Builder builder{prims};
     Builder::Subtree tree;
@@ -249,11 +254,43 @@ BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads)
     builder.build(tree, 0, range_of(prims, 0, n), 0, threads - 1);
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
-    out.triangles.resize(n);
-    out.triangle_index.resize(n);
+    out.slot_index.resize(n);
     for (size_t slot = 0; slot < n; ++slot) {
-        out.triangle_index[slot] = prims[slot].id;
-        out.triangles[slot] = triangles[prims[slot].id];
+        out.slot_index[slot] = prims[slot].id;
+    }
+    return out;
+}
+
+BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads)
+{
+    BvhTree tree = build_bvh_tree(triangles.size(), [&](size_t i) { return triangle_box(triangles[i]); }, threads);
+    BvhData out;
+    out.nodes = std::move(tree.nodes);
+    out.depth = tree.depth;
+    out.triangle_index = std::move(tree.slot_index);
+    out.triangles.resize(triangles.size());
+    for (size_t slot = 0; slot < triangles.size(); ++slot) {
+        out.triangles[slot] = triangles[out.triangle_index[slot]];
+    }
+    return out;
+}
+
+Bvh2D build_bvh_2d(std::span<const Segment2D> segments, unsigned threads)
+{
+    BvhTree tree = build_bvh_tree(
+        segments.size(),
+        [&](size_t i) {
+            const Segment2D& s = segments[i];
+            return shared::bvh_segment2d_box(glm::vec2(s.x0, s.y0), glm::vec2(s.x1, s.y1));
+        },
+        threads);
+    Bvh2D out;
+    out.nodes = std::move(tree.nodes);
+    out.depth = tree.depth;
+    out.segment_index = std::move(tree.slot_index);
+    out.segments.resize(segments.size());
+    for (size_t slot = 0; slot < segments.size(); ++slot) {
+        out.segments[slot] = segments[out.segment_index[slot]];
     }
     return out;
 }
@@ -269,7 +306,7 @@ void refit_bvh(std::span<shared::BvhNode> nodes, std::span<Triangle3D> slot_tria
         Box box;
         if (n.count != 0) {
             for (uint32_t k = 0; k < n.count; ++k) {
-                box.grow(primitive(slot_triangles[n.first + k], 0).box);
+                box.grow(primitive(triangle_box(slot_triangles[n.first + k]), 0).box);
             }
         } else {
             for (uint32_t child : {n.first, n.first + 1}) {

@@ -4,11 +4,13 @@
 
 #include "shared_types.hpp"
 
+#include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
 
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -16,6 +18,7 @@ namespace vkisect::shared {
 using glm::abs;
 using glm::max;
 using glm::min;
+using glm::vec2;
 using glm::vec3;
 #include "common/bvh_types.glsl"
 namespace {
@@ -34,7 +37,21 @@ static_assert(offsetof(shared::BvhNode, count) == 28);
 static_assert(sizeof(shared::BvhDispatch) == 32);
 static_assert(sizeof(shared::BvhRefitDispatch) == 32);
 
-// A built BVH: nodes depth first (root 0, children adjacent), the triangles
+// The tree of a BVH over n primitives: nodes depth first (root 0, children
+// adjacent), and each slot's index in the caller's array (a leaf's `first`
+// and `count` are slots).
+struct BvhTree {
+    std::vector<shared::BvhNode> nodes;
+    std::vector<uint32_t> slot_index;
+    uint32_t depth = 0; // of the deepest leaf, root = 0; at most BVH_MAX_DEPTH
+};
+
+// Builds the tree over primitives 0 .. n - 1 with box_of(i) their
+// (conservative) boxes, on `threads` threads (0: every core), as build_bvh
+// below states. Every primitive is in exactly one leaf.
+BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& box_of, unsigned threads = 0);
+
+// A built BVH over triangles: nodes depth first (root 0, children adjacent), the triangles
 // in slot order, and each slot's index in the caller's array.
 // Memory: 36 + 4 bytes per triangle, and 32 per node: fewer than 2 n nodes
 // for n triangles (a leaf holds 1 to BVH_MAX_LEAF of them). The build's
@@ -52,6 +69,18 @@ struct BvhData {
 // below depth 28 the split is SAH's, from there on the median of the largest
 // centroid axis, so that depth stays within 28 + 32 (BVH_MAX_DEPTH).
 BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads = 0);
+
+// A built BVH over 2D segments (the broad phase of the 2D queries): the
+// same tree, each segment's box in the plane z = 0 (bvh_segment2d_box), the
+// segments in slot order. Memory: 16 + 4 bytes per segment, 32 per node.
+struct Bvh2D {
+    std::vector<shared::BvhNode> nodes;
+    std::vector<Segment2D> segments;      // slot order
+    std::vector<uint32_t> segment_index;  // slot -> index in the caller's array
+    uint32_t depth = 0;
+};
+
+Bvh2D build_bvh_2d(std::span<const Segment2D> segments, unsigned threads = 0);
 
 // Refit: the same tree over moved triangles (same count, same order as the
 // build's input: `triangles[i]` replaces the build's triangle i). Writes each

@@ -10,6 +10,10 @@
 #include <bvh_refit_gather_spv.h>
 #include <bvh_refit_level_spv.h>
 #include <hit_scan_spv.h>
+#include <seg2d_bvh_closest_spv.h>
+#include <seg2d_bvh_count_spv.h>
+#include <seg2d_bvh_fill_spv.h>
+#include <seg2d_closest_spv.h>
 #include <seg2d_count_spv.h>
 #include <seg2d_fill_spv.h>
 #include <seg2d_finish_spv.h>
@@ -73,6 +77,13 @@ const PairKernel segtri_bvh_fill_kernel{14, segtri_bvh_fill_spv};
 // The scene's device refit (shaders/bvh_refit.comp), BvhRefitDispatch push constants.
 const PairKernel bvh_refit_gather_kernel{15, bvh_refit_gather_spv};
 const PairKernel bvh_refit_level_kernel{16, bvh_refit_level_spv};
+
+// 2D closest, all pairs (shaders/seg2d.comp): one A element per invocation.
+const PairKernel seg2d_closest_kernel{17, seg2d_closest_spv};
+// The 2D broad phase (shaders/seg2d_bvh.comp), as the scene kernels.
+const PairKernel seg2d_bvh_closest_kernel{18, seg2d_bvh_closest_spv};
+const PairKernel seg2d_bvh_count_kernel{19, seg2d_bvh_count_spv};
+const PairKernel seg2d_bvh_fill_kernel{20, seg2d_bvh_fill_spv};
 
 const HitKernels seg2d_hit_kernels{seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel};
 const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, segtri_finish_kernel};

@@ -26,6 +26,15 @@ Seg2DQuery Seg2DQuery::within(std::span<const Segment2D> a, bool a_rays)
     return Seg2DQuery{a, {}, true, a_rays};
 }
 
+bool seg2d_broad_phase_pays_off(std::string_view backend, uint64_t a_elements, uint64_t b_elements)
+{
+    // tools/bench/probes/accel_crossover.cpp --2d (BENCHMARKS.md).
+    if (backend == "cpu") {
+        return b_elements >= 32;
+    }
+    return b_elements >= 1024 || (b_elements >= 256 && a_elements <= 1024) || (b_elements >= 32 && a_elements <= 256);
+}
+
 uint64_t Seg2DQuery::pair_count() const
 {
     uint64_t n = a.size();

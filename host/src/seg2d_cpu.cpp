@@ -1,6 +1,8 @@
 // The C++ 2D reference backend: the shaders' formula source compiled as C++
-// (shared_formulas.hpp), on every core.
+// (shared_formulas.hpp), on every core; every pair, or the broad phase's
+// candidates (a BVH over B, seg2d_broad_phase.hpp).
 #include "parallel_rows.hpp"
+#include "seg2d_broad_phase.hpp"
 #include "shared_formulas.hpp"
 
 #include <vkisect/seg2d.hpp>
@@ -26,9 +28,17 @@ public:
     std::vector<Hit2D> hits(const Seg2DQuery& query, const QueryOptions& options) override
     {
         detail::validate(query);
-        const size_t chunk_rows = 64;
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
+        if (detail::use_broad_phase(name(), query, options)) {
+            const detail::Bvh2D bvh = detail::build_bvh_2d(b, threads_);
+            const detail::Bvh2DView view = detail::view_of(bvh);
+            rows(query, options, [&](size_t chunk, size_t i) {
+                detail::bvh2d_hits(view, query.a[i], query.a_rays, detail::pair_filter(query, i, false),
+                                   per_chunk[chunk]);
+            });
+            return detail::concatenate(per_chunk);
+        }
         detail::for_each_row(query.a.size(), query.self ? query.a.size() : query.b.size(), query.self, threads_, options, chunk_rows, [&](size_t chunk, size_t i, size_t j_begin, size_t n_b) {
             for (size_t j = j_begin; j < n_b; ++j) {
                 shared::Hit2DRecord h = intersect(query.a[i], b[j], query.a_rays);
@@ -47,6 +57,14 @@ public:
         detail::validate(query);
         std::vector<uint32_t> counts(query.a.size(), 0);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
+        if (detail::use_broad_phase(name(), query, options)) {
+            const detail::Bvh2D bvh = detail::build_bvh_2d(b, threads_);
+            const detail::Bvh2DView view = detail::view_of(bvh);
+            rows(query, options, [&](size_t, size_t i) {
+                counts[i] = detail::bvh2d_count(view, query.a[i], query.a_rays, detail::pair_filter(query, i, false));
+            });
+            return counts;
+        }
         detail::for_each_row(query.a.size(), query.self ? query.a.size() : query.b.size(), query.self, threads_, options, 64, [&](size_t, size_t i, size_t j_begin, size_t n_b) {
             uint32_t n = 0;
             for (size_t j = j_begin; j < n_b; ++j) {
@@ -60,6 +78,45 @@ public:
             counts[i] = n;
         });
         return counts;
+    }
+
+    std::vector<Hit2D> closest(const Seg2DQuery& query, const QueryOptions& options) override
+    {
+        detail::validate(query);
+        std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
+        std::span<const Segment2D> b = query.self ? query.a : query.b;
+        if (detail::use_broad_phase(name(), query, options)) {
+            const detail::Bvh2D bvh = detail::build_bvh_2d(b, threads_);
+            const detail::Bvh2DView view = detail::view_of(bvh);
+            rows(query, options, [&](size_t chunk, size_t i) {
+                shared::Hit2DRecord best =
+                    detail::bvh2d_closest(view, query.a[i], query.a_rays, detail::pair_filter(query, i, true));
+                if (shared::seg2d_is_hit(best.kind)) {
+                    per_chunk[chunk].push_back(detail::to_public(best));
+                }
+            });
+            return detail::concatenate(per_chunk);
+        }
+        rows(query, options, [&](size_t chunk, size_t i) {
+            shared::Hit2DRecord best{};
+            best.kind = shared::SEG2D_KIND_DISJOINT;
+            const detail::Seg2DPairFilter filter = detail::pair_filter(query, i, true);
+            for (size_t j = 0; j < b.size(); ++j) {
+                if (!filter.wanted(static_cast<uint32_t>(j))) {
+                    continue;
+                }
+                shared::Hit2DRecord h = intersect(query.a[i], b[j], query.a_rays);
+                h.a = static_cast<uint32_t>(i);
+                h.b = static_cast<uint32_t>(j);
+                if (shared::seg2d_is_closer(h, best)) {
+                    best = h;
+                }
+            }
+            if (shared::seg2d_is_hit(best.kind)) {
+                per_chunk[chunk].push_back(detail::to_public(best));
+            }
+        });
+        return detail::concatenate(per_chunk);
     }
 
     std::vector<Kind2D> pairs(const Seg2DQuery& query, const QueryOptions& options) override
@@ -79,6 +136,17 @@ public:
     }
 
 private:
+    static constexpr size_t chunk_rows = 64;
+
+    // row(chunk, i) for every A element i, on every thread; progress counts
+    // the query's pairs (pair_count()) as each row's are decided.
+    template <class RowFn>
+    void rows(const Seg2DQuery& query, const QueryOptions& options, RowFn&& row)
+    {
+        detail::for_each_row(query.a.size(), detail::b_side(query).size(), query.self, threads_, options, chunk_rows,
+                             [&](size_t chunk, size_t i, size_t, size_t) { row(chunk, i); });
+    }
+
     unsigned threads_;
 };
 

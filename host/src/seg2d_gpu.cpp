@@ -1,8 +1,12 @@
-// The GPU 2D backend: shaders/seg2d.comp in its three variants, run through
-// the shared pair machinery (pair_gpu.hpp).
+// The GPU 2D backend: shaders/seg2d.comp's variants, run through the shared
+// pair machinery (pair_gpu.hpp), or the broad phase: a BVH over B built on
+// the host for the query and traversed by shaders/seg2d_bvh.comp
+// (bvh_gpu.hpp), elements the device left unfinished finished on the host.
+#include "bvh_gpu.hpp"
 #include "context_impl.hpp"
 #include "kernels.hpp"
 #include "pair_gpu.hpp"
+#include "seg2d_broad_phase.hpp"
 #include "shared_types.hpp"
 
 #include <vkisect/seg2d.hpp>
@@ -20,6 +24,7 @@ using detail::PairTile;
 using detail::seg2d_count_kernel;
 using detail::seg2d_hit_kernels;
 using detail::seg2d_pairs_kernel;
+using detail::seg2d_closest_kernel;
 
 detail::PairInput pair_input(const Seg2DQuery& query)
 {
@@ -35,9 +40,28 @@ detail::PairInput pair_input(const Seg2DQuery& query)
     return in;
 }
 
+// The broad phase of one query: the BVH of its B side, on the host (for
+// the elements the device leaves unfinished) and in device buffers.
+struct BroadPhase {
+    detail::Bvh2D bvh;
+    detail::Bvh2DView view;
+    detail::BvhDeviceQueries device;
+    detail::BvhQueryElements elements;
+
+    BroadPhase(Context::Impl& ctx, const Seg2DQuery& query, detail::Bvh2D built)
+        : bvh(std::move(built)),
+          view(detail::view_of(bvh)),
+          device(ctx, bvh.nodes.data(), bvh.nodes.size(), bvh.segments.data(), bvh.segments.size(),
+                 sizeof(Segment2D), bvh.segment_index.data(), "segments"),
+          elements{query.a.data(), query.a.size(), sizeof(Segment2D),
+                   (query.a_rays ? shared::PAIR_FLAG_A_RAYS : 0u) | (query.self ? shared::PAIR_FLAG_SELF : 0u)}
+    {
+    }
+};
+
 class GpuSeg2D final : public Seg2DBackend {
 public:
-    explicit GpuSeg2D(Context& context) : gpu_(context.impl()) {}
+    explicit GpuSeg2D(Context& context) : gpu_ctx_(context.impl()), gpu_(context.impl()) {}
 
     std::string_view name() const override { return "gpu"; }
 
@@ -45,6 +69,28 @@ public:
     {
         detail::validate(query);
         std::vector<Hit2D> out;
+        if (detail::use_broad_phase(name(), query, options)) {
+            BroadPhase bp(gpu_ctx_, query, detail::build_bvh_2d(detail::b_side(query)));
+            bp.device.hits(
+                bp.elements, detail::seg2d_bvh_count_kernel, detail::seg2d_bvh_fill_kernel,
+                sizeof(shared::Hit2DRecord),
+                [&](uint64_t i, bool on_device, const void* records, uint64_t n) {
+                    if (!on_device) {
+                        detail::bvh2d_hits(bp.view, query.a[i], query.a_rays, detail::pair_filter(query, i, false),
+                                           out);
+                        return;
+                    }
+                    const size_t first = out.size();
+                    const auto* r = static_cast<const shared::Hit2DRecord*>(records);
+                    for (uint64_t k = 0; k < n; ++k) {
+                        out.push_back(detail::to_public(r[k]));
+                    }
+                    std::sort(out.begin() + first, out.end(),
+                              [](const Hit2D& x, const Hit2D& y) { return x.b < y.b; });
+                },
+                options);
+            return out;
+        }
         if (gpu_.hits(pair_input(query), seg2d_hit_kernels, out, options)) {
             std::sort(out.begin(), out.end(), [](const Hit2D& x, const Hit2D& y) {
                 return x.a != y.a ? x.a < y.a : x.b < y.b;
@@ -57,8 +103,64 @@ public:
     {
         detail::validate(query);
         std::vector<uint32_t> counts(query.a.size(), 0);
+        if (detail::use_broad_phase(name(), query, options)) {
+            BroadPhase bp(gpu_ctx_, query, detail::build_bvh_2d(detail::b_side(query)));
+            bp.device.per_element(
+                bp.elements, detail::seg2d_bvh_count_kernel, sizeof(uint32_t),
+                [&](uint64_t first, uint64_t n, const void* results) {
+                    const auto* r = static_cast<const uint32_t*>(results);
+                    for (uint64_t k = 0; k < n; ++k) {
+                        const uint64_t i = first + k;
+                        counts[i] = r[k] != shared::BVH_UNFINISHED
+                                        ? r[k]
+                                        : detail::bvh2d_count(bp.view, query.a[i], query.a_rays,
+                                                              detail::pair_filter(query, i, false));
+                    }
+                },
+                options);
+            return counts;
+        }
         gpu_.per_a(pair_input(query), seg2d_count_kernel, sizeof(uint32_t), counts.data(), options);
         return counts;
+    }
+
+    std::vector<Hit2D> closest(const Seg2DQuery& query, const QueryOptions& options) override
+    {
+        detail::validate(query);
+        std::vector<Hit2D> out;
+        if (detail::use_broad_phase(name(), query, options)) {
+            BroadPhase bp(gpu_ctx_, query, detail::build_bvh_2d(detail::b_side(query)));
+            bp.device.per_element(
+                bp.elements, detail::seg2d_bvh_closest_kernel, sizeof(shared::Hit2DRecord),
+                [&](uint64_t first, uint64_t n, const void* results) {
+                    const auto* r = static_cast<const shared::Hit2DRecord*>(results);
+                    for (uint64_t k = 0; k < n; ++k) {
+                        const uint64_t i = first + k;
+                        shared::Hit2DRecord h = r[k];
+                        if (h.kind == shared::BVH_UNFINISHED) {
+                            h = detail::bvh2d_closest(bp.view, query.a[i], query.a_rays,
+                                                      detail::pair_filter(query, i, true));
+                        }
+                        if (shared::seg2d_is_hit(h.kind)) {
+                            out.push_back(detail::to_public(h));
+                        }
+                    }
+                },
+                options);
+            return out;
+        }
+        // Every pair: a within() query runs as between(a, a) without the
+        // pairs (i, i) (PAIR_FLAG_SELF in the closest kernel).
+        detail::PairInput in = pair_input(query);
+        if (query.self) {
+            in.self = false;
+            in.b = query.a.data();
+            in.flags |= shared::PAIR_FLAG_SELF;
+        }
+        std::vector<Hit2D> best(query.a.size());
+        gpu_.per_a(in, seg2d_closest_kernel, sizeof(Hit2D), best.data(), options);
+        std::erase_if(best, [](const Hit2D& h) { return !is_hit(h.kind); });
+        return best;
     }
 
     std::vector<Kind2D> pairs(const Seg2DQuery& query, const QueryOptions& options) override
@@ -89,6 +191,7 @@ public:
     }
 
 private:
+    Context::Impl& gpu_ctx_;
     detail::PairGpu gpu_;
 };
 

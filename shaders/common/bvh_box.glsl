@@ -27,4 +27,16 @@ BvhBox bvh_triangle_box(vec3 a, vec3 b, vec3 c)
     return box;
 }
 
+// A 2D segment's box in the plane z = 0 (the 2D broad phase, which runs
+// the 3D traversal at z = 0): its exact bounds, min and max of its
+// endpoints, widened outward as a triangle's (a segment is the triangle
+// p0 p1 p1). The margin keeps the pairs the float formula accepts a little
+// off the exact segments (ACCURACY.md) among the candidates, so that the
+// broad phase reports what all pairs do; pairs meeting exactly at the
+// exact bounds' edge are inside it.
+BvhBox bvh_segment2d_box(vec2 p0, vec2 p1)
+{
+    return bvh_triangle_box(vec3(p0.x, p0.y, 0.0f), vec3(p1.x, p1.y, 0.0f), vec3(p1.x, p1.y, 0.0f));
+}
+
 #endif

@@ -215,6 +215,16 @@ bool seg2d_is_hit(uint kind)
     return kind >= SEG2D_KIND_FIRST_HIT;
 }
 
+// Whether hit h comes before `best` along A (the closest queries): the
+// smaller t, ties to the smaller b; `best` may be no hit (any kind below
+// SEG2D_KIND_FIRST_HIT), which every hit comes before. An overlap's t is
+// the start of its shared part.
+bool seg2d_is_closer(Hit2DRecord h, Hit2DRecord best)
+{
+    return seg2d_is_hit(h.kind) &&
+           (!seg2d_is_hit(best.kind) || h.t < best.t || (h.t == best.t && h.b < best.b));
+}
+
 // The cross products of seed case 3 from the differences r = p1 - p0,
 // s = q1 - q0 and qp = q0 - p0, signs normalised so that d = |cross(r, s)|:
 // t = tn / d, u = un / d.

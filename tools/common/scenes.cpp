@@ -53,6 +53,66 @@ std::vector<Segment2D> clustered_segments(size_t n, uint64_t seed)
     return out;
 }
 
+std::vector<Segment2D> fixed_length_segments(size_t n, uint64_t seed, float length)
+{
+    Rng rng(seed);
+    std::vector<Segment2D> out(n);
+    for (Segment2D& s : out) {
+        float x = uniform(rng, 0.0f, 1.0f);
+        float y = uniform(rng, 0.0f, 1.0f);
+        float angle = uniform(rng, 0.0f, 6.2831853f);
+        float dx = 0.5f * length * std::cos(angle);
+        float dy = 0.5f * length * std::sin(angle);
+        s = {x - dx, y - dy, x + dx, y + dy};
+    }
+    return out;
+}
+
+std::vector<Segment2D> mixed_length_segments(size_t n, uint64_t seed)
+{
+    Rng rng(seed);
+    const float cluster_x[3] = {0.2f, 0.5f, 0.8f};
+    const float cluster_y[3] = {0.7f, 0.3f, 0.75f};
+    std::vector<Segment2D> out(n);
+    for (size_t i = 0; i < n; ++i) {
+        float x, y, length;
+        if (i % 100 == 0) {
+            x = uniform(rng, 0.0f, 1.0f);
+            y = uniform(rng, 0.0f, 1.0f);
+            length = uniform(rng, 0.5f, 1.4f);
+        } else if (i % 10 == 1) {
+            const int c = integer(rng, 0, 2);
+            x = cluster_x[c] + uniform(rng, -0.005f, 0.005f);
+            y = cluster_y[c] + uniform(rng, -0.005f, 0.005f);
+            length = uniform(rng, 0.0f, 0.01f);
+        } else if (i % 50 == 7) {
+            x = uniform(rng, 0.0f, 1.0f);
+            y = uniform(rng, 0.0f, 1.0f);
+            length = 0.0f; // a point
+        } else {
+            x = uniform(rng, 0.0f, 1.0f);
+            y = uniform(rng, 0.0f, 1.0f);
+            length = uniform(rng, 0.0f, 0.01f);
+        }
+        float angle = uniform(rng, 0.0f, 6.2831853f);
+        out[i] = {x, y, x + length * std::cos(angle), y + length * std::sin(angle)};
+    }
+    return out;
+}
+
+std::vector<Segment2D> uniform_rays(size_t n, uint64_t seed)
+{
+    Rng rng(seed);
+    std::vector<Segment2D> out(n);
+    for (Segment2D& s : out) {
+        float x = uniform(rng, 0.0f, 1.0f);
+        float y = uniform(rng, 0.0f, 1.0f);
+        float angle = uniform(rng, 0.0f, 6.2831853f);
+        s = {x, y, x + std::cos(angle), y + std::sin(angle)};
+    }
+    return out;
+}
+
 std::vector<Segment2D> offset_segments(size_t n, uint64_t seed)
 {
     Rng rng(seed);

@@ -13,6 +13,16 @@ namespace vkisect::tools {
 std::vector<Segment2D> uniform_segments(size_t n, uint64_t seed, float max_length = 0.1f);
 // Segments around a few Gaussian centres: dense, many hits per segment.
 std::vector<Segment2D> clustered_segments(size_t n, uint64_t seed);
+// A map: midpoints uniform in the unit square, angles uniform, every
+// segment `length` long (the 2D broad-phase benchmark's 100k-segment set).
+std::vector<Segment2D> fixed_length_segments(size_t n, uint64_t seed, float length = 0.05f);
+// Hard for a broad phase: 1 in 100 long segments across the unit square
+// (lengths 0.5 to 1.4) among short ones (up to 0.01), a tenth of the short
+// ones packed into three 0.01-wide clusters, and zero-length segments.
+std::vector<Segment2D> mixed_length_segments(size_t n, uint64_t seed);
+// Rays from uniform origins in the unit square in uniform directions, unit
+// direction vectors (x1 - x0, y1 - y0).
+std::vector<Segment2D> uniform_rays(size_t n, uint64_t seed);
 // Coordinates around 1e4 with lengths 0.01 to 1: products that round in float32.
 std::vector<Segment2D> offset_segments(size_t n, uint64_t seed);
 // Integer coordinates of magnitude <= 1000, built to hit every case exactly:

@@ -28,18 +28,21 @@ struct QueryStats {
     double device_seconds = 0;
 };
 
-// How a 3D query finds its candidate pairs (SegTriBackend::hits, closest,
-// any, count; pairs() always tests every pair). The results are the same
-// with each, record for record.
+// How a query finds its candidate pairs (the broad phase): SegTriBackend's
+// hits, closest, any and count; Seg2DBackend's hits, count and closest;
+// pairs() always tests every pair. The results are the same with each,
+// record for record.
 enum class Accel : uint32_t {
-    automatic = 0, // a BVH where it is measured to be faster (vkisect::bvh_pays_off, scene.hpp)
-    all_pairs = 1, // every segment against every triangle
-    bvh = 2,       // a BVH over the triangles, built for the query (SegTriScene keeps one)
+    automatic = 0, // a BVH where it is measured to be faster (vkisect::bvh_pays_off, scene.hpp;
+                   // vkisect::seg2d_broad_phase_pays_off, seg2d.hpp)
+    all_pairs = 1, // every element of A against every element of B
+    bvh = 2,       // a BVH over B (3D: the triangles, SegTriScene keeps one; 2D: B's segments, or
+                   // A's in a self query), built for the query
 };
 
 struct QueryOptions {
     ProgressFn progress;
-    // The broad phase of 3D queries.
+    // The broad phase of 2D and 3D queries.
     Accel accel = Accel::automatic;
     // If set, receives the query's QueryStats (reset at its start). Asking for
     // device time adds two timestamp writes to each submit.

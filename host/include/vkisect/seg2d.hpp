@@ -69,8 +69,17 @@ struct Seg2DQuery {
 // - hits(): every intersecting pair, ordered by (a, b), never truncated
 //   (the GPU counts, then fills at known offsets);
 // - count(): hits per element of A (for within(): pairs i < j counted once, at i);
+// - closest(): per element of A that hits anything, its hit with the
+//   smallest t, ties to the smaller b (the first wall a ray meets), ordered
+//   by a; an overlap's t is the start of the shared part. For within(),
+//   element i's closest among every other element j != i (the pair (i, j)
+//   as between(a, a) would report it);
 // - pairs(): the kind of every tested pair, in order: row-major |A| x |B|,
 //   or for within() (0,1), (0,2), ..., (1,2), ...; memory grows with pair_count().
+// hits(), count() and closest() find their candidate pairs through a broad
+// phase (QueryOptions::accel): a BVH over B's segments (over A for
+// within()), built for the query, or every pair; the results are the same
+// with each, record for record. pairs() tests every pair.
 // Invalid input (NaN or Inf, more than 2^32 - 1 elements) throws
 // Error(ErrorCode::invalid_input) naming the set and index.
 class Seg2DBackend {
@@ -79,6 +88,7 @@ public:
     virtual std::string_view name() const = 0;
     virtual std::vector<Hit2D> hits(const Seg2DQuery& query, const QueryOptions& options = {}) = 0;
     virtual std::vector<uint32_t> count(const Seg2DQuery& query, const QueryOptions& options = {}) = 0;
+    virtual std::vector<Hit2D> closest(const Seg2DQuery& query, const QueryOptions& options = {}) = 0;
     virtual std::vector<Kind2D> pairs(const Seg2DQuery& query, const QueryOptions& options = {}) = 0;
 };
 
@@ -90,5 +100,12 @@ public:
 std::unique_ptr<Seg2DBackend> make_gpu_seg2d(Context& context);
 // The C++ reference on `threads` threads (0: every core).
 std::unique_ptr<Seg2DBackend> make_cpu_seg2d(unsigned threads = 0);
+
+// Whether the broad phase (a BVH over the b_elements segments of B, or of A
+// in a within() query) is expected to answer a_elements x b_elements on
+// `backend` ("gpu" or "cpu", Seg2DBackend::name) faster than testing every
+// pair: Accel::automatic's choice, from the crossover measured on lavapipe
+// and the C++ backend (BENCHMARKS.md, "2D broad phase or all pairs").
+bool seg2d_broad_phase_pays_off(std::string_view backend, uint64_t a_elements, uint64_t b_elements);
 
 } // namespace vkisect

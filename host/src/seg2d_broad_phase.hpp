@@ -1,0 +1,45 @@
+// What the CPU and GPU 2D backends share about the broad phase: the choice
+// (QueryOptions::accel), the BVH of a query's B side and the pairs each A
+// element takes (bvh_traversal.hpp's Seg2DPairFilter).
+#pragma once
+
+#include "bvh_build.hpp"
+#include "bvh_traversal.hpp"
+
+#include <vkisect/seg2d.hpp>
+
+#include <string_view>
+
+namespace vkisect::detail {
+
+// The B side of a query: B, or A itself for within().
+inline std::span<const Segment2D> b_side(const Seg2DQuery& query)
+{
+    return query.self ? query.a : query.b;
+}
+
+// Whether `backend` ("gpu", "cpu") answers `query` through the broad phase.
+inline bool use_broad_phase(std::string_view backend, const Seg2DQuery& query, const QueryOptions& options)
+{
+    switch (options.accel) {
+    case Accel::all_pairs: return false;
+    case Accel::bvh: return true;
+    case Accel::automatic: break;
+    }
+    return seg2d_broad_phase_pays_off(backend, query.a.size(), b_side(query).size());
+}
+
+// The pairs of A element i: as the query's hits and count take them, or
+// (closest) every B element but i itself in a self query.
+inline Seg2DPairFilter pair_filter(const Seg2DQuery& query, size_t i, bool closest)
+{
+    return Seg2DPairFilter{static_cast<uint32_t>(i), query.self, closest};
+}
+
+inline Bvh2DView view_of(const Bvh2D& bvh)
+{
+    return Bvh2DView{bvh.nodes.data(), bvh.segments.data(), bvh.segment_index.data(),
+                     static_cast<uint32_t>(bvh.nodes.size())};
+}
+
+} // namespace vkisect::detail
