@@ -1,6 +1,7 @@
 // The vkisect command line: output formats, empty inputs, and every error
 // path (exit status and a message naming the file and line).
 #include "scenes3d.hpp"
+#include "scenes.hpp"
 #include "temp_dir_test.hpp"
 
 #include <gtest/gtest.h>
@@ -61,6 +62,67 @@ TEST_F(Cli, OverlapReportsBothEndsAndRaysAreUnbounded)
     EXPECT_EQ(overlap.out, "a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end\n0,0,overlap,0.25,0,1,0,1,0.6,4,0\n");
     Outcome rays = run("seg2d " + a + " " + b + " --rays --mode count");
     EXPECT_EQ(rays.out, "a,hits\n0,2\n");
+}
+
+// Ray casting by hand: a ray from (0, 0) along +x meets the walls x = 3
+// (b 0) and x = 1 (b 1) and first the near one; a ray along +y meets none;
+// a ray along -x starts on wall 2's end (t = 0, a touch). A ray against the
+// same two walls at the same t keeps the smaller b.
+TEST_F(Cli, Seg2DClosestIsTheFirstWallEachRayMeets)
+{
+    std::string rays = file("rays.csv", "0,0,1,0\n0,0,0,1\n5,0,4,0\n");
+    std::string walls = file("walls.csv", "3,-1,3,1\n1,-1,1,1\n5,0,5,2\n1,-2,1,2\n");
+    for (const char* backend : {"gpu", "cpu"}) {
+        for (const char* accel : {"on", "off"}) {
+            SCOPED_TRACE(std::string(backend) + " " + accel);
+            Outcome r = run("seg2d " + rays + " " + walls + " --rays --mode closest --backend " + backend +
+                            " --accel " + accel);
+            EXPECT_EQ(r.status, 0) << r.err;
+            EXPECT_EQ(r.out, "a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end\n"
+                             "0,1,cross,1,0.5,1,0,1,0.5,1,0\n"
+                             "2,2,touch,0,0,5,0,0,0,5,0\n");
+        }
+    }
+}
+
+// On 3,000 mixed-length segments with clusters and points (auto picks the
+// broad phase): every mode's output is byte for byte the same with --accel
+// on, off and auto on both backends, for a self query and for rays x
+// segments; --timing reports reading, the build (not with off), the query
+// and writing on a line each.
+TEST_F(Cli, Seg2DAccelChoicesWriteTheSameOutput)
+{
+    auto csv_of = [](const std::vector<vkisect::Segment2D>& set) {
+        std::ostringstream out;
+        out.precision(9);
+        for (const vkisect::Segment2D& x : set) {
+            out << x.x0 << ',' << x.y0 << ',' << x.x1 << ',' << x.y1 << '\n';
+        }
+        return out.str();
+    };
+    const std::string segs = file("mixed.csv", csv_of(vkisect::tools::mixed_length_segments(3000, 9)));
+    const std::string rays = file("rays.csv", csv_of(vkisect::tools::uniform_rays(500, 10)));
+    for (const std::string& query : {"seg2d " + segs, "seg2d " + rays + " " + segs + " --rays"}) {
+        for (const char* mode : {"hits", "closest", "count"}) {
+            Outcome want = run(query + " --mode " + mode + " --backend cpu --accel off");
+            ASSERT_EQ(want.status, 0) << want.err;
+            EXPECT_GT(std::count(want.out.begin(), want.out.end(), '\n'), 300) << mode;
+            for (const char* backend : {"gpu", "cpu"}) {
+                for (const char* accel : {"auto", "on", "off"}) {
+                    SCOPED_TRACE(query + " " + mode + " " + backend + " " + accel);
+                    Outcome got = run(query + " --mode " + mode + " --backend " + backend + " --accel " + accel +
+                                      " --timing");
+                    EXPECT_EQ(got.status, 0) << got.err;
+                    EXPECT_TRUE(got.out == want.out) << "outputs differ";
+                    const bool built = got.err.find(" build: BVH of 3000 segments in ") != std::string::npos;
+                    EXPECT_EQ(built, std::string(accel) != "off") << got.err;
+                    EXPECT_NE(got.err.find("vkisect: read: "), std::string::npos) << got.err;
+                    EXPECT_NE(got.err.find(std::string(" ") + mode + ": "), std::string::npos) << got.err;
+                    EXPECT_NE(got.err.find("vkisect: write: "), std::string::npos) << got.err;
+                }
+            }
+        }
+    }
 }
 
 TEST_F(Cli, OutputFileOption)
@@ -277,9 +339,14 @@ TEST_F(Cli, Demo3dRunsBothBackendsAndTheyAgree)
     Outcome r = run("demo --3d --mode closest");
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("agree pair for pair"), std::string::npos) << r.err;
-    r = run("demo --mode closest");
+    r = run("demo --mode any");
     EXPECT_EQ(r.status, 1);
-    EXPECT_NE(r.err.find("--mode closest is a 3D mode: add --3d"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--mode any is a 3D mode: add --3d"), std::string::npos) << r.err;
+    // closest is a 2D mode too.
+    r = run("demo --mode closest");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("agree pair for pair"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("closest hits:"), std::string::npos) << r.err;
 }
 
 } // namespace

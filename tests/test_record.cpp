@@ -197,6 +197,45 @@ TEST_F(RecordTest, Seg2DCountAndHitsEqualTheHostApi)
     expect_same_hits(got, want, a, "2D hits");
 }
 
+// Recorded 2D closest (all pairs, tiled finely so that B tiles accumulate)
+// against the host API's broad phase: A x B rays, and a self query (every
+// j != i). Records of A elements without a hit have kind disjoint.
+TEST_F(RecordTest, Seg2DClosestEqualsTheHostApi)
+{
+    auto gpu = make_gpu_seg2d(context());
+    QueryOptions tiling;
+    tiling.max_pairs_per_dispatch = 4096;
+    std::vector<Segment2D> rays = tools::uniform_rays(300, 5);
+    std::vector<Segment2D> walls = tools::fixed_length_segments(1200, 6);
+    std::vector<Segment2D> cluster = tools::clustered_segments(500, 7);
+    struct Case {
+        const char* name;
+        Seg2DQuery q;
+        Seg2DBuffers in;
+    };
+    GpuBuffer rb = buffer_of<Segment2D>(rays), wb = buffer_of<Segment2D>(walls), cb_ = buffer_of<Segment2D>(cluster);
+    std::vector<Case> cases;
+    cases.push_back({"rays x walls", Seg2DQuery::between(rays, walls, true),
+                     Seg2DBuffers{span(rb), {uint32_t(rays.size()), std::nullopt}, span(wb),
+                                  {uint32_t(walls.size()), std::nullopt}, false, true}});
+    cases.push_back({"clustered, self", Seg2DQuery::within(cluster),
+                     Seg2DBuffers{span(cb_), {uint32_t(cluster.size()), std::nullopt}, {}, {}, true, false}});
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        QueryOptions bvh;
+        bvh.accel = Accel::bvh;
+        std::vector<Hit2D> want = gpu->closest(c.q, bvh);
+        ASSERT_FALSE(want.empty());
+        GpuBuffer out = filled(c.q.a.size() * sizeof(Hit2D), 0xff);
+        run([&](Recorder& r, VkCommandBuffer cb) { r.seg2d_closest(cb, c.in, span(out)); }, tiling);
+        std::vector<Hit2D> got = read<Hit2D>(out, c.q.a.size());
+        EXPECT_EQ(std::count_if(got.begin(), got.end(), [](const Hit2D& h) { return h.kind == Kind2D::disjoint; }),
+                  std::ptrdiff_t(c.q.a.size() - want.size()));
+        std::erase_if(got, [](const Hit2D& h) { return !is_hit(h.kind); });
+        expect_identical<Hit2D>(got, want, c.name);
+    }
+}
+
 TEST_F(RecordTest, ElementCountsComeFromABufferAtExecution)
 {
     std::vector<Segment3D> s = tools::uniform_segments3d(300, 4, 0.5f);

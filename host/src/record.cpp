@@ -288,6 +288,14 @@ void Recorder::seg2d_count(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpa
                  in.self ? in.a_count.max : in.b_count.max, in.self, counts, sizeof(uint32_t), "seg2d_count");
 }
 
+void Recorder::seg2d_closest(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan closest)
+{
+    // A self query runs as A x A with the pairs (i, i) skipped by the
+    // kernel (PAIR_FLAG_SELF in seg2d_closest): every j != i is tested.
+    impl_->per_a(cb, detail::seg2d_closest_kernel, impl_->seg2d_sources(in, "seg2d_closest"), in.a_count.max,
+                 in.self ? in.a_count.max : in.b_count.max, false, closest, sizeof(Hit2D), "seg2d_closest");
+}
+
 void Recorder::segtri_pairs(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan kinds)
 {
     impl_->pairs(cb, detail::segtri_pairs_kernel, impl_->segtri_sources(in, "segtri_pairs"), in.segment_count.max,

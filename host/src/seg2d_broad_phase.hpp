@@ -8,6 +8,7 @@
 
 #include <vkisect/seg2d.hpp>
 
+#include <chrono>
 #include <string_view>
 
 namespace vkisect::detail {
@@ -34,6 +35,29 @@ inline bool use_broad_phase(std::string_view backend, const Seg2DQuery& query, c
 inline Seg2DPairFilter pair_filter(const Seg2DQuery& query, size_t i, bool closest)
 {
     return Seg2DPairFilter{static_cast<uint32_t>(i), query.self, closest};
+}
+
+// The BVH of the query's B side, and the host seconds its build took.
+struct BroadPhaseBuild {
+    Bvh2D bvh;
+    double seconds = 0;
+};
+
+inline BroadPhaseBuild build_broad_phase(const Seg2DQuery& query, unsigned threads)
+{
+    const auto start = std::chrono::steady_clock::now();
+    BroadPhaseBuild b;
+    b.bvh = build_bvh_2d(b_side(query), threads);
+    b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return b;
+}
+
+// QueryStats::build_seconds, once the query has run (running resets the stats).
+inline void report_build(const QueryOptions& options, double seconds)
+{
+    if (options.stats != nullptr) {
+        options.stats->build_seconds = seconds;
+    }
 }
 
 inline Bvh2DView view_of(const Bvh2D& bvh)

@@ -31,12 +31,13 @@ public:
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
         if (detail::use_broad_phase(name(), query, options)) {
-            const detail::Bvh2D bvh = detail::build_bvh_2d(b, threads_);
-            const detail::Bvh2DView view = detail::view_of(bvh);
+            const detail::BroadPhaseBuild build = detail::build_broad_phase(query, threads_);
+            const detail::Bvh2DView view = detail::view_of(build.bvh);
             rows(query, options, [&](size_t chunk, size_t i) {
                 detail::bvh2d_hits(view, query.a[i], query.a_rays, detail::pair_filter(query, i, false),
                                    per_chunk[chunk]);
             });
+            detail::report_build(options, build.seconds);
             return detail::concatenate(per_chunk);
         }
         detail::for_each_row(query.a.size(), query.self ? query.a.size() : query.b.size(), query.self, threads_, options, chunk_rows, [&](size_t chunk, size_t i, size_t j_begin, size_t n_b) {
@@ -58,11 +59,12 @@ public:
         std::vector<uint32_t> counts(query.a.size(), 0);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
         if (detail::use_broad_phase(name(), query, options)) {
-            const detail::Bvh2D bvh = detail::build_bvh_2d(b, threads_);
-            const detail::Bvh2DView view = detail::view_of(bvh);
+            const detail::BroadPhaseBuild build = detail::build_broad_phase(query, threads_);
+            const detail::Bvh2DView view = detail::view_of(build.bvh);
             rows(query, options, [&](size_t, size_t i) {
                 counts[i] = detail::bvh2d_count(view, query.a[i], query.a_rays, detail::pair_filter(query, i, false));
             });
+            detail::report_build(options, build.seconds);
             return counts;
         }
         detail::for_each_row(query.a.size(), query.self ? query.a.size() : query.b.size(), query.self, threads_, options, 64, [&](size_t, size_t i, size_t j_begin, size_t n_b) {
@@ -86,8 +88,8 @@ public:
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
         if (detail::use_broad_phase(name(), query, options)) {
-            const detail::Bvh2D bvh = detail::build_bvh_2d(b, threads_);
-            const detail::Bvh2DView view = detail::view_of(bvh);
+            const detail::BroadPhaseBuild build = detail::build_broad_phase(query, threads_);
+            const detail::Bvh2DView view = detail::view_of(build.bvh);
             rows(query, options, [&](size_t chunk, size_t i) {
                 shared::Hit2DRecord best =
                     detail::bvh2d_closest(view, query.a[i], query.a_rays, detail::pair_filter(query, i, true));
@@ -95,6 +97,7 @@ public:
                     per_chunk[chunk].push_back(detail::to_public(best));
                 }
             });
+            detail::report_build(options, build.seconds);
             return detail::concatenate(per_chunk);
         }
         rows(query, options, [&](size_t chunk, size_t i) {

@@ -44,12 +44,14 @@ detail::PairInput pair_input(const Seg2DQuery& query)
 // the elements the device leaves unfinished) and in device buffers.
 struct BroadPhase {
     detail::Bvh2D bvh;
+    double build_seconds;
     detail::Bvh2DView view;
     detail::BvhDeviceQueries device;
     detail::BvhQueryElements elements;
 
-    BroadPhase(Context::Impl& ctx, const Seg2DQuery& query, detail::Bvh2D built)
-        : bvh(std::move(built)),
+    BroadPhase(Context::Impl& ctx, const Seg2DQuery& query, detail::BroadPhaseBuild built)
+        : bvh(std::move(built.bvh)),
+          build_seconds(built.seconds),
           view(detail::view_of(bvh)),
           device(ctx, bvh.nodes.data(), bvh.nodes.size(), bvh.segments.data(), bvh.segments.size(),
                  sizeof(Segment2D), bvh.segment_index.data(), "segments"),
@@ -70,7 +72,7 @@ public:
         detail::validate(query);
         std::vector<Hit2D> out;
         if (detail::use_broad_phase(name(), query, options)) {
-            BroadPhase bp(gpu_ctx_, query, detail::build_bvh_2d(detail::b_side(query)));
+            BroadPhase bp(gpu_ctx_, query, detail::build_broad_phase(query, 0));
             bp.device.hits(
                 bp.elements, detail::seg2d_bvh_count_kernel, detail::seg2d_bvh_fill_kernel,
                 sizeof(shared::Hit2DRecord),
@@ -89,6 +91,7 @@ public:
                               [](const Hit2D& x, const Hit2D& y) { return x.b < y.b; });
                 },
                 options);
+            detail::report_build(options, bp.build_seconds);
             return out;
         }
         if (gpu_.hits(pair_input(query), seg2d_hit_kernels, out, options)) {
@@ -104,7 +107,7 @@ public:
         detail::validate(query);
         std::vector<uint32_t> counts(query.a.size(), 0);
         if (detail::use_broad_phase(name(), query, options)) {
-            BroadPhase bp(gpu_ctx_, query, detail::build_bvh_2d(detail::b_side(query)));
+            BroadPhase bp(gpu_ctx_, query, detail::build_broad_phase(query, 0));
             bp.device.per_element(
                 bp.elements, detail::seg2d_bvh_count_kernel, sizeof(uint32_t),
                 [&](uint64_t first, uint64_t n, const void* results) {
@@ -118,6 +121,7 @@ public:
                     }
                 },
                 options);
+            detail::report_build(options, bp.build_seconds);
             return counts;
         }
         gpu_.per_a(pair_input(query), seg2d_count_kernel, sizeof(uint32_t), counts.data(), options);
@@ -129,7 +133,7 @@ public:
         detail::validate(query);
         std::vector<Hit2D> out;
         if (detail::use_broad_phase(name(), query, options)) {
-            BroadPhase bp(gpu_ctx_, query, detail::build_bvh_2d(detail::b_side(query)));
+            BroadPhase bp(gpu_ctx_, query, detail::build_broad_phase(query, 0));
             bp.device.per_element(
                 bp.elements, detail::seg2d_bvh_closest_kernel, sizeof(shared::Hit2DRecord),
                 [&](uint64_t first, uint64_t n, const void* results) {
@@ -147,6 +151,7 @@ public:
                     }
                 },
                 options);
+            detail::report_build(options, bp.build_seconds);
             return out;
         }
         // Every pair: a within() query runs as between(a, a) without the

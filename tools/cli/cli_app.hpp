@@ -24,10 +24,10 @@ struct CommonOptions {
     bool rays = false;
     bool validation = false;
     bool timing = false;
-    std::string accel = "auto"; // segtri: auto, on (a BVH), off (all pairs)
+    std::string accel = "auto"; // seg2d, segtri: auto, on (a BVH), off (all pairs)
 };
 
-inline const std::vector<std::string> seg2d_modes = {"hits", "count", "pairs"};
+inline const std::vector<std::string> seg2d_modes = {"hits", "closest", "count", "pairs"};
 inline const std::vector<std::string> segtri_modes = {"hits", "closest", "any", "count", "pairs"};
 
 inline void add_common(CLI::App& cmd, CommonOptions& o, bool allow_both, const std::vector<std::string>& modes,
@@ -39,7 +39,18 @@ inline void add_common(CLI::App& cmd, CommonOptions& o, bool allow_both, const s
     cmd.add_option("-o,--output", o.output, "write the CSV here instead of stdout");
     cmd.add_option("--device", o.device, "Vulkan device name substring (default: $VKISECT_DEVICE, then the best GPU, then lavapipe)");
     cmd.add_flag("--validation", o.validation, "enable VK_LAYER_KHRONOS_validation (also VKISECT_VALIDATION=1)");
-    cmd.add_flag("--timing", o.timing, "print the query time and pairs/s to stderr (segtri with a BVH: the build on a line of its own)");
+    cmd.add_flag("--timing", o.timing, "print each phase's time to stderr: the query's with pairs/s, the BVH's build on a line of its own (seg2d: also reading and writing)");
+}
+
+// --accel of seg2d and segtri.
+inline void add_accel(CLI::App& cmd, CommonOptions& o, const char* what)
+{
+    cmd.add_option("--accel", o.accel,
+                   std::string("how pairs are found: on (a BVH over ") + what +
+                       ", built first), off (every pair), auto (the BVH where it is measured to pay off); the "
+                       "output is the same with each; pairs mode tests every pair")
+        ->check(CLI::IsMember({"auto", "on", "off"}))
+        ->capture_default_str();
 }
 
 // What a parse fills in, with the defaults it starts from.
@@ -81,7 +92,10 @@ struct CliApp : CliValues {
         seg2d->add_option("B", b_path, "CSV of segments; without it, A against itself (pairs i < j)");
         seg2d->add_flag("--rays", seg2d_options.rays, "rows of A are rays: origin, then a point giving the direction");
         add_common(*seg2d, seg2d_options, false, seg2d_modes,
-                   "hits (every intersecting pair), count (hits per A row), pairs (kind of every pair)");
+                   "hits (every intersecting pair), closest (per A row its hit with the smallest t, ties to the "
+                   "smaller b; A against itself: among every other row), count (hits per A row), pairs (kind of "
+                   "every pair)");
+        add_accel(*seg2d, seg2d_options, "B, or A against itself");
 
         segtri = app.add_subcommand("segtri", "3D segments (rows x0,y0,z0,x1,y1,z1) against a triangle mesh");
         segtri->add_option("SEGS", segments_path, "CSV of segments (or rays with --rays)")->required();
@@ -91,11 +105,7 @@ struct CliApp : CliValues {
         add_common(*segtri, segtri_options, false, segtri_modes,
                    "hits (every intersecting pair), closest (smallest r per segment), any (0 or 1 per segment), "
                    "count (hits per segment), pairs (kind of every pair)");
-        segtri->add_option("--accel", segtri_options.accel,
-                           "how pairs are found: on (a BVH over the mesh, built first), off (every pair), auto (the BVH "
-                           "where it is measured to pay off); the output is the same with each; pairs mode tests every pair")
-            ->check(CLI::IsMember({"auto", "on", "off"}))
-            ->capture_default_str();
+        add_accel(*segtri, segtri_options, "the mesh");
 
         demo = app.add_subcommand("demo", "run a built-in default scene on GPU and CPU and compare them");
         demo->add_flag("--rays", demo_options.rays, "treat the scene's rows as rays");

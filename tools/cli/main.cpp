@@ -1,6 +1,7 @@
 // vkisect: command-line front end.
 //
-//   vkisect seg2d A.csv [B.csv] [--rays] [--mode hits|count|pairs] [--backend gpu|cpu] [-o OUT.csv]
+//   vkisect seg2d A.csv [B.csv] [--rays] [--mode hits|closest|count|pairs] [--backend gpu|cpu]
+//                 [--accel auto|on|off] [-o OUT.csv]
 //   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend gpu|cpu]
 //                  [--accel auto|on|off] [-o OUT.csv]
 //   vkisect demo [--3d] [--uniform N] [--mode ...] [--backend gpu|cpu|both] [-o OUT.csv]
@@ -116,36 +117,50 @@ private:
 };
 
 struct Result {
-    std::vector<Hit2D> hits;
+    std::vector<Hit2D> hits; // hits or closest
     std::vector<uint32_t> counts;
     std::vector<Kind2D> kinds;
     double seconds = 0;
+    QueryStats stats;
 };
 
-// Runs query(options) with progress on a terminal; returns its wall time in seconds.
+// Runs query(options) with progress on a terminal; returns its wall time in
+// seconds. With `stats`, the query fills it in.
 template <class QueryFn>
-double timed_query(std::string_view backend_name, QueryFn&& query, Accel accel = Accel::automatic)
+double timed_query(std::string_view backend_name, QueryFn&& query, Accel accel = Accel::automatic,
+                   QueryStats* stats = nullptr)
 {
     QueryOptions qo;
     qo.accel = accel;
+    qo.stats = stats;
     qo.progress = terminal_progress(backend_name == "gpu" ? "vkisect gpu" : "vkisect cpu");
     auto t0 = std::chrono::steady_clock::now();
     query(qo);
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Result run_query(Seg2DBackend& backend, const Seg2DQuery& q, const std::string& mode)
+Accel accel_of(const std::string& option)
+{
+    return option == "on" ? Accel::bvh : (option == "off" ? Accel::all_pairs : Accel::automatic);
+}
+
+Result run_query(Seg2DBackend& backend, const Seg2DQuery& q, const std::string& mode, Accel accel = Accel::automatic)
 {
     Result r;
-    r.seconds = timed_query(backend.name(), [&](const QueryOptions& qo) {
-        if (mode == "hits") {
-            r.hits = backend.hits(q, qo);
-        } else if (mode == "count") {
-            r.counts = backend.count(q, qo);
-        } else {
-            r.kinds = backend.pairs(q, qo);
-        }
-    });
+    r.seconds = timed_query(
+        backend.name(),
+        [&](const QueryOptions& qo) {
+            if (mode == "hits") {
+                r.hits = backend.hits(q, qo);
+            } else if (mode == "closest") {
+                r.hits = backend.closest(q, qo);
+            } else if (mode == "count") {
+                r.counts = backend.count(q, qo);
+            } else {
+                r.kinds = backend.pairs(q, qo);
+            }
+        },
+        accel, &r.stats);
     return r;
 }
 
@@ -173,7 +188,7 @@ void with_output(const CommonOptions& o, WriteFn&& write)
 void write_result(const Result& r, const Seg2DQuery& q, const CommonOptions& o)
 {
     with_output(o, [&](tools::CsvWriter& out) {
-        if (o.mode == "hits") {
+        if (o.mode == "hits" || o.mode == "closest") {
             tools::write_hits(out, r.hits);
         } else if (o.mode == "count") {
             tools::write_counts(out, r.counts, "a,hits");
@@ -238,21 +253,43 @@ void print_hits_by_kind(const char* label, const char* what, const std::vector<H
     std::fprintf(stderr, "\n");
 }
 
+double seconds_since(std::chrono::steady_clock::time_point t0)
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// --accel as for segtri (the broad phase is built inside the query: its
+// build time comes from QueryStats::build_seconds). --timing: one line per
+// phase, reading, the BVH's build (when there is one), the query (its time
+// includes the build), writing.
 int cmd_seg2d(const std::string& a_path, const std::string& b_path, const CommonOptions& o)
 {
+    auto t0 = std::chrono::steady_clock::now();
     std::vector<Segment2D> a = tools::read_segments2d(a_path);
     std::vector<Segment2D> b;
     if (!b_path.empty()) {
         b = tools::read_segments2d(b_path);
     }
+    const double read_seconds = seconds_since(t0);
     Seg2DQuery q = b_path.empty() ? Seg2DQuery::within(a, o.rays) : Seg2DQuery::between(a, b, o.rays);
     check_pair_limit(q.pair_count(), o.mode);
     Backends backends(o);
-    Result r = run_query(backends.seg2d(o.backend), q, o.mode);
+    Result r = run_query(backends.seg2d(o.backend), q, o.mode, accel_of(o.accel));
     if (o.timing) {
+        std::fprintf(stderr, "vkisect: read: %zu + %zu segments in %.3f s\n", a.size(), b.size(), read_seconds);
+        if (r.stats.build_seconds > 0) {
+            std::fprintf(stderr, "vkisect: %s (%s) build: BVH of %zu segments in %.3f s\n", o.backend.c_str(),
+                         backends.device_name(o.backend).c_str(), q.self ? a.size() : b.size(), r.stats.build_seconds);
+        }
         report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), r.seconds, o.mode);
     }
+    t0 = std::chrono::steady_clock::now();
     write_result(r, q, o);
+    if (o.timing) {
+        std::fprintf(stderr, "vkisect: write: %zu rows in %.3f s\n",
+                     o.mode == "count" ? r.counts.size() : (o.mode == "pairs" ? r.kinds.size() : r.hits.size()),
+                     seconds_since(t0));
+    }
     return 0;
 }
 
@@ -289,8 +326,8 @@ int cmd_demo2d(const CommonOptions& o, size_t uniform_n)
     if (!first) {
         return 1;
     }
-    if (o.mode == "hits") {
-        print_hits_by_kind("vkisect demo", "hits", first->hits);
+    if (o.mode == "hits" || o.mode == "closest") {
+        print_hits_by_kind("vkisect demo", o.mode == "hits" ? "hits" : "closest hits", first->hits);
     }
     if (!o.output.empty()) {
         write_result(*first, q, o);

@@ -26,6 +26,10 @@ struct QueryStats {
     // in seconds: device time, without the host's upload, recording, waiting
     // and read-back between submits.
     double device_seconds = 0;
+    // Host seconds the query spent building its broad phase (the BVH of a
+    // 2D query's B side, or of a 3D query's triangles, built for the query;
+    // 0 when it tested all pairs or queried a SegTriScene built before).
+    double build_seconds = 0;
 };
 
 // How a query finds its candidate pairs (the broad phase): SegTriBackend's

@@ -12,7 +12,7 @@
 //   triangles    Triangle3D:  9 floats, 36 bytes
 //   counts, any  uint32 per A element
 //   pairs        uint32 kind per pair, row-major |A| x |B|
-//   closest      SegTriHit, 64 bytes per segment (kind disjoint: no hit)
+//   closest      SegTriHit, 64 bytes per segment, or Hit2D, 44 bytes per A element (kind disjoint: no hit)
 //   hits         Hit2D (44 bytes) or SegTriHit (64 bytes) per hit
 //   hit counter  HitCounter, 32 bytes (see below)
 // Every BufferSpan offset must be a multiple of the device's
@@ -139,6 +139,9 @@ public:
     void segtri_closest(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan closest);
     void segtri_any(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan any);
     void seg2d_count(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan counts);
+    // 2D closest tests every pair (the broad phase is built on the host, for
+    // the host API's queries only); a self query takes every j != i.
+    void seg2d_closest(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan closest);
 
     // The 4-byte kind of every pair into `kinds`, row-major
     // |A| x |B| for the `max` counts (pairs past the element counts are left
