@@ -28,11 +28,15 @@ Seg2DQuery Seg2DQuery::within(std::span<const Segment2D> a, bool a_rays)
 
 bool seg2d_broad_phase_pays_off(std::string_view backend, uint64_t a_elements, uint64_t b_elements)
 {
-    // tools/bench/probes/accel_crossover.cpp --2d (BENCHMARKS.md).
+    // tools/bench/probes/seg2d_crossover.cpp (BENCHMARKS.md, "2D broad
+    // phase or all pairs"): the C++ traversal beat the C++ all-pairs loop
+    // from 16 segments of B on, but for 64 x 16; the all-pairs kernels on
+    // lavapipe, 16 to 32 A elements per invocation against each B element,
+    // stay ahead for many A elements against up to 256 of B.
     if (backend == "cpu") {
-        return b_elements >= 32;
+        return b_elements >= 64 || (b_elements >= 16 && a_elements >= 256);
     }
-    return b_elements >= 1024 || (b_elements >= 256 && a_elements <= 1024) || (b_elements >= 32 && a_elements <= 256);
+    return b_elements >= 1024 || (b_elements >= 16 && a_elements <= 4096);
 }
 
 uint64_t Seg2DQuery::pair_count() const

@@ -105,7 +105,9 @@ std::unique_ptr<Seg2DBackend> make_cpu_seg2d(unsigned threads = 0);
 // in a within() query) is expected to answer a_elements x b_elements on
 // `backend` ("gpu" or "cpu", Seg2DBackend::name) faster than testing every
 // pair: Accel::automatic's choice, from the crossover measured on lavapipe
-// and the C++ backend (BENCHMARKS.md, "2D broad phase or all pairs").
+// and the C++ backend (BENCHMARKS.md, "2D broad phase or all pairs"): on
+// the CPU backend from 64 segments of B, or from 16 with at least 256 of A;
+// on the GPU backend from 1024 of B, or from 16 with at most 4096 of A.
 bool seg2d_broad_phase_pays_off(std::string_view backend, uint64_t a_elements, uint64_t b_elements);
 
 } // namespace vkisect
