@@ -538,6 +538,7 @@ TEST_F(QueryStatsTest, GpuQueriesCountTheirSubmitsAndTimeThemOnTheDevice)
     QueryOptions options;
     options.stats = &stats;
     options.max_pairs_per_dispatch = q.pair_count() / 3; // several tiles, one submit each
+    options.accel = Accel::all_pairs;
     auto gpu = make_gpu_seg2d(context());
 
     auto t0 = std::chrono::steady_clock::now();
@@ -558,6 +559,16 @@ TEST_F(QueryStatsTest, GpuQueriesCountTheirSubmitsAndTimeThemOnTheDevice)
     EXPECT_EQ(2 * stats.dispatches, 3 * stats.submits);
     gpu->count(q, options);
     EXPECT_EQ(stats.submits, count_stats.submits);
+    EXPECT_EQ(stats.build_seconds, 0.0); // all pairs: no broad phase built
+
+    // The broad phase reports its build, and runs each chunk of A in one
+    // submit of one dispatch.
+    QueryOptions broad_phase = options;
+    broad_phase.accel = Accel::bvh;
+    EXPECT_EQ(gpu->count(q, broad_phase), counts);
+    EXPECT_GT(stats.build_seconds, 0.0);
+    EXPECT_EQ(stats.dispatches, stats.submits);
+    EXPECT_GE(stats.submits, 1u);
 
     std::vector<Segment3D> segments = tools::uniform_segments3d(500, 23);
     std::vector<Triangle3D> triangles = tools::uniform_triangles(500, 24);
