@@ -45,7 +45,7 @@ add_dependencies(test_cli vkisect_cli)
 # vkisect-view (built when GLFW and stb are found, tools/view): off-screen
 # screenshots of scenes with known hits checked pixel by pixel, bad input, no
 # display; and, when xvfb-run is installed, the window presenting 30 frames
-# under Xvfb (2D and 3D scenes).
+# under Xvfb (2D, 3D and visibility scenes).
 if(TARGET vkisect_view)
   vkisect_test(test_view TIMEOUT 600)
   target_link_libraries(test_view PRIVATE vkisect_view_geometry)
@@ -54,15 +54,17 @@ if(TARGET vkisect_view)
   add_dependencies(test_view vkisect_view)
   find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)
-    foreach(dimension 2d 3d)
+    foreach(scene 2d 3d visibility)
       set(args "")
-      if(dimension STREQUAL "3d")
+      if(scene STREQUAL "3d")
         set(args --3d)
+      elseif(scene STREQUAL "visibility")
+        set(args --visibility)
       endif()
-      add_test(NAME view_window_xvfb_${dimension}
+      add_test(NAME view_window_xvfb_${scene}
         COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DVIEWER=$<TARGET_FILE:vkisect_view> "-DARGS=${args}"
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/test_view_window.cmake)
-      set_tests_properties(view_window_xvfb_${dimension} PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 600)
+      set_tests_properties(view_window_xvfb_${scene} PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 600)
     endforeach()
   else()
     message(STATUS "vkisect-view: xvfb-run not found (Debian xvfb); the window tests view_window_xvfb_* are not registered")

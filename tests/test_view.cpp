@@ -1,14 +1,18 @@
 // vkisect-view without a window: off-screen screenshots of small scenes with
 // known intersections, checked pixel by pixel where the view transforms
 // (tools/view/fit_to_view.hpp, orbit_camera.hpp) put each hit, segment and
-// empty spot; the built-in scenes; bad files, bad usage and a missing
-// display. Run with the validation layer on: any message fails the viewer.
+// empty spot; closest hits only (2D rows of A cut at their first hit); the
+// built-in scenes, the visibility scene against a direct closest() query;
+// bad files, bad usage and a missing display. Run with the validation layer
+// on: any message fails the viewer.
 // (The window itself runs under Xvfb in test_view_window.cmake.)
+#include "gpu_fixture.hpp"
 #include "temp_dir_test.hpp"
 
 #include "fit_to_view.hpp"
 #include "orbit_camera.hpp"
 #include "palette.hpp"
+#include "view_scene.hpp"
 
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
@@ -19,6 +23,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -199,6 +204,142 @@ TEST_F(ViewScreenshot, RaysAreDrawnToTheViewsEdge)
     EXPECT_EQ(image.at(0, on_ray.y), palette::background) << "nothing behind the ray's origin";
 }
 
+// Rays from the origin: right, crossing B0 at x = 2 and then B1 at x = 4;
+// up, crossing B2 at y = 3; left, meeting nothing; down, touching B3's
+// endpoint (0, -2).
+const std::vector<Segment2D> rays_out = {{0, 0, 1, 0}, {0, 0, 0, 1}, {0, 0, -1, 0}, {0, 0, 0, -1}};
+const std::vector<Segment2D> walls = {{2, -1, 2, 1}, {4, -1, 4, 1}, {-1, 3, 1, 3}, {0, -2, 1, -2}};
+
+TEST_F(ViewScreenshot, ClosestHitsOnlyEndEachRayAtItsFirstHit)
+{
+    std::string a = file("a.csv", csv(rays_out));
+    std::string b = file("b.csv", csv(walls));
+    auto t = vkisect::view::fit_to_view(vkisect::view::bounds_of(rays_out, walls), width, height);
+    struct Expect {
+        const char* what;
+        double x, y;
+        Rgba8 closest_only, every_hit;
+    };
+    const Expect checks[] = {
+        {"right ray before its first hit", 1, 0, palette::segments_a, palette::segments_a},
+        {"right ray's closest hit", 2, 0, palette::hit_cross, palette::hit_cross},
+        {"right ray between its hits", 3, 0, palette::background, palette::segments_a},
+        {"right ray's second hit", 4, 0, palette::segments_b, palette::hit_cross},
+        {"up ray before its hit", 0, 1.5, palette::segments_a, palette::segments_a},
+        {"up ray's closest hit", 0, 3, palette::hit_cross, palette::hit_cross},
+        {"up ray past its hit", 0, 3.2, palette::background, palette::segments_a},
+        {"down ray before its hit", 0, -1, palette::segments_a, palette::segments_a},
+        {"down ray's closest hit, a touch", 0, -2, palette::hit_touch, palette::hit_touch},
+        {"left ray, no hit", -1.5, 0, palette::segments_a, palette::segments_a},
+    };
+    for (bool closest : {true, false}) {
+        SCOPED_TRACE(closest ? "--closest" : "every hit");
+        Outcome r;
+        Image image = screenshot("seg2d " + a + " " + b + " --rays" + (closest ? " --closest" : ""), &r);
+        ASSERT_EQ(image.width, width);
+        EXPECT_NE(r.out.find("vkisect-view: 4 hits\n"), std::string::npos) << r.out;
+        EXPECT_EQ(r.out.find("closest hits (of") != std::string::npos, closest) << r.out;
+        if (closest) {
+            EXPECT_NE(r.out.find("vkisect-view: 3 closest hits (of 4 rays)\n"), std::string::npos) << r.out;
+        }
+        for (const Expect& e : checks) {
+            Pixel p = pixel_of(t, e.x, e.y);
+            EXPECT_EQ(image.at(p.x, p.y), closest ? e.closest_only : e.every_hit)
+                << e.what << " at (" << e.x << ", " << e.y << ") = pixel (" << p.x << ", " << p.y << ")";
+        }
+        Pixel left = pixel_of(t, -1, 0);
+        EXPECT_EQ(image.at(0, left.y), palette::segments_a) << "the ray without a hit reaches the image's left edge";
+    }
+
+    // Clicking: the right ray's closest hit is printed; with closest hits
+    // only, nothing is drawn between its hits to pick.
+    Outcome r;
+    screenshot("seg2d " + a + " " + b + " --rays --closest --click " + std::to_string(t.pixel_x(1)) + "," +
+                   std::to_string(t.pixel_y(0)),
+               &r);
+    EXPECT_NE(r.out.find("A 0 (0, 0)-(1, 0) (ray): 2 hits, the closest B 0 at t = 2\n"
+                         "  A 0 x B 0: cross at (2, 0), t = 2, u = 0.5\n"
+                         "  A 0 x B 1: cross at (4, 0), t = 4, u = 0.5\n"),
+              std::string::npos)
+        << r.out;
+    std::string between = std::to_string(t.pixel_x(3)) + "," + std::to_string(t.pixel_y(0));
+    screenshot("seg2d " + a + " " + b + " --rays --closest --click " + between, &r);
+    EXPECT_NE(r.out.find("vkisect-view: no segment within 6 pixels"), std::string::npos) << r.out;
+    screenshot("seg2d " + a + " " + b + " --rays --click " + between, &r);
+    EXPECT_NE(r.out.find("A 0 (0, 0)-(1, 0) (ray): 2 hits\n"), std::string::npos) << r.out;
+}
+
+TEST_F(ViewScreenshot, VisibilitySceneMatchesTheClosestQuery)
+{
+    // The scene the viewer builds, and its closest hits from the library's
+    // GPU backend directly.
+    vkisect::view::ViewScene scene = vkisect::view::visibility_scene();
+    ASSERT_EQ(scene.a.size(), 720u);
+    ASSERT_TRUE(scene.rays);
+    ASSERT_FALSE(scene.self);
+    std::vector<vkisect::Hit2D> closest = vkisect::make_gpu_seg2d(vkisect::test::shared_context())
+                                              ->closest(vkisect::Seg2DQuery::between(scene.a, scene.b, true));
+    EXPECT_TRUE(vkisect::test::shared_context().validation_messages().empty());
+    ASSERT_GT(closest.size(), 600u) << "most rays meet a wall";
+    ASSERT_LT(closest.size(), 720u) << "some leave through the door or the window";
+
+    Outcome r;
+    Image image = screenshot("--visibility", &r);
+    ASSERT_EQ(image.width, width);
+    EXPECT_NE(r.out.find("built-in visibility scene: 720 rays"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("vkisect-view: " + std::to_string(closest.size()) + " closest hits (of 720 rays)\n"),
+              std::string::npos)
+        << r.out;
+
+    // Outside the room (the outline [0, 12] x [0, 9], 3 pixels off it) only
+    // the rays without a closest hit are drawn: every other ray ends on a
+    // wall inside.
+    auto t = vkisect::view::fit_to_view(vkisect::view::bounds_of(scene.a, scene.b), width, height);
+    std::vector<bool> hits_wall(scene.a.size(), false);
+    for (const vkisect::Hit2D& h : closest) {
+        hits_wall[h.a] = true;
+    }
+    auto near_escaping_ray = [&](double px, double py) {
+        for (size_t i = 0; i < scene.a.size(); ++i) {
+            if (hits_wall[i]) {
+                continue;
+            }
+            const Segment2D& s = scene.a[i];
+            double ox = t.pixel_x(s.x0), oy = t.pixel_y(s.y0);
+            double dx = t.pixel_x(s.x1) - ox, dy = t.pixel_y(s.y1) - oy;
+            double along = ((px - ox) * dx + (py - oy) * dy) / (dx * dx + dy * dy);
+            double cx = ox + std::max(along, 0.0) * dx - px, cy = oy + std::max(along, 0.0) * dy - py;
+            if (std::hypot(cx, cy) <= 1.5) {
+                return true;
+            }
+        }
+        return false;
+    };
+    const double margin = 3;
+    size_t outside_on_rays = 0, stray = 0, markers = 0;
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            Rgba8 c = image.at(x, y);
+            markers += c == palette::hit_cross ? 1 : 0;
+            double px = x + 0.5, py = y + 0.5;
+            bool outside = px < t.pixel_x(0) - margin || px > t.pixel_x(12) + margin || py > t.pixel_y(0) + margin ||
+                           py < t.pixel_y(9) - margin;
+            if (outside && c == palette::segments_a) {
+                if (near_escaping_ray(px, py)) {
+                    ++outside_on_rays;
+                } else if (++stray <= 5) {
+                    ADD_FAILURE() << "a ray drawn outside the room at pixel (" << x << ", " << y << ")";
+                }
+            }
+        }
+    }
+    EXPECT_EQ(stray, 0u);
+    EXPECT_GT(outside_on_rays, 100u) << "the rays through the door and the window reach the image's edge";
+    EXPECT_GT(markers, 100u) << "the closest hits' markers";
+    Pixel origin = pixel_of(t, scene.a[0].x0, scene.a[0].y0);
+    EXPECT_EQ(image.at(origin.x, origin.y), palette::segments_a) << "the viewpoint";
+}
+
 TEST_F(ViewScreenshot, ClickPrintsTheSegmentsHits)
 {
     std::string a = file("a.csv", csv(scene_a));
@@ -309,7 +450,8 @@ TEST_F(ViewScreenshot, BadFilesNameTheFileAndLine)
 TEST_F(ViewScreenshot, BadUsage)
 {
     std::string png = " --screenshot " + (dir_ / "x.png").string();
-    for (const char* args : {" --size 0x10", " --size 640", " --region 1,1,0,2", " --click 3", " --frames 3"}) {
+    for (const char* args : {" --size 0x10", " --size 640", " --region 1,1,0,2", " --click 3", " --frames 3",
+                             " --visibility --3d", " --visibility seg2d a.csv"}) {
         SCOPED_TRACE(args);
         Outcome r = run(std::string(args) + png);
         EXPECT_EQ(r.status, 2) << r.err;
@@ -325,8 +467,9 @@ TEST_F(ViewScreenshot, HelpListsTheKeys)
 {
     Outcome r = run("--help");
     EXPECT_EQ(r.status, 0);
-    for (const char* text : {"--screenshot", "--size", "seg2d", "segtri", "keys: 1-4 toggle layers", "H every hit",
-                             "R recompute", "Q or Esc quit", "click a segment"}) {
+    for (const char* text : {"--screenshot", "--size", "--visibility", "--closest", "seg2d", "segtri",
+                             "keys: 1-4 toggle layers", "H every hit or closest hits only", "R recompute",
+                             "Q or Esc quit", "click a segment"}) {
         EXPECT_NE(r.out.find(text), std::string::npos) << text << " in\n" << r.out;
     }
 }

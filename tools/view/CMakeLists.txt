@@ -8,11 +8,13 @@ if(NOT glfw3_FOUND OR NOT STB_INCLUDE_DIR)
   return()
 endif()
 
-# The view transforms (fit_to_view.hpp, orbit_camera.hpp) and the palette,
-# which tests/test_view.cpp uses to find where things are drawn.
-add_library(vkisect_view_geometry STATIC orbit_camera.cpp)
+# The view transforms (fit_to_view.hpp, orbit_camera.hpp), the palette and
+# the scenes (view_scene.hpp), which tests/test_view.cpp uses to find what is
+# drawn where.
+add_library(vkisect_view_geometry STATIC orbit_camera.cpp view_scene.cpp)
 target_include_directories(vkisect_view_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vkisect_view_geometry PUBLIC vkisect::vkisect glm::glm PRIVATE vkisect_build_flags)
+target_link_libraries(vkisect_view_geometry PUBLIC vkisect::vkisect vkisect_tools_common glm::glm
+                                            PRIVATE vkisect_build_flags)
 # glm's perspective() with Vulkan's clip depth range [0, 1].
 target_compile_definitions(vkisect_view_geometry PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE)
 
@@ -29,7 +31,6 @@ add_executable(vkisect_view
   screenshot.cpp
   swapchain.cpp
   viewer_device.cpp
-  view_scene.cpp
   vulkan_instance.cpp
   window_loop.cpp)
 set_target_properties(vkisect_view PROPERTIES OUTPUT_NAME vkisect-view RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -18,12 +18,13 @@ struct DrawSources {
     VkBuffer b = VK_NULL_HANDLE;
     uint32_t b_count = 0;
     bool self = true;
-    // 3D: Segment3D and Triangle3D arrays, and one SegTriHit per segment
-    // (kind disjoint: no hit).
+    // 3D: Segment3D and Triangle3D arrays.
     VkBuffer segments = VK_NULL_HANDLE;
     uint32_t segment_count = 0;
     VkBuffer triangles = VK_NULL_HANDLE;
     uint32_t triangle_count = 0;
+    // The closest hit of each 3D segment (SegTriHit) or row of A (Hit2D, once
+    // IntersectionPass computes it); kind disjoint: no hit.
     VkBuffer closest = VK_NULL_HANDLE;
     // Hit2D or SegTriHit records, and the vkisect::HitCounter whose
     // VkDrawIndirectCommand at byte offset 4 draws one vertex per stored hit.

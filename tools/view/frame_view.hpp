@@ -13,7 +13,10 @@ struct Layers {
     // 2D: segments A, segments B, overlap bands, hit markers.
     // 3D: mesh, mesh edges, segments, hit markers.
     std::array<bool, 4> on{true, true, true, true};
-    bool closest_only = false; // 3D: each segment's closest hit only, not every hit
+    // Each segment's closest hit only, not every hit (3D: the closest
+    // markers alone; 2D: the rows of A drawn up to their closest hit, its
+    // marker, no overlap bands).
+    bool closest_only = false;
 };
 
 // The name of layer `i` (0 to 3), as --help and the key messages say it.
@@ -31,13 +34,8 @@ struct DrawStyle {
     float marker_px = 11.0f;   // hit markers (3D: every hit)
     float closest_px = 13.0f;  // 3D closest-hit markers
 
-    static DrawStyle for_elements(uint64_t elements)
-    {
-        if (elements <= 2000) {
-            return {};
-        }
-        return {1.0f, 4.0f, 4.0f, 6.0f};
-    }
+    static DrawStyle crowded() { return {1.0f, 4.0f, 4.0f, 6.0f}; }
+    static DrawStyle for_elements(uint64_t elements) { return elements <= 2000 ? DrawStyle{} : crowded(); }
 };
 
 struct FrameView {

@@ -3,6 +3,7 @@
 #include "example_engine.hpp" // example::Engine::barrier
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 
 namespace vkisect::view {
@@ -28,8 +29,9 @@ constexpr uint32_t min_capacity = 1024;
 
 } // namespace
 
-IntersectionPass::IntersectionPass(ViewerDevice& device, vkisect::Context& context, const ViewScene& scene)
-    : device_(device), scene_(scene), recorder_(context)
+IntersectionPass::IntersectionPass(ViewerDevice& device, vkisect::Context& context, const ViewScene& scene,
+                                   bool closest_2d)
+    : device_(device), scene_(scene), recorder_(context), closest_wanted_(scene.three_d || closest_2d)
 {
     using Memory = GpuBuffer::Memory;
     struct Input {
@@ -42,7 +44,6 @@ IntersectionPass::IntersectionPass(ViewerDevice& device, vkisect::Context& conte
     if (scene.three_d) {
         inputs = {{&segments_, scene.segments.data(), scene.segments.size() * sizeof(Segment3D)},
                   {&triangles_, scene.triangles.data(), scene.triangles.size() * sizeof(Triangle3D)}};
-        closest_ = GpuBuffer(device, scene.segments.size() * sizeof(SegTriHit), output_usage, Memory::device_local);
         elements = scene.segments.size();
     } else {
         inputs = {{&a_, scene.a.data(), scene.a.size() * sizeof(Segment2D)}};
@@ -51,6 +52,12 @@ IntersectionPass::IntersectionPass(ViewerDevice& device, vkisect::Context& conte
         }
         elements = scene.a.size() + scene.b.size();
     }
+    // One closest record per row of A (3D: per segment), also in 2D before
+    // the closest query first runs: the 2D segments' draw binds it.
+    const VkDeviceSize closest_bytes = scene.three_d ? scene.segments.size() * sizeof(SegTriHit)
+                                                     : scene.a.size() * sizeof(Hit2D);
+    closest_ = GpuBuffer(device, closest_bytes, output_usage, Memory::device_local);
+    closest_readback_ = GpuBuffer(device, closest_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::host_visible);
     VkDeviceSize upload_bytes = 0;
     for (const Input& in : inputs) {
         upload_bytes += in.bytes;
@@ -113,6 +120,7 @@ void IntersectionPass::record(VkCommandBuffer cb)
         in.rays = scene_.rays;
         recorder_.segtri_hits(cb, in, hits, capacity_, counter);
         recorder_.segtri_closest(cb, in, {closest_.handle(), 0, closest_.size()});
+        closest_recorded_ = true;
     } else {
         Seg2DBuffers in;
         in.a = {a_.handle(), 0, a_.size()};
@@ -124,6 +132,10 @@ void IntersectionPass::record(VkCommandBuffer cb)
         }
         in.a_rays = scene_.rays;
         recorder_.seg2d_hits(cb, in, hits, capacity_, counter);
+        if (closest_wanted_ && !scene_.a.empty()) {
+            recorder_.seg2d_closest(cb, in, {closest_.handle(), 0, closest_.size()});
+            closest_recorded_ = true;
+        }
     }
 
     // After vkisect: its writes visible to the copies and to the frames.
@@ -133,6 +145,10 @@ void IntersectionPass::record(VkCommandBuffer cb)
     vkCmdCopyBuffer(cb, counter_.handle(), overlap_draw_.handle(), 1, &instances);
     VkBufferCopy whole{0, 0, sizeof(HitCounter)};
     vkCmdCopyBuffer(cb, counter_.handle(), counter_readback_.handle(), 1, &whole);
+    if (closest_recorded_ && closest_.size() != 0) {
+        VkBufferCopy records{0, 0, closest_.size()};
+        vkCmdCopyBuffer(cb, closest_.handle(), closest_readback_.handle(), 1, &records);
+    }
     Engine::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                     VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_HOST_BIT,
                     VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_HOST_READ_BIT);
@@ -149,6 +165,21 @@ IntersectionPass::Outcome IntersectionPass::finish()
     o.hits = c.hits;
     o.stored = std::min(c.hits, capacity_);
     o.capacity = capacity_;
+    o.elements = uint32_t(scene_.three_d ? scene_.segments.size() : scene_.a.size());
+    if (closest_recorded_) {
+        // Both records hold their kind at byte 8: 0 (disjoint) for no hit.
+        static_assert(offsetof(Hit2D, kind) == 8 && offsetof(SegTriHit, kind) == 8);
+        const auto* records = static_cast<const unsigned char*>(closest_readback_.mapped());
+        const size_t stride = record_bytes();
+        uint32_t with_hit = 0;
+        for (uint32_t i = 0; i < o.elements; ++i) {
+            uint32_t kind = 0;
+            std::memcpy(&kind, records + i * stride + offsetof(Hit2D, kind), sizeof kind);
+            with_hit += kind != 0 ? 1 : 0;
+        }
+        o.closest = with_hit;
+        closest_recorded_ = false;
+    }
     stored_ = o.stored;
     if (c.hits > capacity_) {
         uint32_t wanted = std::min(c.hits, max_capacity());
@@ -223,7 +254,12 @@ std::vector<SegTriHit> IntersectionPass::read_hits_3d()
     return as_records<SegTriHit>(read_back(hits_.handle(), uint64_t(stored_) * sizeof(SegTriHit)));
 }
 
-std::vector<SegTriHit> IntersectionPass::read_closest()
+std::vector<Hit2D> IntersectionPass::read_closest_2d()
+{
+    return as_records<Hit2D>(read_back(closest_.handle(), scene_.a.size() * sizeof(Hit2D)));
+}
+
+std::vector<SegTriHit> IntersectionPass::read_closest_3d()
 {
     return as_records<SegTriHit>(read_back(closest_.handle(), scene_.segments.size() * sizeof(SegTriHit)));
 }

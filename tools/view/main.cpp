@@ -2,9 +2,10 @@
 // vkisect on the GPU and drawn from its buffers on the same device.
 //
 //   vkisect-view [--3d] [--rays]                          the built-in 2D (or 3D) scene
+//   vkisect-view --visibility                             the built-in 2D ray-casting scene
 //   vkisect-view seg2d A.csv [B.csv] [--rays]
 //   vkisect-view segtri SEGS.csv MESH.obj|TRIS.csv [--rays]
-//   options: --screenshot OUT.png [--size WxH] | --frames N, --device NAME, --validation, --verbose
+//   options: --closest, --screenshot OUT.png [--size WxH] | --frames N, --device NAME, --validation, --verbose
 //
 // Exit status 0 on success, 1 on an error (a bad file: its name and line; no
 // display; a validation message), 2 on bad usage.
@@ -75,16 +76,24 @@ int main(int argc, char** argv)
 {
     CLI::App app{"vkisect-view: segments, triangles and their intersections, computed by vkisect on the GPU and "
                  "drawn from its buffers on the same Vulkan device"};
-    app.footer(std::string("Without seg2d or segtri: the built-in 2D scene (the CLI demo's), or with --3d a lattice "
-                           "cube crossed by segments.\nIn the window, ") +
+    app.footer(std::string("Without seg2d or segtri: the built-in 2D scene (the CLI demo's), with --3d a lattice "
+                           "cube crossed by segments, or with --visibility 720 rays from one point cast against the "
+                           "walls of a room (closest hits only).\nIn the window, ") +
                key_help + ".\n");
     app.fallthrough();
 
     ViewOptions options;
     bool three_d = false;
+    bool visibility = false;
     bool rays = false;
     std::string screenshot, size_text, region_text, click_text, device;
     app.add_flag("--3d", three_d, "the built-in 3D scene instead of the 2D one");
+    app.add_flag("--visibility", visibility,
+                 "the built-in 2D visibility scene: rays from one point against the walls of a room, each drawn up to "
+                 "the first wall it meets");
+    app.add_flag("--closest", options.closest_only,
+                 "start with closest hits only (key H): each segment's or ray's first hit (2D: the rows of A drawn up "
+                 "to it, rays that hit nothing to the view's edge)");
     app.add_flag("--rays", rays, "rows of A (2D) or the segments (3D) are rays: origin, then a point on the ray");
     app.add_option("--screenshot", screenshot, "render one frame off-screen (no window, no display) into this PNG");
     app.add_option("--size", size_text, "the screenshot's (or the window's first) size WxH, default 1024x768");
@@ -141,11 +150,20 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "vkisect-view: --3d picks the built-in 3D scene; it takes no files\n");
         return 2;
     }
+    if (visibility && (three_d || seg2d->parsed() || segtri->parsed())) {
+        std::fprintf(stderr, "vkisect-view: --visibility picks the built-in visibility scene; it takes no files "
+                             "and no --3d\n");
+        return 2;
+    }
+    if (visibility) {
+        options.closest_only = true;
+    }
 
     try {
         ViewScene scene = seg2d->parsed()    ? load_seg2d_scene(a_path, b_path, rays)
                           : segtri->parsed() ? load_segtri_scene(segments_path, mesh_path, rays)
                           : three_d          ? default_scene_3d(rays)
+                          : visibility       ? visibility_scene()
                                              : default_scene_2d(rays);
         return options.screenshot ? run_screenshot(options, scene) : run_window(options, scene);
     } catch (const std::exception& e) {

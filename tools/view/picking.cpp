@@ -58,7 +58,8 @@ std::string point(double x, double y)
 } // namespace
 
 std::optional<PickedSegment> pick_segment(const ViewScene& scene, const glm::mat4& world_to_clip, uint32_t width,
-                                          uint32_t height, float ray_reach, double x, double y)
+                                          uint32_t height, float ray_reach, double x, double y,
+                                          std::span<const Hit2D> closest_2d)
 {
     std::optional<PickedSegment> best;
     double best_px = pick_radius_px;
@@ -88,7 +89,11 @@ std::optional<PickedSegment> pick_segment(const ViewScene& scene, const glm::mat
     } else {
         for (uint32_t i = 0; i < scene.a.size(); ++i) {
             const Segment2D& s = scene.a[i];
-            consider({false, i}, {s.x0, s.y0, 0}, {s.x1, s.y1, 0}, scene.rays);
+            if (i < closest_2d.size() && is_hit(closest_2d[i].kind)) {
+                consider({false, i}, {s.x0, s.y0, 0}, {closest_2d[i].x, closest_2d[i].y, 0}, false);
+            } else {
+                consider({false, i}, {s.x0, s.y0, 0}, {s.x1, s.y1, 0}, scene.rays);
+            }
         }
         for (uint32_t i = 0; i < scene.b.size(); ++i) {
             const Segment2D& s = scene.b[i];
@@ -98,7 +103,8 @@ std::optional<PickedSegment> pick_segment(const ViewScene& scene, const glm::mat
     return best;
 }
 
-void print_hits(std::FILE* out, const ViewScene& scene, PickedSegment picked, const std::vector<Hit2D>& hits)
+void print_hits(std::FILE* out, const ViewScene& scene, PickedSegment picked, const std::vector<Hit2D>& hits,
+                const Hit2D* closest)
 {
     const char* a_name = "A";
     const char* b_name = scene.self ? "A" : "B";
@@ -112,9 +118,13 @@ void print_hits(std::FILE* out, const ViewScene& scene, PickedSegment picked, co
     }
     std::sort(mine.begin(), mine.end(), [](const Hit2D& p, const Hit2D& q) { return p.a != q.a ? p.a < q.a : p.b < q.b; });
     const Segment2D& s = picked.in_b ? scene.b[picked.index] : scene.a[picked.index];
-    std::fprintf(out, "%s %u %s-%s%s: %zu hit%s\n", picked.in_b ? b_name : a_name, picked.index,
+    std::fprintf(out, "%s %u %s-%s%s: %zu hit%s", picked.in_b ? b_name : a_name, picked.index,
                  point(s.x0, s.y0).c_str(), point(s.x1, s.y1).c_str(), scene.rays && !picked.in_b ? " (ray)" : "",
                  mine.size(), mine.size() == 1 ? "" : "s");
+    if (closest != nullptr && !picked.in_b && is_hit(closest->kind)) {
+        std::fprintf(out, ", the closest %s %u at t = %g", b_name, closest->b, closest->t);
+    }
+    std::fprintf(out, "\n");
     for (const Hit2D& h : mine) {
         std::string kind(to_string(h.kind));
         if (h.kind == Kind2D::overlap) {

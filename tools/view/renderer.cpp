@@ -42,6 +42,7 @@ static_assert(sizeof(DrawConstants) == 116, "push constants: shaders/view_common
 
 constexpr uint32_t flag_rays = 1;
 constexpr uint32_t flag_edges = 2;
+constexpr uint32_t flag_to_closest = 4;
 uint32_t only_kind(uint32_t kind) { return kind << 8; }
 
 glm::vec4 rgba(Rgba8 c) { return glm::vec4(c.r, c.g, c.b, c.a) / 255.0f; }
@@ -130,10 +131,13 @@ Renderer::Renderer(const ViewerDevice& device, VkFormat colour_format, VkImageLa
     set_info.pBindings = &binding;
     check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout_), "vkCreateDescriptorSetLayout");
     VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
+    // Set 0: what a draw reads; set 1: the closest records, which the 2D
+    // segments read to end each row of A at its closest hit.
+    const VkDescriptorSetLayout set_layouts[2] = {set_layout_, set_layout_};
     VkPipelineLayoutCreateInfo layout_info{};
     layout_info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-    layout_info.setLayoutCount = 1;
-    layout_info.pSetLayouts = &set_layout_;
+    layout_info.setLayoutCount = 2;
+    layout_info.pSetLayouts = set_layouts;
     layout_info.pushConstantRangeCount = 1;
     layout_info.pPushConstantRanges = &push;
     check(vkCreatePipelineLayout(device_, &layout_info, nullptr, &layout_), "vkCreatePipelineLayout");
@@ -320,7 +324,9 @@ void Renderer::record(VkCommandBuffer cb, VkFramebuffer framebuffer, VkExtent2D 
                         flags,
                         view.ray_reach};
         vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[p]);
-        vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &sets_[s], 0, nullptr);
+        const VkDescriptorSet bound[2] = {sets_[s], sets_[set_closest]};
+        vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, p == segments_2d ? 2 : 1, bound, 0,
+                                nullptr);
         vkCmdPushConstants(cb, layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof c, &c);
     };
     const DrawSources& src = sources_;
@@ -329,26 +335,34 @@ void Renderer::record(VkCommandBuffer cb, VkFramebuffer framebuffer, VkExtent2D 
     const VkDeviceSize counter_draw = offsetof(HitCounter, vertex_count); // the counter's VkDrawIndirectCommand
     const uint32_t draw_stride = sizeof(VkDrawIndirectCommand);
     if (!src.three_d) {
+        // Closest hits only: A's rows end at their closest hit, whose
+        // markers (one record per row) replace every hit's.
+        const bool closest = on.closest_only;
         if (on.on[0] && src.a_count > 0) {
             use(segments_2d, set_a, palette::segments_a, palette::segments_a, style.line_px,
-                src.rays ? flag_rays : 0u);
+                (src.rays ? flag_rays : 0u) | (closest ? flag_to_closest : 0u));
             vkCmdDraw(cb, 6 * src.a_count, 1, 0, 0);
         }
         if (on.on[1] && !src.self && src.b_count > 0) {
             use(segments_2d, set_b, palette::segments_b, palette::segments_b, style.line_px, 0u);
             vkCmdDraw(cb, 6 * src.b_count, 1, 0, 0);
         }
-        if (on.on[2]) {
+        if (on.on[2] && !closest) {
             use(overlaps_2d, set_hits, palette::overlap_band, palette::overlap_band, style.overlap_px, 0u);
             vkCmdDrawIndirect(cb, src.overlap_draw, 0, 1, draw_stride);
         }
-        if (on.on[3]) {
+        if (on.on[3] && (!closest || src.a_count > 0)) {
             const std::pair<Kind2D, Rgba8> kinds[] = {
                 {Kind2D::cross, palette::hit_cross}, {Kind2D::touch, palette::hit_touch},
                 {Kind2D::overlap, palette::hit_overlap}};
             for (auto [kind, colour] : kinds) {
-                use(hits_2d, set_hits, colour, palette::marker_rim, style.marker_px, only_kind(uint32_t(kind)));
-                vkCmdDrawIndirect(cb, src.hit_counter, counter_draw, 1, draw_stride);
+                use(hits_2d, closest ? set_closest : set_hits, colour, palette::marker_rim, style.marker_px,
+                    only_kind(uint32_t(kind)));
+                if (closest) {
+                    vkCmdDraw(cb, src.a_count, 1, 0, 0);
+                } else {
+                    vkCmdDrawIndirect(cb, src.hit_counter, counter_draw, 1, draw_stride);
+                }
             }
         }
     } else {

@@ -8,7 +8,9 @@
 // screen-space quads, the mesh flat-shaded with edges, hit markers as point
 // sprites drawn with vkCmdDrawIndirect from the HitCounter (byte offset 4:
 // one vertex per stored hit), 2D overlap bands instanced from the overlap
-// draw command, 3D closest hits one vertex per segment.
+// draw command, closest hits one vertex per segment (3D) or row of A (2D,
+// whose rows then end at that hit: the segments' vertex shader reads the
+// closest records too).
 #pragma once
 
 #include "draw_sources.hpp"

@@ -26,7 +26,7 @@ void report_start(const ViewOptions& options, const ViewScene& scene, const View
     std::fflush(stdout);
 }
 
-void report_hits(const IntersectionPass::Outcome& outcome)
+void report_hits(const IntersectionPass::Outcome& outcome, const ViewScene& scene)
 {
     if (outcome.grown) {
         std::printf("vkisect-view: %u hits, more than the hits buffer's room for %u: computing again with room for "
@@ -38,21 +38,33 @@ void report_hits(const IntersectionPass::Outcome& outcome)
     } else {
         std::printf("vkisect-view: %u hits\n", outcome.hits);
     }
+    if (outcome.closest && !outcome.grown) {
+        std::printf("vkisect-view: %u closest hits (of %u %s)\n", *outcome.closest, outcome.elements,
+                    scene.rays ? "rays" : "segments");
+    }
     std::fflush(stdout);
 }
 
 void report_click(const ViewScene& scene, const SceneView& view, IntersectionPass& pass, double x, double y)
 {
     FrameView f = view.frame();
+    // 2D: the closest hits when computed; with closest hits only, the rows
+    // of A are picked as drawn, up to them.
+    std::vector<Hit2D> closest_2d;
+    if (!scene.three_d && pass.computes_closest()) {
+        closest_2d = pass.read_closest_2d();
+    }
     std::optional<PickedSegment> picked =
-        pick_segment(scene, f.world_to_clip, view.extent().width, view.extent().height, f.ray_reach, x, y);
+        pick_segment(scene, f.world_to_clip, view.extent().width, view.extent().height, f.ray_reach, x, y,
+                     f.layers.closest_only ? std::span<const Hit2D>(closest_2d) : std::span<const Hit2D>());
     if (!picked) {
         std::printf("vkisect-view: no segment within %g pixels of (%g, %g)\n", pick_radius_px, x, y);
     } else if (scene.three_d) {
-        std::vector<SegTriHit> closest = pass.read_closest();
+        std::vector<SegTriHit> closest = pass.read_closest_3d();
         print_hits(stdout, scene, picked->index, pass.read_hits_3d(), closest[picked->index]);
     } else {
-        print_hits(stdout, scene, *picked, pass.read_hits_2d());
+        const Hit2D* closest = !picked->in_b && !closest_2d.empty() ? &closest_2d[picked->index] : nullptr;
+        print_hits(stdout, scene, *picked, pass.read_hits_2d(), closest);
     }
     std::fflush(stdout);
 }

@@ -19,10 +19,14 @@ bool validation_wanted(const ViewOptions& options);
 void report_start(const ViewOptions& options, const ViewScene& scene, const ViewerDevice& device,
                   const SceneView& view);
 // "vkisect-view: N hits", or that they did not fit: computed again with
-// more room, or (past the device's largest storage buffer) only some drawn.
-void report_hits(const IntersectionPass::Outcome& outcome);
+// more room, or (past the device's largest storage buffer) only some drawn;
+// then, when the closest query ran (and the hits fit),
+// "vkisect-view: M closest hits (of K rays)" (or "segments"): the rows of A
+// (3D: segments) that hit anything.
+void report_hits(const IntersectionPass::Outcome& outcome, const ViewScene& scene);
 // The hits of the segment drawn nearest pixel (x, y) of `view`'s frame on
-// stdout (picking.hpp), or that there is none; reads the hits back.
+// stdout (picking.hpp), or that there is none; reads the hits back (and
+// the closest hits, when computed).
 void report_click(const ViewScene& scene, const SceneView& view, IntersectionPass& pass, double x, double y);
 // 0, or 1 (with a line on stderr) when the validation layer reported anything.
 int exit_status(const VulkanInstance& instance);

@@ -19,12 +19,16 @@ namespace vkisect::view {
 
 class SceneView {
 public:
-    // `region`: the world rectangle a 2D fit shows (default: the scene's bounds).
-    SceneView(const ViewScene& scene, VkExtent2D extent, std::optional<Bounds2D> region = std::nullopt)
+    // `region`: the world rectangle a 2D fit shows (default: the scene's
+    // bounds); `closest_only`: start with closest hits only (key H).
+    SceneView(const ViewScene& scene, VkExtent2D extent, std::optional<Bounds2D> region = std::nullopt,
+              bool closest_only = false)
         : scene_(scene), region_(region)
     {
-        style_ = DrawStyle::for_elements(scene.three_d ? scene.segments.size() + scene.triangles.size()
-                                                       : scene.a.size() + scene.b.size());
+        layers_.closest_only = closest_only;
+        style_ = scene.crowded ? DrawStyle::crowded()
+                                : DrawStyle::for_elements(scene.three_d ? scene.segments.size() + scene.triangles.size()
+                                                                        : scene.a.size() + scene.b.size());
         fit(extent);
     }
 

@@ -14,10 +14,10 @@ int run_screenshot(const ViewOptions& options, const ViewScene& scene)
     {
         ViewerDevice device(instance, VK_NULL_HANDLE, options.device);
         vkisect::Context context(device.lend());
-        IntersectionPass pass(device, context, scene);
+        IntersectionPass pass(device, context, scene, options.closest_only);
         Renderer renderer(device, OffscreenFrame::colour_format, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         OffscreenFrame target(device, renderer, options.size);
-        SceneView view(scene, options.size, options.region);
+        SceneView view(scene, options.size, options.region, options.closest_only);
         report_start(options, scene, device, view);
         // One submit: the queries, the frame drawn from their buffers, the
         // image's copy to the host. Again when the hits did not fit.
@@ -29,7 +29,7 @@ int run_screenshot(const ViewOptions& options, const ViewScene& scene)
             target.record_readback(cb);
             device.submit_and_wait(cb);
             IntersectionPass::Outcome outcome = pass.finish();
-            report_hits(outcome);
+            report_hits(outcome, scene);
             if (!outcome.grown) {
                 break;
             }

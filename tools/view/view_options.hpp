@@ -30,11 +30,15 @@ struct ViewOptions {
     bool validation = false;
     // Print the device, the 2D view transform and each query's counts.
     bool verbose = false;
+    // Start with closest hits only (key H): each segment's or ray's first
+    // hit, 2D rows of A drawn up to it (--closest, and the visibility scene).
+    bool closest_only = false;
 };
 
 inline constexpr const char* key_help =
     "keys: 1-4 toggle layers (2D: segments A, segments B, overlap bands, hit markers; 3D: mesh, mesh edges, "
-    "segments, hit markers), H every hit or closest hits only (3D), R recompute, F fit the view, Q or Esc quit; "
+    "segments, hit markers), H every hit or closest hits only (2D: each row of A drawn up to its first hit), "
+    "R recompute, F fit the view, Q or Esc quit; "
     "click a segment to print its hits; drag: pan (2D) or rotate (3D); right-drag: pan; wheel: zoom";
 
 } // namespace vkisect::view

@@ -5,13 +5,24 @@
 #include "scenes.hpp"
 #include "scenes3d.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace vkisect::view {
 
 namespace {
 
 std::string rows_as(bool rays) { return rays ? " (rays)" : ""; }
+
+// Distance from (px, py) to the segment s.
+double distance_to(const Segment2D& s, double px, double py)
+{
+    double dx = s.x1 - s.x0, dy = s.y1 - s.y0;
+    double len2 = dx * dx + dy * dy;
+    double t = len2 > 0 ? std::clamp(((px - s.x0) * dx + (py - s.y0) * dy) / len2, 0.0, 1.0) : 0.0;
+    return std::hypot(px - (s.x0 + t * dx), py - (s.y0 + t * dy));
+}
 
 } // namespace
 
@@ -49,6 +60,48 @@ ViewScene default_scene_2d(bool rays)
     s.a = tools::default_scene();
     s.description = "built-in scene: " + std::to_string(s.a.size()) + " segments" + rows_as(rays) +
                     " (uniform, clustered, integer lattice cases) against themselves";
+    return s;
+}
+
+ViewScene visibility_scene()
+{
+    const float w = 12, h = 9;            // the room
+    const float ox = 4.6f, oy = 3.9f;     // the viewpoint
+    const int ray_count = 720;
+    const int piece_count = 30;
+    const float piece_length = 1.2f;
+    ViewScene s;
+    s.rays = true;
+    s.self = false;
+    s.crowded = true;
+    // The outline, with a door from x = 6.5 to 8 in the bottom wall and a
+    // window from y = 5 to 6.2 in the right one.
+    s.b = {{0, 0, 6.5f, 0}, {8, 0, w, 0}, {w, 0, w, 5}, {w, 6.2f, w, h}, {w, h, 0, h}, {0, h, 0, 0}};
+    // The pieces: a map of fixed-length segments, its unit square stretched
+    // over [1, 11] x [1, 8] (the midpoints; each piece keeps its angle and
+    // is scaled to piece_length).
+    const float scale = piece_length / 0.1f;
+    for (const Segment2D& p : tools::fixed_length_segments(4 * piece_count, 7, 0.1f)) {
+        float mx = 1 + 10 * 0.5f * (p.x0 + p.x1), my = 1 + 7 * 0.5f * (p.y0 + p.y1);
+        float hx = 0.5f * scale * (p.x1 - p.x0), hy = 0.5f * scale * (p.y1 - p.y0);
+        Segment2D piece{mx - hx, my - hy, mx + hx, my + hy};
+        if (distance_to(piece, ox, oy) >= 0.5) {
+            s.b.push_back(piece);
+        }
+        if (s.b.size() == 6 + piece_count) {
+            break;
+        }
+    }
+    for (int i = 0; i < ray_count; ++i) {
+        double angle = 2 * 3.14159265358979323846 * i / ray_count;
+        s.a.push_back({ox, oy, ox + float(std::cos(angle)), oy + float(std::sin(angle))});
+    }
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "built-in visibility scene: %zu rays from (%g, %g) against %zu walls (a room with a door and a "
+                  "window, %zu wall pieces)",
+                  s.a.size(), ox, oy, s.b.size(), s.b.size() - 6);
+    s.description = text;
     return s;
 }
 

@@ -85,13 +85,13 @@ int run_window(const ViewOptions& options, const ViewScene& scene)
                       "vkisect-view: " + scene.description);
         ViewerDevice device(instance, window.surface(), options.device);
         vkisect::Context context(device.lend());
-        IntersectionPass pass(device, context, scene);
+        IntersectionPass pass(device, context, scene, options.closest_only);
         VkSurfaceFormatKHR format = Swapchain::choose_format(device, window.surface());
         Renderer renderer(device, format.format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
         renderer.bind(pass.sources());
         Swapchain swapchain(device, window.surface(), format, renderer, window.framebuffer_size());
         FrameSlots slots(device);
-        SceneView view(scene, swapchain.extent(), options.region);
+        SceneView view(scene, swapchain.extent(), options.region, options.closest_only);
         report_start(options, scene, device, view);
         std::printf("%s\n", key_help);
         std::fflush(stdout);
@@ -110,9 +110,16 @@ int run_window(const ViewOptions& options, const ViewScene& scene)
                     window.close();
                 } else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_4) {
                     toggle(view, scene, key - GLFW_KEY_1);
-                } else if (key == GLFW_KEY_H && scene.three_d) {
-                    view.layers().closest_only = !view.layers().closest_only;
-                    std::printf("vkisect-view: %s\n", view.layers().closest_only ? "closest hits only" : "every hit");
+                } else if (key == GLFW_KEY_H) {
+                    bool& closest_only = view.layers().closest_only;
+                    closest_only = !closest_only;
+                    if (closest_only && !pass.computes_closest()) {
+                        // 2D computes the closest hits once they are first
+                        // wanted, in the frame that first draws them.
+                        pass.compute_closest();
+                        compute_due = true;
+                    }
+                    std::printf("vkisect-view: %s\n", closest_only ? "closest hits only" : "every hit");
                 } else if (key == GLFW_KEY_R) {
                     compute_due = true;
                 } else if (key == GLFW_KEY_F) {
@@ -134,7 +141,7 @@ int run_window(const ViewOptions& options, const ViewScene& scene)
                 device.wait_idle();
                 IntersectionPass::Outcome outcome = pass.finish();
                 in_flight = false;
-                report_hits(outcome);
+                report_hits(outcome, scene);
                 if (outcome.grown) {
                     renderer.bind(pass.sources());
                     compute_due = true;
@@ -206,7 +213,7 @@ int run_window(const ViewOptions& options, const ViewScene& scene)
         }
         device.wait_idle();
         if (in_flight) {
-            report_hits(pass.finish());
+            report_hits(pass.finish(), scene);
         }
         std::printf("vkisect-view: presented %u frames\n", presented);
     }

@@ -14,7 +14,7 @@ layout(std430, set = 0, binding = 0) readonly buffer Hits { uint w[]; };
 #ifdef VIEW_3D
 const uint record_words = 16u;
 #else
-const uint record_words = 11u;
+const uint record_words = hit2d_words;
 #endif
 
 void main()

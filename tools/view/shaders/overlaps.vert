@@ -12,7 +12,7 @@ const uint kind_overlap = 5u;
 
 void main()
 {
-    uint base = uint(gl_InstanceIndex) * 11u;
+    uint base = uint(gl_InstanceIndex) * hit2d_words;
     if (w[base + 2u] != kind_overlap) {
         gl_Position = culled;
         return;

@@ -3,10 +3,15 @@
 // Segments (or rays) as lines draw.size_px wide: six vertices per segment,
 // read from vkisect's input layout (VIEW_3D: Segment3D, 6 floats; else
 // Segment2D, 4 floats). A 2D ray is drawn past the view's edge; a 3D ray
-// draw.ray_reach far.
+// draw.ray_reach far. With FLAG_TO_CLOSEST, a 2D segment or ray with a
+// closest hit (its Hit2D record in set 1, kind not disjoint) ends there
+// (an overlap: where the shared part starts).
 #include "view_common.glsl"
 
 layout(std430, set = 0, binding = 0) readonly buffer Segments { float v[]; };
+#ifndef VIEW_3D
+layout(std430, set = 1, binding = 0) readonly buffer Closest { uint c[]; };
+#endif
 
 // The parameter past 1 where the 2D clip-space line a + t (b - a) is beyond
 // the view's edge (|x| or |y| = 1.5); 1 for a zero direction.
@@ -40,7 +45,10 @@ void main()
     uint k = 4u * seg;
     vec4 a = draw.world_to_clip * vec4(v[k], v[k + 1u], 0.0, 1.0);
     vec4 b = draw.world_to_clip * vec4(v[k + 2u], v[k + 3u], 0.0, 1.0);
-    if (ray) {
+    uint hit = seg * hit2d_words;
+    if ((draw.flags & FLAG_TO_CLOSEST) != 0u && c[hit + 2u] != 0u) {
+        b = draw.world_to_clip * vec4(uintBitsToFloat(c[hit + 5u]), uintBitsToFloat(c[hit + 6u]), 0.0, 1.0);
+    } else if (ray) {
         b = a + (b - a) * past_view_edge(a.xy, b.xy);
     }
 #endif

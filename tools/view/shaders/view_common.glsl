@@ -14,6 +14,11 @@ layout(push_constant) uniform DrawConstants {
 
 const uint FLAG_RAYS = 1u;  // segments are rays: origin, then a point giving the direction
 const uint FLAG_EDGES = 2u; // mesh: darken the triangles' edges
+const uint FLAG_TO_CLOSEST = 4u; // 2D segments: end at their closest hit (set 1), if any
+
+// vkisect's Hit2D record: 11 words, the kind at word 2, the point (x, y) at
+// words 5 and 6, (x_end, y_end) at words 9 and 10.
+const uint hit2d_words = 11u;
 
 uint kind_filter() { return (draw.flags >> 8) & 0xffu; }
 
