@@ -1,6 +1,7 @@
 add_library(vkisect
   src/bvh_build.cpp
   src/bvh_gpu.cpp
+  src/lbvh_build.cpp
   src/context.cpp
   src/error.cpp
   src/gpu_buffer.cpp
@@ -97,4 +98,10 @@ foreach(mode IN ITEMS GATHER LEVEL)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/bvh_refit.comp NAME bvh_refit_${lower}_spv
                        DEFINES BVH_REFIT_MODE_${mode})
+endforeach()
+# The scene's BVH built on the device (an LBVH).
+foreach(mode IN ITEMS BOUNDS MORTON SORT_COUNT SORT_SCAN SORT_SCATTER HIERARCHY LEAVES BOX_LEVEL FIT)
+  string(TOLOWER ${mode} lower)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/lbvh_build.comp NAME lbvh_${lower}_spv
+                       DEFINES LBVH_MODE_${mode})
 endforeach()

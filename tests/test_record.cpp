@@ -439,65 +439,70 @@ void move_vertices(IndexedSphere& m, float phase)
 // mesh, and the recorded ones stop at the count in the engine's buffer.
 TEST_F(RecordTest, SceneRefitFromTheEngineMeshAndRecordedQueriesEqualAllPairs)
 {
-    IndexedSphere mesh = indexed(tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f));
-    ASSERT_LT(mesh.vertex_count(), mesh.indices.size() / 3); // shared vertices
-    auto scene = make_gpu_scene(context(), IndexedMesh{mesh.vertices, 16, mesh.indices});
-    auto gpu = make_gpu_segtri(context());
-    QueryOptions all_pairs;
-    all_pairs.accel = Accel::all_pairs;
-    const std::vector<Segment3D> s = tools::sphere_workload_segments(700, 91, 0.5f);
-    const uint32_t counted = 650; // the engine's count of segments this frame
-    GpuBuffer vertices = buffer_of<float>(mesh.vertices);
-    GpuBuffer indices = buffer_of<uint32_t>(mesh.indices);
-    GpuBuffer segments = buffer_of<Segment3D>(s);
-    GpuBuffer count = buffer_of<uint32_t>(std::vector<uint32_t>{counted});
-    for (float phase : {0.0f, 0.7f, 2.0f}) {
-        SCOPED_TRACE(phase);
-        if (phase != 0.0f) {
-            move_vertices(mesh, phase);
-            std::memcpy(vertices.data(), mesh.vertices.data(), mesh.vertices.size() * sizeof(float));
-        }
-        const std::vector<Triangle3D> t = triangles_of(mesh);
-        GpuBuffer closest = filled(s.size() * sizeof(SegTriHit), 0xab);
-        GpuBuffer counts = filled(s.size() * sizeof(uint32_t), 0xab);
-        GpuBuffer any = filled(s.size() * sizeof(uint32_t), 0xab);
-        run([&](Recorder& r, VkCommandBuffer cb) {
+    // Both builds: the device's tree is not in depth-first order, which
+    // the refit's levels must not assume.
+    for (BvhBuilder builder : {BvhBuilder::host_sah, BvhBuilder::device_lbvh}) {
+        SCOPED_TRACE(builder == BvhBuilder::host_sah ? "host build" : "device build");
+        IndexedSphere mesh = indexed(tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f));
+        ASSERT_LT(mesh.vertex_count(), mesh.indices.size() / 3); // shared vertices
+        auto scene = make_gpu_scene(context(), IndexedMesh{mesh.vertices, 16, mesh.indices}, builder);
+        auto gpu = make_gpu_segtri(context());
+        QueryOptions all_pairs;
+        all_pairs.accel = Accel::all_pairs;
+        const std::vector<Segment3D> s = tools::sphere_workload_segments(700, 91, 0.5f);
+        const uint32_t counted = 650; // the engine's count of segments this frame
+        GpuBuffer vertices = buffer_of<float>(mesh.vertices);
+        GpuBuffer indices = buffer_of<uint32_t>(mesh.indices);
+        GpuBuffer segments = buffer_of<Segment3D>(s);
+        GpuBuffer count = buffer_of<uint32_t>(std::vector<uint32_t>{counted});
+        for (float phase : {0.0f, 0.7f, 2.0f}) {
+            SCOPED_TRACE(phase);
             if (phase != 0.0f) {
-                r.scene_refit(cb, *scene, {span(vertices), mesh.vertex_count(), 16, span(indices)});
+                move_vertices(mesh, phase);
+                std::memcpy(vertices.data(), mesh.vertices.data(), mesh.vertices.size() * sizeof(float));
             }
-            SceneBuffers in{span(segments), {static_cast<uint32_t>(s.size()), span(count)}, false};
-            r.scene_closest(cb, *scene, in, span(closest));
-            r.scene_count(cb, *scene, in, span(counts));
-            r.scene_any(cb, *scene, in, span(any));
-        });
-        SegTriQuery q{s, t, false};
-        expect_identical<SegTriHit>(scene->hits({s, false}), gpu->hits(q, all_pairs), "hits after refit");
-        std::vector<uint32_t> want_counts = gpu->count(q, all_pairs);
-        std::vector<uint32_t> want_any = gpu->any(q, all_pairs);
-        EXPECT_EQ(scene->count({s, false}), want_counts);
-        std::vector<uint32_t> got_counts = read<uint32_t>(counts, s.size());
-        std::vector<uint32_t> got_any = read<uint32_t>(any, s.size());
-        const std::vector<SegTriHit> got_closest = read<SegTriHit>(closest, s.size());
-        std::vector<SegTriHit> want_closest(s.size());
-        for (const SegTriHit& h : gpu->closest(q, all_pairs)) {
-            want_closest[h.seg] = h;
-        }
-        for (size_t i = 0; i < s.size(); ++i) {
-            if (i < counted) {
-                EXPECT_EQ(got_counts[i], want_counts[i]) << i;
-                EXPECT_EQ(got_any[i], want_any[i]) << i;
-                if (is_hit(got_closest[i].kind) || is_hit(want_closest[i].kind)) {
-                    EXPECT_EQ(std::memcmp(&got_closest[i], &want_closest[i], sizeof(SegTriHit)), 0)
-                        << i << ": " << describe(got_closest[i]) << " want " << describe(want_closest[i]);
-                } else {
-                    EXPECT_EQ(got_closest[i].kind, SegTriKind::disjoint) << i;
+            const std::vector<Triangle3D> t = triangles_of(mesh);
+            GpuBuffer closest = filled(s.size() * sizeof(SegTriHit), 0xab);
+            GpuBuffer counts = filled(s.size() * sizeof(uint32_t), 0xab);
+            GpuBuffer any = filled(s.size() * sizeof(uint32_t), 0xab);
+            run([&](Recorder& r, VkCommandBuffer cb) {
+                if (phase != 0.0f) {
+                    r.scene_refit(cb, *scene, {span(vertices), mesh.vertex_count(), 16, span(indices)});
                 }
-            } else {
-                EXPECT_EQ(got_counts[i], 0xabababab) << i << ": past the count, left as it was";
-                EXPECT_EQ(got_closest[i].seg, 0xabababab) << i;
+                SceneBuffers in{span(segments), {static_cast<uint32_t>(s.size()), span(count)}, false};
+                r.scene_closest(cb, *scene, in, span(closest));
+                r.scene_count(cb, *scene, in, span(counts));
+                r.scene_any(cb, *scene, in, span(any));
+            });
+            SegTriQuery q{s, t, false};
+            expect_identical<SegTriHit>(scene->hits({s, false}), gpu->hits(q, all_pairs), "hits after refit");
+            std::vector<uint32_t> want_counts = gpu->count(q, all_pairs);
+            std::vector<uint32_t> want_any = gpu->any(q, all_pairs);
+            EXPECT_EQ(scene->count({s, false}), want_counts);
+            std::vector<uint32_t> got_counts = read<uint32_t>(counts, s.size());
+            std::vector<uint32_t> got_any = read<uint32_t>(any, s.size());
+            const std::vector<SegTriHit> got_closest = read<SegTriHit>(closest, s.size());
+            std::vector<SegTriHit> want_closest(s.size());
+            for (const SegTriHit& h : gpu->closest(q, all_pairs)) {
+                want_closest[h.seg] = h;
             }
+            for (size_t i = 0; i < s.size(); ++i) {
+                if (i < counted) {
+                    EXPECT_EQ(got_counts[i], want_counts[i]) << i;
+                    EXPECT_EQ(got_any[i], want_any[i]) << i;
+                    if (is_hit(got_closest[i].kind) || is_hit(want_closest[i].kind)) {
+                        EXPECT_EQ(std::memcmp(&got_closest[i], &want_closest[i], sizeof(SegTriHit)), 0)
+                            << i << ": " << describe(got_closest[i]) << " want " << describe(want_closest[i]);
+                    } else {
+                        EXPECT_EQ(got_closest[i].kind, SegTriKind::disjoint) << i;
+                    }
+                } else {
+                    EXPECT_EQ(got_counts[i], 0xabababab) << i << ": past the count, left as it was";
+                    EXPECT_EQ(got_closest[i].seg, 0xabababab) << i;
+                }
+            }
+            EXPECT_GT(std::count_if(want_counts.begin(), want_counts.end(), [](uint32_t n) { return n > 0; }), 100);
         }
-        EXPECT_GT(std::count_if(want_counts.begin(), want_counts.end(), [](uint32_t n) { return n > 0; }), 100);
     }
 }
 

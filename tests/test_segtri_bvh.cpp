@@ -6,7 +6,9 @@
 // axis-parallel segments along a lattice's grid lines, points, far from the
 // origin; tiled, with the device's traversal cut short, and through the
 // backends' Accel choice.
+#include "bvh_build.hpp"
 #include "gpu_fixture.hpp"
+#include "segtri_scene_gpu.hpp"
 #include "segtri_sets.hpp"
 #include "test_support.hpp"
 
@@ -239,9 +241,12 @@ class SegTriBvhGpu : public GpuTest {};
 TEST_F(SegTriBvhGpu, RefitFollowsTheMovedMesh)
 {
     const std::vector<Triangle3D> mesh = tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f);
-    auto scene = make_gpu_scene(context(), mesh);
     auto gpu = make_gpu_segtri(context());
-    expect_refit_equals_all_pairs(*scene, *gpu, mesh);
+    for (BvhBuilder builder : {BvhBuilder::host_sah, BvhBuilder::device_lbvh}) {
+        SCOPED_TRACE(builder == BvhBuilder::host_sah ? "host build" : "device build");
+        auto scene = make_gpu_scene(context(), mesh, builder);
+        expect_refit_equals_all_pairs(*scene, *gpu, mesh);
+    }
 }
 
 TEST_F(SegTriBvhGpu, SceneEqualsAllPairsOnEverySet)
@@ -256,6 +261,47 @@ TEST_F(SegTriBvhGpu, SceneEqualsAllPairsOnEverySet)
         SegTriQuery q{set.segments, set.triangles, set.rays};
         expect_same_segtri_hits(scene->hits({set.segments, set.rays}), cpu->hits(q, accel(Accel::all_pairs)),
                                 set.segments, set.triangles, set.name);
+    }
+}
+
+// The BVH built on the device (an LBVH) against all pairs on every set; its
+// shape: 2n - 1 nodes of which n leaves of one triangle, every triangle in
+// exactly one leaf, every node's box inside its parent's, the root's box
+// holding every triangle's (read back from the mapped device buffers).
+TEST_F(SegTriBvhGpu, DeviceBuiltSceneEqualsAllPairsOnEverySet)
+{
+    auto gpu = make_gpu_segtri(context());
+    for (const Set& set : bvh_sets()) {
+        SCOPED_TRACE(set.name);
+        auto scene = make_gpu_scene(context(), set.triangles, BvhBuilder::device_lbvh);
+        const SceneInfo& info = scene->info();
+        const size_t n = set.triangles.size();
+        EXPECT_EQ(info.triangles, n);
+        EXPECT_EQ(info.nodes, 2 * n - 1);
+        EXPECT_LE(info.depth, 57u);
+        expect_scene_equals_all_pairs(*scene, *gpu, set);
+
+        const detail::GpuSceneView v = detail::gpu_scene_view(*scene, context().impl(), "test");
+        const auto* all = static_cast<const shared::BvhNode*>(v.mapped_nodes);
+        std::vector<uint32_t> seen(n, 0);
+        std::vector<uint32_t> order = detail::nodes_parents_first(std::span<const shared::BvhNode>(all, info.nodes));
+        EXPECT_EQ(order.size(), info.nodes); // every node reached once from the root
+        for (uint32_t i : order) {
+            const shared::BvhNode& node = all[i];
+            if (node.count != 0) {
+                ASSERT_EQ(node.count, 1u);
+                ASSERT_LT(node.first, n);
+                ++seen[node.first];
+                continue;
+            }
+            for (uint32_t c : {node.first, node.first + 1}) {
+                ASSERT_LT(c, info.nodes);
+                EXPECT_TRUE(glm::all(glm::lessThanEqual(node.lo, all[c].lo)) &&
+                            glm::all(glm::lessThanEqual(all[c].hi, node.hi)))
+                    << "node " << i << " child " << c;
+            }
+        }
+        EXPECT_EQ(std::count(seen.begin(), seen.end(), 1u), std::ptrdiff_t(n)) << "each slot in one leaf";
     }
 }
 

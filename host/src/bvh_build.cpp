@@ -295,18 +295,41 @@ Bvh2D build_bvh_2d(std::span<const Segment2D> segments, unsigned threads)
     return out;
 }
 
+std::vector<uint32_t> nodes_parents_first(std::span<const shared::BvhNode> nodes)
+{
+    std::vector<uint32_t> order;
+    if (nodes.empty()) {
+        return order;
+    }
+    order.reserve(nodes.size());
+    std::vector<uint32_t> stack{0};
+    while (!stack.empty()) {
+        const uint32_t i = stack.back();
+        stack.pop_back();
+        order.push_back(i);
+        if (nodes[i].count == 0) {
+            stack.push_back(nodes[i].first + 1);
+            stack.push_back(nodes[i].first);
+        }
+    }
+    return order;
+}
+
 void refit_bvh(std::span<shared::BvhNode> nodes, std::span<Triangle3D> slot_triangles,
                std::span<const uint32_t> triangle_index, std::span<const Triangle3D> triangles)
 {
     for (size_t slot = 0; slot < slot_triangles.size(); ++slot) {
         slot_triangles[slot] = triangles[triangle_index[slot]];
     }
-    for (size_t i = nodes.size(); i-- > 0;) {
-        shared::BvhNode& n = nodes[i];
+    // Children before their parents, whatever the node order (the device
+    // build's is not depth first).
+    const std::vector<uint32_t> order = nodes_parents_first(nodes);
+    for (size_t k = order.size(); k-- > 0;) {
+        shared::BvhNode& n = nodes[order[k]];
         Box box;
         if (n.count != 0) {
-            for (uint32_t k = 0; k < n.count; ++k) {
-                box.grow(primitive(triangle_box(slot_triangles[n.first + k]), 0).box);
+            for (uint32_t j = 0; j < n.count; ++j) {
+                box.grow(primitive(triangle_box(slot_triangles[n.first + j]), 0).box);
             }
         } else {
             for (uint32_t child : {n.first, n.first + 1}) {

@@ -82,10 +82,14 @@ struct Bvh2D {
 
 Bvh2D build_bvh_2d(std::span<const Segment2D> segments, unsigned threads = 0);
 
+// Every node index, each parent before its children (a walk from the root:
+// the node arrays need not be in that order).
+std::vector<uint32_t> nodes_parents_first(std::span<const shared::BvhNode> nodes);
+
 // Refit: the same tree over moved triangles (same count, same order as the
 // build's input: `triangles[i]` replaces the build's triangle i). Writes each
 // slot's triangle and every node's box (leaves from their padded triangle
-// boxes, inner nodes from their children, which always follow their parent),
+// boxes, inner nodes from their children, in any node order),
 // in place: host vectors or a mapped device buffer. O(nodes + triangles).
 void refit_bvh(std::span<shared::BvhNode> nodes, std::span<Triangle3D> slot_triangles,
                std::span<const uint32_t> triangle_index, std::span<const Triangle3D> triangles);

@@ -34,10 +34,11 @@ void reserve(Context::Impl& ctx, GpuBuffer& buffer, uint64_t bytes)
     }
 }
 
+// A buffer of `bytes`, holding `data` unless it is null (then the device fills it).
 GpuBuffer upload(Context::Impl& ctx, const void* data, uint64_t bytes)
 {
     GpuBuffer buffer(ctx, std::max<uint64_t>(bytes, 16));
-    if (bytes != 0) {
+    if (bytes != 0 && data != nullptr) {
         std::memcpy(buffer.data(), data, bytes);
     }
     return buffer;

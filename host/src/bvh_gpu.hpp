@@ -36,7 +36,8 @@ struct BvhQueryElements {
 class BvhDeviceQueries {
 public:
     // Uploads the BVH: `nodes` (node_count BvhNode), the primitives in slot
-    // order (primitive_count of primitive_bytes) and each slot's index.
+    // order (primitive_count of primitive_bytes) and each slot's index; with
+    // null pointers, allocates them for a build on the device instead.
     // Throws Error(invalid_input) if the primitives or the nodes do not fit
     // one storage binding; `what` names the primitives in that message.
     BvhDeviceQueries(Context::Impl& ctx, const void* nodes, uint64_t node_count, const void* primitives,

@@ -10,6 +10,15 @@
 #include <bvh_refit_gather_spv.h>
 #include <bvh_refit_level_spv.h>
 #include <hit_scan_spv.h>
+#include <lbvh_bounds_spv.h>
+#include <lbvh_box_level_spv.h>
+#include <lbvh_fit_spv.h>
+#include <lbvh_hierarchy_spv.h>
+#include <lbvh_leaves_spv.h>
+#include <lbvh_morton_spv.h>
+#include <lbvh_sort_count_spv.h>
+#include <lbvh_sort_scan_spv.h>
+#include <lbvh_sort_scatter_spv.h>
 #include <seg2d_bvh_closest_spv.h>
 #include <seg2d_bvh_count_spv.h>
 #include <seg2d_bvh_fill_spv.h>
@@ -84,6 +93,17 @@ const PairKernel seg2d_closest_kernel{17, seg2d_closest_spv};
 const PairKernel seg2d_bvh_closest_kernel{18, seg2d_bvh_closest_spv};
 const PairKernel seg2d_bvh_count_kernel{19, seg2d_bvh_count_spv};
 const PairKernel seg2d_bvh_fill_kernel{20, seg2d_bvh_fill_spv};
+
+// The scene's device build (shaders/lbvh_build.comp), LbvhDispatch push constants.
+const PairKernel lbvh_bounds_kernel{21, lbvh_bounds_spv};
+const PairKernel lbvh_morton_kernel{22, lbvh_morton_spv};
+const PairKernel lbvh_sort_count_kernel{23, lbvh_sort_count_spv};
+const PairKernel lbvh_sort_scan_kernel{24, lbvh_sort_scan_spv};
+const PairKernel lbvh_sort_scatter_kernel{25, lbvh_sort_scatter_spv};
+const PairKernel lbvh_hierarchy_kernel{26, lbvh_hierarchy_spv};
+const PairKernel lbvh_leaves_kernel{27, lbvh_leaves_spv};
+const PairKernel lbvh_box_level_kernel{28, lbvh_box_level_spv};
+const PairKernel lbvh_fit_kernel{29, lbvh_fit_spv};
 
 const HitKernels seg2d_hit_kernels{seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel};
 const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, segtri_finish_kernel};

@@ -8,6 +8,7 @@
 #include "context_impl.hpp"
 #include "gpu_buffer.hpp"
 #include "kernels.hpp"
+#include "lbvh_build.hpp"
 #include "pair_gpu.hpp"
 #include "segtri_scene_common.hpp"
 #include "segtri_scene_gpu.hpp"
@@ -44,6 +45,14 @@ class GpuSegTriScene final : public SegTriScene {
 public:
     GpuSegTriScene(Context::Impl& ctx, std::span<const Triangle3D> triangles)
         : GpuSegTriScene(ctx, timed_build(triangles))
+    {
+    }
+
+    // The device build (lbvh_build.hpp): the triangles uploaded in input
+    // order, the tree built into the scene's own buffers.
+    struct DeviceBuild {};
+    GpuSegTriScene(Context::Impl& ctx, std::span<const Triangle3D> triangles, DeviceBuild)
+        : GpuSegTriScene(ctx, detail::SceneTimer{}, triangles, DeviceBuild{})
     {
     }
 
@@ -136,6 +145,46 @@ private:
     }
 
     GpuSegTriScene(Context::Impl& ctx, const TimedBuild& build) : GpuSegTriScene(ctx, build.timer, build.bvh) {}
+
+    static std::span<const Triangle3D> validated(std::span<const Triangle3D> triangles)
+    {
+        detail::validate(SegTriQuery{{}, triangles, false});
+        return triangles;
+    }
+
+    GpuSegTriScene(Context::Impl& ctx, const detail::SceneTimer& timer, std::span<const Triangle3D> triangles,
+                   DeviceBuild)
+        : ctx_(ctx),
+          device_(ctx, nullptr, triangles.empty() ? 0 : 2 * validated(triangles).size() - 1, nullptr,
+                  triangles.size(), sizeof(Triangle3D), nullptr, "triangles")
+    {
+        const uint32_t n = static_cast<uint32_t>(triangles.size());
+        if (n != 0) {
+            GpuBuffer input = upload(ctx_, triangles.data(), triangles.size_bytes());
+            GpuBuffer work(ctx_, detail::lbvh_work_bytes(n));
+            GpuBuffer box_tree(ctx_, detail::lbvh_box_tree_bytes(n));
+            std::lock_guard lock(ctx_.query_mutex);
+            const size_t messages_before = ctx_.message_count();
+            detail::DescriptorArena arena(ctx_);
+            detail::LbvhBuffers b{input.range(0, input.size()), work.range(0, work.size()),
+                                  device_.nodes().range(0, device_.nodes().size()),
+                                  device_.primitives().range(0, device_.primitives().size()),
+                                  device_.slot_index().range(0, device_.slot_index().size()),
+                                  box_tree.range(0, box_tree.size())};
+            ctx_.submit_and_wait([&](VkCommandBuffer cb) { detail::record_lbvh_build(ctx_, cb, arena, b, n); });
+            ctx_.throw_if_new_messages(messages_before);
+        }
+        view_ = detail::BvhView{device_.nodes().as<const shared::BvhNode>(),
+                                device_.primitives().as<const Triangle3D>(),
+                                device_.slot_index().as<const uint32_t>(), device_.node_count()};
+        const std::span<const shared::BvhNode> nodes(view_.nodes, device_.node_count());
+        levels_ = node_levels(nodes, level_ranges_);
+        info_.triangles = n;
+        info_.nodes = nodes.size();
+        info_.depth = detail::bvh_depth(view_.nodes, nodes.size());
+        info_.bytes = uint64_t(n) * (sizeof(Triangle3D) + sizeof(uint32_t)) + nodes.size() * sizeof(shared::BvhNode);
+        info_.build_seconds = timer.seconds();
+    }
     GpuSegTriScene(Context::Impl& ctx, const detail::SceneTimer& timer, const detail::BvhData& bvh)
         : ctx_(ctx),
           device_(ctx, bvh.nodes.data(), bvh.nodes.size(), bvh.triangles.data(), bvh.triangles.size(),
@@ -182,6 +231,7 @@ public:
         v.triangle_count = static_cast<uint32_t>(info_.triangles);
         v.node_count = static_cast<uint32_t>(info_.nodes);
         v.step_budget = device_.step_budget();
+        v.mapped_nodes = device_.nodes().data();
         v.level_ranges = level_ranges_;
         return v;
     }
@@ -189,12 +239,11 @@ public:
 private:
     // Every node index ordered by depth, the deepest first, and each depth's
     // (first entry, count): the device refit's order (children before parents).
-    GpuBuffer node_levels(const std::vector<shared::BvhNode>& nodes,
-                          std::vector<std::pair<uint32_t, uint32_t>>& ranges)
+    GpuBuffer node_levels(std::span<const shared::BvhNode> nodes, std::vector<std::pair<uint32_t, uint32_t>>& ranges)
     {
         std::vector<uint32_t> depth(nodes.size(), 0);
         uint32_t deepest = 0;
-        for (size_t i = 0; i < nodes.size(); ++i) { // parents come before their children
+        for (uint32_t i : detail::nodes_parents_first(nodes)) {
             if (nodes[i].count == 0) {
                 depth[nodes[i].first] = depth[nodes[i].first + 1] = depth[i] + 1;
                 deepest = std::max(deepest, depth[i] + 1);
@@ -224,14 +273,17 @@ private:
 
 } // namespace
 
-std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles)
+std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles, BvhBuilder builder)
 {
+    if (builder == BvhBuilder::device_lbvh) {
+        return std::make_unique<GpuSegTriScene>(context.impl(), triangles, GpuSegTriScene::DeviceBuild{});
+    }
     return std::make_unique<GpuSegTriScene>(context.impl(), triangles);
 }
 
-std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, const IndexedMesh& mesh)
+std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, const IndexedMesh& mesh, BvhBuilder builder)
 {
-    return make_gpu_scene(context, detail::triangles_of(mesh));
+    return make_gpu_scene(context, detail::triangles_of(mesh), builder);
 }
 
 detail::GpuSceneView detail::gpu_scene_view(SegTriScene& scene, const Context::Impl& ctx, const char* call)

@@ -18,6 +18,7 @@ struct GpuSceneView {
     uint32_t triangle_count = 0;
     uint32_t node_count = 0;
     uint32_t step_budget = 0; // node steps before a segment is left BVH_UNFINISHED
+    const void* mapped_nodes = nullptr; // the nodes (BvhNode) as the host sees them: host-visible, mapped
     // (first entry of `levels`, nodes), one per depth, the deepest first.
     std::span<const std::pair<uint32_t, uint32_t>> level_ranges;
 };

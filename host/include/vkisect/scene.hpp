@@ -82,18 +82,37 @@ public:
     virtual void refit(std::span<const Triangle3D> triangles) = 0;
 };
 
-// The BVH is built on the host (binned SAH, every core), then uploaded to
-// device buffers that the traversal kernels (shaders/segtri_bvh.comp) read.
-// A scene's triangles must fit one storage binding (maxStorageBufferRange /
-// 36: 3.7M triangles on lavapipe); more throws Error(invalid_input).
-std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles);
+// Where a GPU scene's BVH is built.
+enum class BvhBuilder : uint32_t {
+    // On the host: binned SAH on every core (bvh_types.glsl's layout, leaves
+    // of 1 or 2 triangles), then uploaded. The better tree for queries.
+    host_sah = 0,
+    // On the device: an LBVH (Karras 2012; shaders/lbvh_build.comp), Morton
+    // codes of the centroids, a radix sort, the hierarchy from the sorted
+    // codes and boxes fitted bottom-up, leaves of 1 triangle; the triangles
+    // are uploaded once and nothing comes back but the tree's depth. The
+    // results are the same as with host_sah, record for record; the tree
+    // is shallower in quality (BENCHMARKS.md: build and query times).
+    // Memory during the build: about 28 bytes per triangle of scratch and
+    // 36 for the triangles in input order, on the device, freed after it.
+    device_lbvh = 1,
+};
+
+// The BVH is built by `builder`, in device buffers that the traversal
+// kernels (shaders/segtri_bvh.comp) read. A scene's triangles must fit one
+// storage binding (maxStorageBufferRange / 36: 3.7M triangles on lavapipe;
+// for device_lbvh, its nodes too: 2n - 1 of 32 bytes, 2M triangles on
+// lavapipe); more throws Error(invalid_input).
+std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles,
+                                             BvhBuilder builder = BvhBuilder::host_sah);
 // The same BVH, traversed in C++ on `threads` threads (0: every core).
 std::unique_ptr<SegTriScene> make_cpu_scene(std::span<const Triangle3D> triangles, unsigned threads = 0);
 // From an indexed mesh (an index past the vertices, a bad stride or an index
 // count not a multiple of 3 throws Error(invalid_input) naming it). A GPU
 // scene built so can be refit on the device from the engine's own vertex
 // and index buffers (Recorder::scene_refit, vkisect/record.hpp).
-std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, const IndexedMesh& mesh);
+std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, const IndexedMesh& mesh,
+                                             BvhBuilder builder = BvhBuilder::host_sah);
 std::unique_ptr<SegTriScene> make_cpu_scene(const IndexedMesh& mesh, unsigned threads = 0);
 
 // Accel::automatic's choice: whether building a BVH for one query of
