@@ -6,7 +6,8 @@
 //                          triangle_index[s] (three uint32 indices into float3
 //                          positions `vertex_stride` floats apart); an index at
 //                          or past vertex_count gives NaN coordinates, which no
-//                          segment hits
+//                          segment hits. With pc.in_order, triangle s goes to
+//                          position s instead (the device build's input).
 //   BVH_REFIT_MODE_LEVEL   the nodes levels[first .. first + count), all of one
 //                          depth: a leaf's box from its triangles
 //                          (bvh_triangle_box), an inner node's from its two
@@ -43,7 +44,7 @@ void main()
     }
 #if defined(BVH_REFIT_MODE_GATHER)
     uint slot = pc.first + i;
-    uint t = triangle_index[slot];
+    uint t = pc.in_order != 0u ? slot : triangle_index[slot];
     for (uint k = 0u; k < 3u; ++k) {
         uint v = index_data[3u * t + k];
         vec3 p = vec3(uintBitsToFloat(0x7fc00000u));

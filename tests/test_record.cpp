@@ -434,18 +434,30 @@ void move_vertices(IndexedSphere& m, float phase)
 }
 
 // An engine's loop: a scene from its indexed mesh; each frame it moves the
-// vertices in its own buffer and records a refit and the queries; then the
+// vertices in its own buffer and records a refit (or, for a scene made for
+// recording, a whole build on the device) and the queries; then the
 // scene's host queries and the recorded ones equal all pairs on the moved
 // mesh, and the recorded ones stop at the count in the engine's buffer.
-TEST_F(RecordTest, SceneRefitFromTheEngineMeshAndRecordedQueriesEqualAllPairs)
+TEST_F(RecordTest, SceneBuiltOrRefitFromTheEngineMeshAndRecordedQueriesEqualAllPairs)
 {
-    // Both builds: the device's tree is not in depth-first order, which
-    // the refit's levels must not assume.
-    for (BvhBuilder builder : {BvhBuilder::host_sah, BvhBuilder::device_lbvh}) {
-        SCOPED_TRACE(builder == BvhBuilder::host_sah ? "host build" : "device build");
+    // Both builds, refit after each move (the device's tree is not in
+    // depth-first order, which the refit's levels must not assume); and a
+    // scene built by recording, rebuilt by recording each frame.
+    enum class Variant { host_build, device_build, recorded_build };
+    for (Variant variant : {Variant::host_build, Variant::device_build, Variant::recorded_build}) {
+        SCOPED_TRACE(int(variant));
+        const BvhBuilder builder = variant == Variant::host_build ? BvhBuilder::host_sah : BvhBuilder::device_lbvh;
         IndexedSphere mesh = indexed(tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f));
         ASSERT_LT(mesh.vertex_count(), mesh.indices.size() / 3); // shared vertices
-        auto scene = make_gpu_scene(context(), IndexedMesh{mesh.vertices, 16, mesh.indices}, builder);
+        std::unique_ptr<SegTriScene> scene =
+            variant == Variant::recorded_build
+                ? make_gpu_scene_for_recording(context(), static_cast<uint32_t>(mesh.indices.size() / 3))
+                : make_gpu_scene(context(), IndexedMesh{mesh.vertices, 16, mesh.indices}, builder);
+        if (variant == Variant::recorded_build) {
+            // Not built yet: empty.
+            EXPECT_EQ(scene->count({tools::sphere_workload_segments(50, 90, 0.5f), false}),
+                      std::vector<uint32_t>(50, 0));
+        }
         auto gpu = make_gpu_segtri(context());
         QueryOptions all_pairs;
         all_pairs.accel = Accel::all_pairs;
@@ -466,8 +478,11 @@ TEST_F(RecordTest, SceneRefitFromTheEngineMeshAndRecordedQueriesEqualAllPairs)
             GpuBuffer counts = filled(s.size() * sizeof(uint32_t), 0xab);
             GpuBuffer any = filled(s.size() * sizeof(uint32_t), 0xab);
             run([&](Recorder& r, VkCommandBuffer cb) {
-                if (phase != 0.0f) {
-                    r.scene_refit(cb, *scene, {span(vertices), mesh.vertex_count(), 16, span(indices)});
+                const IndexedMeshBuffers engine_mesh{span(vertices), mesh.vertex_count(), 16, span(indices)};
+                if (variant == Variant::recorded_build) {
+                    r.scene_build(cb, *scene, engine_mesh);
+                } else if (phase != 0.0f) {
+                    r.scene_refit(cb, *scene, engine_mesh);
                 }
                 SceneBuffers in{span(segments), {static_cast<uint32_t>(s.size()), span(count)}, false};
                 r.scene_closest(cb, *scene, in, span(closest));
@@ -532,6 +547,14 @@ TEST_F(RecordTest, SceneArgumentsAreChecked)
     expect_invalid_input([&] { make_gpu_scene(context(), IndexedMesh{v, 12, bad}); }, "indices[2] is 3, past the 3 vertices");
     std::vector<uint32_t> two = {0, 1};
     expect_invalid_input([&] { make_cpu_scene(IndexedMesh{v, 12, two}); }, "2 indices are not a whole number of triangles");
+    // Recorded builds take only scenes made for them, and such scenes no refit.
+    auto recorded = make_gpu_scene_for_recording(context(), static_cast<uint32_t>(t.size()));
+    expect_invalid_input([&] { r.scene_build(cb, *scene, {span(vertices), 100, 12, span(indices)}); },
+                         "Recorder::scene_build: the scene was not made by make_gpu_scene_for_recording");
+    expect_invalid_input([&] { r.scene_refit(cb, *recorded, {span(vertices), 100, 12, span(indices)}); },
+                         "record scene_build again");
+    expect_invalid_input([&] { r.scene_build(cb, *recorded, {span(vertices), 100, 12, span(indices, 12)}); },
+                         "Recorder::scene_build: indices.range is 12 bytes");
 }
 
 TEST_F(QueryStatsTest, GpuQueriesCountTheirSubmitsAndTimeThemOnTheDevice)

@@ -3,6 +3,7 @@
 // computed on the device (shaders/hit_scan.comp).
 #include "bvh_build.hpp"
 #include "kernels.hpp"
+#include "lbvh_build.hpp"
 #include "pair_gpu.hpp"
 #include "segtri_scene_gpu.hpp"
 
@@ -199,23 +200,81 @@ struct Recorder::Impl {
         }
     }
 
-    void scene_refit(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)
+    // The mesh's buffers checked for `call` against the scene's triangles.
+    void check_mesh(const char* call, const detail::GpuSceneView& v, const IndexedMeshBuffers& mesh,
+                    uint64_t& vertex_bytes)
     {
-        const char* call = "scene_refit";
-        detail::GpuSceneView v = detail::gpu_scene_view(scene, ctx, call);
         if (mesh.vertex_stride < 12 || mesh.vertex_stride % 4 != 0) {
-            throw Error(ErrorCode::invalid_input, std::string("Recorder::scene_refit: vertex_stride is ") +
+            throw Error(ErrorCode::invalid_input, std::string("Recorder::") + call + ": vertex_stride is " +
                                                       std::to_string(mesh.vertex_stride) +
                                                       " bytes; it must be a multiple of 4, at least 12");
         }
-        const uint64_t vertex_bytes =
-            mesh.vertex_count == 0 ? 0 : uint64_t(mesh.vertex_count - 1) * mesh.vertex_stride + 12;
+        vertex_bytes = mesh.vertex_count == 0 ? 0 : uint64_t(mesh.vertex_count - 1) * mesh.vertex_stride + 12;
         check(call, "vertices", mesh.vertices, vertex_bytes);
         check(call, "indices", mesh.indices, uint64_t(v.triangle_count) * 3 * sizeof(uint32_t));
+    }
+
+    // The gather of the mesh's triangles (bvh_refit.comp GATHER): into the
+    // scene's slots, or in order into `in_order_target`.
+    void record_gather(VkCommandBuffer cb, const detail::GpuSceneView& v, const IndexedMeshBuffers& mesh,
+                       uint64_t vertex_bytes, const VkDescriptorBufferInfo* in_order_target)
+    {
+        std::array<VkDescriptorBufferInfo, 6> b{};
+        b[0] = {mesh.vertices.buffer, mesh.vertices.offset, std::max<VkDeviceSize>(vertex_bytes, 4)};
+        b[1] = {mesh.indices.buffer, mesh.indices.offset, uint64_t(v.triangle_count) * 3 * sizeof(uint32_t)};
+        b[2] = in_order_target != nullptr ? *in_order_target : v.triangles;
+        b[3] = v.nodes;
+        b[4] = v.triangle_index;
+        b[5] = v.levels;
+        const uint64_t per_dispatch = uint64_t(ctx.properties.limits.maxComputeWorkGroupCount[0]) * 64;
+        for (uint64_t at = 0; at < v.triangle_count; at += per_dispatch) {
+            shared::BvhRefitDispatch pc{};
+            pc.first = static_cast<uint32_t>(at);
+            pc.count = static_cast<uint32_t>(std::min<uint64_t>(per_dispatch, v.triangle_count - at));
+            pc.vertex_stride = mesh.vertex_stride / 4;
+            pc.vertex_count = mesh.vertex_count;
+            pc.in_order = in_order_target != nullptr ? 1u : 0u;
+            detail::record_dispatch(ctx, cb, arena, detail::bvh_refit_gather_kernel, b, &pc, sizeof pc,
+                                    (pc.count + 63) / 64);
+        }
+    }
+
+    void scene_build(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)
+    {
+        const char* call = "scene_build";
+        detail::GpuSceneView v = detail::gpu_scene_view(scene, ctx, call);
+        if (!v.recorded_build) {
+            throw Error(ErrorCode::invalid_input, "Recorder::scene_build: the scene was not made by "
+                                                  "make_gpu_scene_for_recording");
+        }
+        uint64_t vertex_bytes = 0;
+        check_mesh(call, v, mesh, vertex_bytes);
         if (v.triangle_count == 0) {
             return;
         }
         std::lock_guard lock(ctx.query_mutex);
+        record_gather(cb, v, mesh, vertex_bytes, &v.build_input);
+        detail::record_lbvh_build(ctx, cb, arena,
+                                  {v.build_input, v.build_work, v.nodes, v.triangles, v.triangle_index,
+                                   v.build_box_tree},
+                                  v.triangle_count);
+    }
+
+    void scene_refit(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)
+    {
+        const char* call = "scene_refit";
+        detail::GpuSceneView v = detail::gpu_scene_view(scene, ctx, call);
+        if (v.recorded_build) {
+            throw Error(ErrorCode::invalid_input, "Recorder::scene_refit: the scene is built by recording "
+                                                  "(make_gpu_scene_for_recording); record scene_build again");
+        }
+        uint64_t vertex_bytes = 0;
+        check_mesh(call, v, mesh, vertex_bytes);
+        if (v.triangle_count == 0) {
+            return;
+        }
+        std::lock_guard lock(ctx.query_mutex);
+        record_gather(cb, v, mesh, vertex_bytes, nullptr);
         std::array<VkDescriptorBufferInfo, 6> b{};
         b[0] = {mesh.vertices.buffer, mesh.vertices.offset, std::max<VkDeviceSize>(vertex_bytes, 4)};
         b[1] = {mesh.indices.buffer, mesh.indices.offset, uint64_t(v.triangle_count) * 3 * sizeof(uint32_t)};
@@ -224,19 +283,14 @@ struct Recorder::Impl {
         b[4] = v.triangle_index;
         b[5] = v.levels;
         const uint64_t per_dispatch = uint64_t(ctx.properties.limits.maxComputeWorkGroupCount[0]) * 64;
-        auto dispatch = [&](const PairKernel& kernel, uint64_t first, uint64_t count) {
+        for (const auto& [first, count] : v.level_ranges) {
             for (uint64_t at = 0; at < count; at += per_dispatch) {
                 shared::BvhRefitDispatch pc{};
                 pc.first = static_cast<uint32_t>(first + at);
-                pc.count = static_cast<uint32_t>(std::min(per_dispatch, count - at));
-                pc.vertex_stride = mesh.vertex_stride / 4;
-                pc.vertex_count = mesh.vertex_count;
-                detail::record_dispatch(ctx, cb, arena, kernel, b, &pc, sizeof pc, (pc.count + 63) / 64);
+                pc.count = static_cast<uint32_t>(std::min<uint64_t>(per_dispatch, count - at));
+                detail::record_dispatch(ctx, cb, arena, detail::bvh_refit_level_kernel, b, &pc, sizeof pc,
+                                        (pc.count + 63) / 64);
             }
-        };
-        dispatch(detail::bvh_refit_gather_kernel, 0, v.triangle_count);
-        for (const auto& [first, count] : v.level_ranges) {
-            dispatch(detail::bvh_refit_level_kernel, first, count);
         }
     }
 
@@ -331,6 +385,11 @@ void Recorder::seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan
 void Recorder::scene_refit(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)
 {
     impl_->scene_refit(cb, scene, mesh);
+}
+
+void Recorder::scene_build(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)
+{
+    impl_->scene_build(cb, scene, mesh);
 }
 
 void Recorder::scene_closest(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan closest)

@@ -48,6 +48,35 @@ public:
     {
     }
 
+    // A scene for recorded builds: the scene's buffers and the build's,
+    // filled when a recorded Recorder::scene_build executes.
+    struct ForRecording {};
+    GpuSegTriScene(Context::Impl& ctx, uint32_t n, ForRecording)
+        : ctx_(ctx), device_(ctx, nullptr, n == 0 ? 0 : 2 * uint64_t(n) - 1, nullptr, n, sizeof(Triangle3D), nullptr,
+                             "triangles")
+    {
+        if (n != 0) {
+            // Until a recorded build executes: a root leaf with an empty box,
+            // which every traversal leaves at once (the scene answers as empty).
+            shared::BvhNode& root = device_.nodes().as<shared::BvhNode>()[0];
+            root.lo = glm::vec3(shared::BVH_FAR);
+            root.hi = glm::vec3(-shared::BVH_FAR);
+            root.first = 0;
+            root.count = 1;
+            build_input_ = GpuBuffer(ctx_, uint64_t(n) * sizeof(Triangle3D));
+            build_work_ = GpuBuffer(ctx_, detail::lbvh_work_bytes(n));
+            build_box_tree_ = GpuBuffer(ctx_, detail::lbvh_box_tree_bytes(n));
+        }
+        view_ = detail::BvhView{device_.nodes().as<const shared::BvhNode>(),
+                                device_.primitives().as<const Triangle3D>(),
+                                device_.slot_index().as<const uint32_t>(), device_.node_count()};
+        levels_ = upload(ctx_, nullptr, 0);
+        recorded_build_ = true;
+        info_.triangles = n;
+        info_.nodes = device_.node_count();
+        info_.bytes = uint64_t(n) * (sizeof(Triangle3D) + sizeof(uint32_t)) + info_.nodes * sizeof(shared::BvhNode);
+    }
+
     // The device build (lbvh_build.hpp): the triangles uploaded in input
     // order, the tree built into the scene's own buffers.
     struct DeviceBuild {};
@@ -232,6 +261,12 @@ public:
         v.node_count = static_cast<uint32_t>(info_.nodes);
         v.step_budget = device_.step_budget();
         v.mapped_nodes = device_.nodes().data();
+        v.recorded_build = recorded_build_;
+        if (recorded_build_ && info_.triangles != 0) {
+            v.build_input = build_input_.range(0, build_input_.size());
+            v.build_work = build_work_.range(0, build_work_.size());
+            v.build_box_tree = build_box_tree_.range(0, build_box_tree_.size());
+        }
         v.level_ranges = level_ranges_;
         return v;
     }
@@ -269,6 +304,9 @@ private:
     std::vector<std::pair<uint32_t, uint32_t>> level_ranges_;
     detail::BvhView view_;
     SceneInfo info_;
+    // Scenes for recorded builds only: the build's buffers.
+    bool recorded_build_ = false;
+    GpuBuffer build_input_, build_work_, build_box_tree_;
 };
 
 } // namespace
@@ -279,6 +317,11 @@ std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Tr
         return std::make_unique<GpuSegTriScene>(context.impl(), triangles, GpuSegTriScene::DeviceBuild{});
     }
     return std::make_unique<GpuSegTriScene>(context.impl(), triangles);
+}
+
+std::unique_ptr<SegTriScene> make_gpu_scene_for_recording(Context& context, uint32_t triangle_count)
+{
+    return std::make_unique<GpuSegTriScene>(context.impl(), triangle_count, GpuSegTriScene::ForRecording{});
 }
 
 std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, const IndexedMesh& mesh, BvhBuilder builder)

@@ -19,6 +19,10 @@ struct GpuSceneView {
     uint32_t node_count = 0;
     uint32_t step_budget = 0; // node steps before a segment is left BVH_UNFINISHED
     const void* mapped_nodes = nullptr; // the nodes (BvhNode) as the host sees them: host-visible, mapped
+    // A scene made for recorded builds (make_gpu_scene_for_recording): its
+    // build buffers (lbvh_build.hpp); otherwise `recorded_build` is false.
+    bool recorded_build = false;
+    VkDescriptorBufferInfo build_input{}, build_work{}, build_box_tree{};
     // (first entry of `levels`, nodes), one per depth, the deepest first.
     std::span<const std::pair<uint32_t, uint32_t>> level_ranges;
 };

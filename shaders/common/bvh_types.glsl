@@ -69,7 +69,7 @@ struct BvhRefitDispatch {
     uint count;          // slots or nodes of this dispatch
     uint vertex_stride;  // gather: floats from one vertex position to the next
     uint vertex_count;   // gather: vertices in the vertex buffer (an index at or past it gives NaN)
-    uint reserved0;
+    uint in_order;       // gather: 1 writes triangle t at position t (a device build's input), 0 in slot order
     uint reserved1;
     uint reserved2;
     uint reserved3;

@@ -65,6 +65,7 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
     {
         // The scene kernels' first dispatch compiles them (lavapipe): not timed.
         auto warm = make_gpu_scene(context, tools::uv_sphere(16, 8, 0.5f, 0.5f, 0.5f, 0.35f));
+        make_gpu_scene(context, tools::uv_sphere(16, 8, 0.5f, 0.5f, 0.5f, 0.35f), BvhBuilder::device_lbvh);
         warm->closest({few, false});
         warm->any({few, false});
         warm->count({few, false});
@@ -81,11 +82,15 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
         Answers reference;
         std::vector<SegTriHit> cpu_closest;
         std::vector<uint32_t> cpu_flags; // any or count
-        for (const char* backend : {"cpu", "gpu"}) {
+        for (const char* backend : {"cpu", "gpu", "gpu-lbvh"}) {
             SceneBenchRow row{w.name, backend, 0, 0, "", false};
             std::unique_ptr<SegTriScene> scene;
             row.build_seconds = seconds_of([&] {
-                scene = std::strcmp(backend, "gpu") == 0 ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
+                if (std::strcmp(backend, "gpu-lbvh") == 0) {
+                    scene = make_gpu_scene(context, sphere, BvhBuilder::device_lbvh);
+                } else {
+                    scene = std::strcmp(backend, "gpu") == 0 ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
+                }
             });
             std::vector<SegTriHit> closest;
             std::vector<uint32_t> flags;

@@ -12,7 +12,8 @@
 //   sphere_refit_closest/N  the sphere deformed: vkisect's scenes refit
 //                      (SegTriScene::refit, on the host; the "build" column),
 //                      Embree built anew, then the closest hits of N segments
-// each for vkisect's GPU scene (the context's device), its CPU scene, Embree
+// each for vkisect's GPU scene (the context's device; "gpu" built on the
+// host, "gpu-lbvh" built on the device, BvhBuilder), its CPU scene, Embree
 // (2 threads: every core) and CGAL's AABB_tree, each structure built anew for
 // each benchmark. vkisect's GPU results must equal its CPU scene's bit for
 // bit (a difference fails the run); the peers' agreement with vkisect (same
@@ -37,7 +38,7 @@ struct SceneBenchOptions {
 
 struct SceneBenchRow {
     std::string benchmark;  // sphere_closest/1000000
-    std::string backend;    // gpu, cpu, embree, cgal
+    std::string backend;    // gpu, gpu-lbvh, cpu, embree, cgal
     double build_seconds = 0;
     double query_seconds = 0;
     std::string agreement; // "identical", or the peers' agreement with vkisect's CPU scene

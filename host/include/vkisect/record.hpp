@@ -171,6 +171,13 @@ public:
     // coordinates must be finite (the device cannot check them); an index at
     // or past vertex_count makes its triangle NaN, which nothing hits.
     void scene_refit(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh);
+    // Build a scene made by make_gpu_scene_for_recording (vkisect/scene.hpp)
+    // from the engine's indexed mesh, on the device (an LBVH: about 30
+    // dispatches and one per level of its box tree, a compute-to-compute
+    // barrier after each), as often as the mesh moves or changes. The mesh
+    // holds the scene's triangle count; the same rules as scene_refit apply
+    // to the buffers and to queries meanwhile.
+    void scene_build(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh);
     // Per-segment results of the scene, as its host API's, into `out`
     // (closest: SegTriHit per segment, kind disjoint for no hit; any, count:
     // uint32 per segment); see scene_unfinished.

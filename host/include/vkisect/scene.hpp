@@ -115,6 +115,19 @@ std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, const IndexedMesh&
                                              BvhBuilder builder = BvhBuilder::host_sah);
 std::unique_ptr<SegTriScene> make_cpu_scene(const IndexedMesh& mesh, unsigned threads = 0);
 
+// A GPU scene of `triangle_count` triangles whose BVH an engine builds, and
+// builds again after its vertices move, by recording Recorder::scene_build
+// (vkisect/record.hpp) into its own command buffer, from its vertex and
+// index buffers: the device build (BvhBuilder::device_lbvh). Until a
+// recorded build has executed the scene is empty (its queries find no hit);
+// queries, host or recorded, must come after the build. info() gives the triangles, nodes and
+// bytes; its depth and build_seconds are 0 (nothing is read back). Memory:
+// as a device_lbvh scene, plus its build buffers, kept for the next build
+// (about 116 bytes per triangle, on the device). Recorder::scene_refit does
+// not take such a scene (its tree's levels are not known on the host):
+// record scene_build again.
+std::unique_ptr<SegTriScene> make_gpu_scene_for_recording(Context& context, uint32_t triangle_count);
+
 // Accel::automatic's choice: whether building a BVH for one query of
 // `segments` x `triangles` on `backend` ("gpu" or "cpu", SegTriBackend::name)
 // is expected to be faster than testing every pair, from the crossover
