@@ -121,7 +121,7 @@ set_tests_properties(first_query PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" FA
 # C++ reference; the validation layer must stay silent.
 add_test(NAME engine_example COMMAND engine)
 set_tests_properties(engine_example PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
-  PASS_REGULAR_EXPRESSION "equal to the CPU reference.*moving mesh: every frame equal to the CPU reference" FAIL_REGULAR_EXPRESSION "validation|DIFFERENT")
+  PASS_REGULAR_EXPRESSION "equal to the CPU reference.*moving mesh, refit: every frame equal to the CPU reference.*moving mesh, rebuilt: every frame equal to the CPU reference" FAIL_REGULAR_EXPRESSION "validation|DIFFERENT")
 
 # vkisect-bench end to end on a small size: every vkisect result must equal
 # the CPU reference and the validation layer stay silent (no timing is

@@ -103,12 +103,15 @@ std::vector<vkisect::Triangle3D> triangles_of(const IndexedField& f)
 
 // Frames of a moving mesh: returns the number of rays whose closest hit
 // differs from the C++ reference on that frame's mesh, over every frame.
+// Each frame the engine records the scene's refit (the tree built once, on
+// the host) or, with `rebuild`, the scene's whole build on the device.
 int moving_mesh_frames(Engine& engine, vkisect::Context& context, vkisect::Recorder& recorder,
-                       const std::vector<vkisect::Segment3D>& rays)
+                       const std::vector<vkisect::Segment3D>& rays, bool rebuild)
 {
     const int n = 32;
     IndexedField field = moving_field(n, 0.0f);
-    auto scene = vkisect::make_gpu_scene(context, vkisect::IndexedMesh{field.vertices, 16, field.indices});
+    auto scene = rebuild ? vkisect::make_gpu_scene_for_recording(context, static_cast<uint32_t>(field.indices.size() / 3))
+                         : vkisect::make_gpu_scene(context, vkisect::IndexedMesh{field.vertices, 16, field.indices});
     const VkBufferUsageFlags storage =
         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
     const VkDeviceSize vertex_bytes = field.vertices.size() * sizeof(float);
@@ -140,8 +143,13 @@ int moving_mesh_frames(Engine& engine, vkisect::Context& context, vkisect::Recor
         Engine::barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
         const uint32_t vertex_count = static_cast<uint32_t>(field.vertices.size() / 4);
-        recorder.scene_refit(cb, *scene, {{vertices.buffer, 0, vertex_bytes}, vertex_count, 16,
-                                          {indices.buffer, 0, index_bytes}});
+        const vkisect::IndexedMeshBuffers mesh_buffers{{vertices.buffer, 0, vertex_bytes}, vertex_count, 16,
+                                                       {indices.buffer, 0, index_bytes}};
+        if (rebuild) {
+            recorder.scene_build(cb, *scene, mesh_buffers);
+        } else {
+            recorder.scene_refit(cb, *scene, mesh_buffers);
+        }
         vkisect::SceneBuffers in{{ray_buffer.buffer, 0, ray_bytes}, {static_cast<uint32_t>(rays.size()), std::nullopt},
                                  true};
         recorder.scene_closest(cb, *scene, in, {closest.buffer, 0, closest_bytes});
@@ -166,8 +174,8 @@ int moving_mesh_frames(Engine& engine, vkisect::Context& context, vkisect::Recor
             hit += has ? 1 : 0;
             k += has ? 1 : 0;
         }
-        std::printf("engine: moving mesh, frame %d: %zu triangles refit on the device, %zu of %zu rays hit\n", frame,
-                    mesh.size(), hit, rays.size());
+        std::printf("engine: moving mesh, frame %d: %zu triangles %s on the device, %zu of %zu rays hit\n", frame,
+                    mesh.size(), rebuild ? "rebuilt" : "refit", hit, rays.size());
     }
     return wrong;
 }
@@ -281,10 +289,12 @@ int run()
         float x = over(rng), y = over(rng);
         r = {x, y, 10.0f, x + tilt(rng), y + tilt(rng), 9.0f};
     }
-    const int moving_wrong = moving_mesh_frames(engine, *context, recorder, field_rays);
-    std::printf("engine: moving mesh: %s\n", moving_wrong == 0 ? "every frame equal to the CPU reference"
-                                                                 : "DIFFERENT from the CPU reference");
-    wrong += moving_wrong;
+    for (bool rebuild : {false, true}) {
+        const int moving_wrong = moving_mesh_frames(engine, *context, recorder, field_rays, rebuild);
+        std::printf("engine: moving mesh, %s: %s\n", rebuild ? "rebuilt" : "refit",
+                    moving_wrong == 0 ? "every frame equal to the CPU reference" : "DIFFERENT from the CPU reference");
+        wrong += moving_wrong;
+    }
     // vkisect's objects go first, then the engine's; the layer reports at
     // vkDestroyDevice anything left behind.
     recorder_owner.reset();
