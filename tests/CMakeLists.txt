@@ -32,6 +32,10 @@ vkisect_test(test_seg2d_broad_phase)
 vkisect_test(test_context)
 target_include_directories(test_context PRIVATE ${PROJECT_SOURCE_DIR}/tools/examples)
 vkisect_test(test_record)
+# Injected device faults (out of memory, device lost) on every allocation,
+# submit and wait of a few queries; a validation message printed as a
+# context is destroyed fails the test too.
+vkisect_test(test_faults FAIL_REGULAR_EXPRESSION "vkisect: validation (error|warning)")
 vkisect_test(test_version)
 target_compile_definitions(test_version PRIVATE VKISECT_EXPECTED_VERSION="${PROJECT_VERSION}")
 vkisect_test(test_seg2d_large LABELS large TIMEOUT 1200)

@@ -168,23 +168,30 @@ std::string device_list(const std::vector<Candidate>& candidates)
 }
 
 // The objects vkisect creates on any device, lent or its own: command pool
-// and buffer, fence.
+// and buffer, fence. Each handle is stored once its call succeeded (the
+// destructor destroys what is stored; a failed call's outputs are undefined).
 void create_own_objects(Context::Impl& m)
 {
     VkCommandPoolCreateInfo pool_info{};
     pool_info.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
     pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     pool_info.queueFamilyIndex = m.queue_family;
-    VK_CHECK(m.vk.vkCreateCommandPool(m.device, &pool_info, m.allocator, &m.command_pool));
+    VkCommandPool pool = VK_NULL_HANDLE;
+    VK_CHECK(m.vk.vkCreateCommandPool(m.device, &pool_info, m.allocator, &pool));
+    m.command_pool = pool;
     VkCommandBufferAllocateInfo cb_info{};
     cb_info.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
     cb_info.commandPool = m.command_pool;
     cb_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     cb_info.commandBufferCount = 1;
-    VK_CHECK(m.vk.vkAllocateCommandBuffers(m.device, &cb_info, &m.command_buffer));
+    VkCommandBuffer cb = VK_NULL_HANDLE;
+    VK_CHECK(m.vk.vkAllocateCommandBuffers(m.device, &cb_info, &cb));
+    m.command_buffer = cb;
     VkFenceCreateInfo fence_info{};
     fence_info.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-    VK_CHECK(m.vk.vkCreateFence(m.device, &fence_info, m.allocator, &m.fence));
+    VkFence fence = VK_NULL_HANDLE;
+    VK_CHECK(m.vk.vkCreateFence(m.device, &fence_info, m.allocator, &fence));
+    m.fence = fence;
 }
 
 // Fills the device description from the chosen physical device and queue
@@ -236,12 +243,14 @@ const char* to_string(VkPhysicalDeviceType type)
 std::vector<DeviceInfo> Context::list_devices(const ContextOptions& options)
 {
     detail::VulkanFunctions vk;
-    vk.load_global();
+    vk.load_global(options.get_instance_proc_addr);
     VkDebugUtilsMessengerCreateInfoEXT unused{};
     VkInstance instance = create_instance(vk, false, nullptr, &unused);
-    vk.load_instance(instance);
+    vk.vkDestroyInstance =
+        reinterpret_cast<PFN_vkDestroyInstance>(vk.vkGetInstanceProcAddr(instance, "vkDestroyInstance"));
     std::vector<DeviceInfo> result;
     try {
+        vk.load_instance(instance);
         for (Candidate& c : enumerate(vk, instance, options)) {
             result.push_back(std::move(c.info));
         }
@@ -258,15 +267,22 @@ Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>()
     Impl& m = *impl_;
     m.validation = requested_validation(options);
     m.print_validation_messages = options.print_validation_messages;
-    m.vk.load_global();
+    m.vk.load_global(options.get_instance_proc_addr);
     VkDebugUtilsMessengerCreateInfoEXT messenger_info{};
     m.instance = create_instance(m.vk, m.validation, &m, &messenger_info);
+    // Loaded first, so that the instance is destroyed should load_instance throw.
+    m.vk.vkDestroyInstance =
+        reinterpret_cast<PFN_vkDestroyInstance>(m.vk.vkGetInstanceProcAddr(m.instance, "vkDestroyInstance"));
     m.vk.load_instance(m.instance);
     if (m.validation) {
         if (m.vk.vkCreateDebugUtilsMessengerEXT == nullptr) {
             throw Error(ErrorCode::layer_missing, "validation layer loaded without VK_EXT_debug_utils");
         }
-        VK_CHECK(m.vk.vkCreateDebugUtilsMessengerEXT(m.instance, &messenger_info, nullptr, &m.messenger));
+        // Each handle is stored once its call succeeded: a failed call's
+        // outputs are undefined, and the destructor destroys what is stored.
+        VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+        VK_CHECK(m.vk.vkCreateDebugUtilsMessengerEXT(m.instance, &messenger_info, nullptr, &messenger));
+        m.messenger = messenger;
     }
 
     std::vector<Candidate> candidates = enumerate(m.vk, m.instance, options);
@@ -295,7 +311,9 @@ Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>()
     device_info.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
     device_info.queueCreateInfoCount = 1;
     device_info.pQueueCreateInfos = &queue_info;
-    VK_CHECK(m.vk.vkCreateDevice(m.physical_device, &device_info, nullptr, &m.device));
+    VkDevice device = VK_NULL_HANDLE;
+    VK_CHECK(m.vk.vkCreateDevice(m.physical_device, &device_info, nullptr, &device));
+    m.device = device;
     m.vk.load_device(m.device);
     m.vk.vkGetDeviceQueue(m.device, m.queue_family, 0, &m.queue);
 
@@ -404,6 +422,43 @@ Context::Impl::~Impl()
 const DeviceInfo& Context::device() const { return impl_->info; }
 bool Context::owns_device() const { return impl_->owns_device; }
 bool Context::validation_enabled() const { return impl_->validation; }
+bool Context::device_lost() const { return impl_->lost.load(); }
+
+void Context::Impl::check(VkResult result, const char* call, const char* file, int line)
+{
+    if (result >= 0) {
+        return;
+    }
+    try {
+        detail::check(result, call, file, line);
+    } catch (const Error& e) {
+        if (result == VK_ERROR_DEVICE_LOST) {
+            mark_lost(e.where());
+        }
+        throw;
+    }
+}
+
+void Context::Impl::mark_lost(std::string where)
+{
+    std::lock_guard lock(lost_mutex);
+    if (!lost.load()) {
+        lost_where = std::move(where);
+        lost.store(true);
+    }
+}
+
+void Context::Impl::throw_if_lost() const
+{
+    if (!lost.load()) {
+        return;
+    }
+    std::lock_guard lock(lost_mutex);
+    throw Error(ErrorCode::device_lost,
+                "the context's Vulkan device was lost in an earlier call; the context refuses further queries "
+                "(destroy it and create a new one)",
+                VK_ERROR_DEVICE_LOST, lost_where);
+}
 
 std::vector<std::string> Context::validation_messages() const
 {
@@ -430,6 +485,7 @@ void Context::Impl::throw_if_new_messages(size_t since) const
 ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> spirv, uint32_t binding_count,
                                          uint32_t push_constant_bytes)
 {
+    throw_if_lost();
     if (pipelines.size() <= id) {
         pipelines.resize(id + 1);
     }
@@ -437,60 +493,93 @@ ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> 
     if (p.pipeline != VK_NULL_HANDLE) {
         return p;
     }
-    std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
-    for (uint32_t i = 0; i < binding_count; ++i) {
-        bindings[i] = VkDescriptorSetLayoutBinding{i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-    }
-    VkDescriptorSetLayoutCreateInfo set_info{};
-    set_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-    set_info.bindingCount = binding_count;
-    set_info.pBindings = bindings.data();
-    VK_CHECK(vk.vkCreateDescriptorSetLayout(device, &set_info, allocator, &p.set_layout));
-
-    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
-    VkPipelineLayoutCreateInfo layout_info{};
-    layout_info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-    layout_info.setLayoutCount = 1;
-    layout_info.pSetLayouts = &p.set_layout;
-    layout_info.pushConstantRangeCount = 1;
-    layout_info.pPushConstantRanges = &push;
-    VK_CHECK(vk.vkCreatePipelineLayout(device, &layout_info, allocator, &p.layout));
-
-    VkShaderModuleCreateInfo module_info{};
-    module_info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-    module_info.codeSize = spirv.size_bytes();
-    module_info.pCode = spirv.data();
+    // Made in `made` and kept only whole: should a call fail, what was made
+    // is destroyed, and the next query tries again from the start.
+    ComputePipeline made;
     VkShaderModule module = VK_NULL_HANDLE;
-    VK_CHECK(vk.vkCreateShaderModule(device, &module_info, allocator, &module));
-    VkComputePipelineCreateInfo pipeline_info{};
-    pipeline_info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
-    pipeline_info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    pipeline_info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    pipeline_info.stage.module = module;
-    pipeline_info.stage.pName = "main";
-    pipeline_info.layout = p.layout;
-    VkResult result = vk.vkCreateComputePipelines(device, pipeline_cache, 1, &pipeline_info, allocator, &p.pipeline);
-    vk.vkDestroyShaderModule(device, module, allocator);
-    VK_CHECK(result);
+    try {
+        std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
+        for (uint32_t i = 0; i < binding_count; ++i) {
+            bindings[i] =
+                VkDescriptorSetLayoutBinding{i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+        }
+        VkDescriptorSetLayoutCreateInfo set_info{};
+        set_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+        set_info.bindingCount = binding_count;
+        set_info.pBindings = bindings.data();
+        VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+        VK_CHECK_ON(*this, vk.vkCreateDescriptorSetLayout(device, &set_info, allocator, &set_layout));
+        made.set_layout = set_layout;
 
+        VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
+        VkPipelineLayoutCreateInfo layout_info{};
+        layout_info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+        layout_info.setLayoutCount = 1;
+        layout_info.pSetLayouts = &made.set_layout;
+        layout_info.pushConstantRangeCount = 1;
+        layout_info.pPushConstantRanges = &push;
+        VkPipelineLayout layout = VK_NULL_HANDLE;
+        VK_CHECK_ON(*this, vk.vkCreatePipelineLayout(device, &layout_info, allocator, &layout));
+        made.layout = layout;
+
+        VkShaderModuleCreateInfo module_info{};
+        module_info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+        module_info.codeSize = spirv.size_bytes();
+        module_info.pCode = spirv.data();
+        VkShaderModule created_module = VK_NULL_HANDLE;
+        VK_CHECK_ON(*this, vk.vkCreateShaderModule(device, &module_info, allocator, &created_module));
+        module = created_module;
+        VkComputePipelineCreateInfo pipeline_info{};
+        pipeline_info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+        pipeline_info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+        pipeline_info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+        pipeline_info.stage.module = module;
+        pipeline_info.stage.pName = "main";
+        pipeline_info.layout = made.layout;
+        VkPipeline pipeline = VK_NULL_HANDLE;
+        const int create_line = __LINE__ + 1;
+        VkResult result = vk.vkCreateComputePipelines(device, pipeline_cache, 1, &pipeline_info, allocator, &pipeline);
+        vk.vkDestroyShaderModule(device, module, allocator);
+        module = VK_NULL_HANDLE;
+        check(result, "vk.vkCreateComputePipelines(device, pipeline_cache, 1, &pipeline_info, allocator, &pipeline)",
+              __FILE__, create_line);
+        made.pipeline = pipeline;
+    } catch (...) {
+        if (module != VK_NULL_HANDLE) {
+            vk.vkDestroyShaderModule(device, module, allocator);
+        }
+        if (made.layout != VK_NULL_HANDLE) {
+            vk.vkDestroyPipelineLayout(device, made.layout, allocator);
+        }
+        if (made.set_layout != VK_NULL_HANDLE) {
+            vk.vkDestroyDescriptorSetLayout(device, made.set_layout, allocator);
+        }
+        throw;
+    }
+    p = made;
     return p;
 }
 
 void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& record, QueryStats* stats)
 {
+    throw_if_lost();
     const bool timed = stats != nullptr && timestamp_valid_bits != 0;
     if (timed && timestamp_pool == VK_NULL_HANDLE) {
         VkQueryPoolCreateInfo pool_info{};
         pool_info.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
         pool_info.queryType = VK_QUERY_TYPE_TIMESTAMP;
         pool_info.queryCount = 2;
-        VK_CHECK(vk.vkCreateQueryPool(device, &pool_info, allocator, &timestamp_pool));
+        VkQueryPool pool = VK_NULL_HANDLE;
+        VK_CHECK_ON(*this, vk.vkCreateQueryPool(device, &pool_info, allocator, &pool));
+        timestamp_pool = pool;
     }
-    VK_CHECK(vk.vkResetCommandBuffer(command_buffer, 0));
+    // The command buffer is never pending here (every submit below is
+    // waited for), so it may be reset whatever state a failure left it in.
+    VK_CHECK_ON(*this, vk.vkResetCommandBuffer(command_buffer, 0));
     VkCommandBufferBeginInfo begin{};
     begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vk.vkBeginCommandBuffer(command_buffer, &begin));
+    VK_CHECK_ON(*this, vk.vkBeginCommandBuffer(command_buffer, &begin));
     if (timed) {
         vk.vkCmdResetQueryPool(command_buffer, timestamp_pool, 0, 2);
         vk.vkCmdWriteTimestamp(command_buffer, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamp_pool, 0);
@@ -506,28 +595,42 @@ void Context::Impl::submit_and_wait(const std::function<void(VkCommandBuffer)>& 
     if (timed) {
         vk.vkCmdWriteTimestamp(command_buffer, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamp_pool, 1);
     }
-    VK_CHECK(vk.vkEndCommandBuffer(command_buffer));
+    VK_CHECK_ON(*this, vk.vkEndCommandBuffer(command_buffer));
     VkSubmitInfo submit{};
     submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &command_buffer;
-    VK_CHECK(vk.vkResetFences(device, 1, &fence));
+    VK_CHECK_ON(*this, vk.vkResetFences(device, 1, &fence));
     {
+        // A failed submit leaves the fence and the command buffer as they
+        // were (Vulkan guarantees it): nothing runs, nothing to wait for.
         std::unique_lock<std::mutex> lock;
         if (queue_mutex != nullptr) {
             lock = std::unique_lock(*queue_mutex);
         }
-        VK_CHECK(vk.vkQueueSubmit(queue, 1, &submit, fence));
+        VK_CHECK_ON(*this, vk.vkQueueSubmit(queue, 1, &submit, fence));
     }
-    VK_CHECK(vk.vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
+    const int wait_line = __LINE__ + 1;
+    VkResult waited = vk.vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX);
+    if (waited < 0 && waited != VK_ERROR_DEVICE_LOST) {
+        // The submit may still run, and the caller frees its buffers as the
+        // error unwinds: wait once more before reporting the failure. Should
+        // that fail too, the device's state is unknown: the context is lost.
+        VkResult again = vk.vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX);
+        if (again < 0) {
+            mark_lost(std::string("vkWaitForFences (") + std::string(to_string(waited)) + ", then " +
+                      std::string(to_string(again)) + " when waited for again) in Context::Impl::submit_and_wait");
+        }
+    }
+    check(waited, "vk.vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX)", __FILE__, wait_line);
     if (stats == nullptr) {
         return;
     }
     ++stats->submits;
     if (timed) {
         uint64_t ticks[2] = {};
-        VK_CHECK(vk.vkGetQueryPoolResults(device, timestamp_pool, 0, 2, sizeof ticks, ticks, sizeof(uint64_t),
-                                          VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+        VK_CHECK_ON(*this, vk.vkGetQueryPoolResults(device, timestamp_pool, 0, 2, sizeof ticks, ticks, sizeof(uint64_t),
+                                                    VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
         stats->device_timed = true;
         stats->device_seconds +=
             double(timestamp_ticks(ticks[0], ticks[1], timestamp_valid_bits)) * properties.limits.timestampPeriod * 1e-9;

@@ -6,6 +6,7 @@
 #include <vkisect/context.hpp>
 #include <vkisect/query_options.hpp>
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -56,7 +57,21 @@ struct Context::Impl {
     mutable std::mutex message_mutex;
     std::vector<std::string> messages;
 
+    // Set once a call on the device reported VK_ERROR_DEVICE_LOST (or a
+    // fence wait could not be completed); lost_where names that call.
+    std::atomic<bool> lost{false};
+    mutable std::mutex lost_mutex;
+    std::string lost_where;
+
     ~Impl();
+
+    // VK_CHECK for calls on this context's device: marks the context lost
+    // on VK_ERROR_DEVICE_LOST, then throws as detail::check does.
+    void check(VkResult result, const char* call, const char* file, int line);
+    void mark_lost(std::string where);
+    // Throws Error(device_lost) if the context is lost: called before any
+    // buffer, pipeline or submit of a query.
+    void throw_if_lost() const;
 
     // The pipeline for `spirv`, created on first use and kept for the
     // context's lifetime. Call with query_mutex held.
@@ -65,7 +80,9 @@ struct Context::Impl {
 
     // Records with `record` into the context's command buffer, submits, and
     // waits for completion (all device writes are then visible to the host:
-    // a compute-to-host barrier is appended). With `stats`, counts the submit
+    // a compute-to-host barrier is appended). Throws Error if a call fails,
+    // and returns only once the device no longer runs the submit (a failed
+    // fence wait is retried once; failing again, the context is lost). With `stats`, counts the submit
     // and, where the queue has timestamps, adds the device time from the
     // command buffer's first command to its last to stats->device_seconds
     // (device_timed set). The caller counts its dispatches.
@@ -77,3 +94,6 @@ struct Context::Impl {
 };
 
 } // namespace vkisect
+
+// VK_CHECK for a call on the device of `impl` (a Context::Impl).
+#define VK_CHECK_ON(impl, call) (impl).check((call), #call, __FILE__, __LINE__)

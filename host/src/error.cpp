@@ -14,6 +14,7 @@ std::string_view to_string(ErrorCode code)
     case ErrorCode::validation_message: return "validation_message";
     case ErrorCode::invalid_input: return "invalid_input";
     case ErrorCode::out_of_memory: return "out_of_memory";
+    case ErrorCode::device_lost: return "device_lost";
     }
     return "unknown_error";
 }

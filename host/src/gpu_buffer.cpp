@@ -31,6 +31,7 @@ uint32_t find_memory_type(const VkPhysicalDeviceMemoryProperties& props, uint32_
 
 GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&context)
 {
+    context.throw_if_lost();
     size_ = std::max<VkDeviceSize>(16, (bytes + 15) / 16 * 16);
     auto& vk = context.vk;
     VkBufferCreateInfo info{};
@@ -38,17 +39,25 @@ GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&con
     info.size = size_;
     info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    // Each handle is stored once its call succeeded: a failed call's outputs
+    // are undefined, and release() frees what is stored.
     try {
-        VK_CHECK(vk.vkCreateBuffer(context.device, &info, context.allocator, &buffer_));
+        VkBuffer buffer = VK_NULL_HANDLE;
+        VK_CHECK_ON(context, vk.vkCreateBuffer(context.device, &info, context.allocator, &buffer));
+        buffer_ = buffer;
         VkMemoryRequirements req{};
         vk.vkGetBufferMemoryRequirements(context.device, buffer_, &req);
         VkMemoryAllocateInfo alloc{};
         alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
         alloc.allocationSize = req.size;
         alloc.memoryTypeIndex = find_memory_type(context.memory_properties, req.memoryTypeBits, req.size);
-        VK_CHECK(vk.vkAllocateMemory(context.device, &alloc, context.allocator, &memory_));
-        VK_CHECK(vk.vkBindBufferMemory(context.device, buffer_, memory_, 0));
-        VK_CHECK(vk.vkMapMemory(context.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+        VkDeviceMemory memory = VK_NULL_HANDLE;
+        VK_CHECK_ON(context, vk.vkAllocateMemory(context.device, &alloc, context.allocator, &memory));
+        memory_ = memory;
+        VK_CHECK_ON(context, vk.vkBindBufferMemory(context.device, buffer_, memory_, 0));
+        void* mapped = nullptr;
+        VK_CHECK_ON(context, vk.vkMapMemory(context.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped));
+        mapped_ = mapped;
         if (context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
             advise_huge_pages(mapped_, req.size);
         }

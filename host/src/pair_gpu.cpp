@@ -46,8 +46,9 @@ VkDescriptorSet DescriptorArena::allocate(VkDescriptorSetLayout layout)
             info.maxSets = sets_per_pool;
             info.poolSizeCount = 1;
             info.pPoolSizes = &size;
+            pools_.reserve(pools_.size() + 1); // push_back cannot throw once the pool exists
             VkDescriptorPool pool = VK_NULL_HANDLE;
-            VK_CHECK(ctx_.vk.vkCreateDescriptorPool(ctx_.device, &info, ctx_.allocator, &pool));
+            VK_CHECK_ON(ctx_, ctx_.vk.vkCreateDescriptorPool(ctx_.device, &info, ctx_.allocator, &pool));
             pools_.push_back(pool);
             current_ = pools_.size() - 1;
         }
@@ -59,7 +60,7 @@ VkDescriptorSet DescriptorArena::allocate(VkDescriptorSetLayout layout)
     alloc.descriptorSetCount = 1;
     alloc.pSetLayouts = &layout;
     VkDescriptorSet set = VK_NULL_HANDLE;
-    VK_CHECK(ctx_.vk.vkAllocateDescriptorSets(ctx_.device, &alloc, &set));
+    VK_CHECK_ON(ctx_, ctx_.vk.vkAllocateDescriptorSets(ctx_.device, &alloc, &set));
     --left_;
     return set;
 }
@@ -67,7 +68,7 @@ VkDescriptorSet DescriptorArena::allocate(VkDescriptorSetLayout layout)
 void DescriptorArena::reset()
 {
     for (VkDescriptorPool pool : pools_) {
-        VK_CHECK(ctx_.vk.vkResetDescriptorPool(ctx_.device, pool, 0));
+        VK_CHECK_ON(ctx_, ctx_.vk.vkResetDescriptorPool(ctx_.device, pool, 0));
     }
     current_ = 0;
     left_ = pools_.empty() ? 0 : sets_per_pool;

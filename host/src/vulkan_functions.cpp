@@ -53,6 +53,9 @@ void check(VkResult result, const char* call, const char* file, int line)
         return;
     }
     std::string where = std::string(call) + " at " + file + ":" + std::to_string(line);
+    if (result == VK_ERROR_DEVICE_LOST) {
+        throw Error(ErrorCode::device_lost, "the Vulkan device was lost", result, std::move(where));
+    }
     ErrorCode code = (result == VK_ERROR_OUT_OF_HOST_MEMORY || result == VK_ERROR_OUT_OF_DEVICE_MEMORY)
                          ? ErrorCode::out_of_memory
                          : ErrorCode::vulkan_call_failed;

@@ -88,8 +88,12 @@ struct VulkanFunctions {
     void load_device(VkDevice device);
 };
 
-// Throws Error(vulkan_call_failed) naming the call and the source line when
-// `result` is an error. Active in every build type.
+// Throws Error naming the call and the source line when `result` is an
+// error: code out_of_memory for VK_ERROR_OUT_OF_HOST_MEMORY and
+// VK_ERROR_OUT_OF_DEVICE_MEMORY, device_lost for VK_ERROR_DEVICE_LOST,
+// vulkan_call_failed otherwise. Active in every build type. Calls on a
+// context's device go through Context::Impl::check (VK_CHECK_ON), which also
+// marks the context lost.
 void check(VkResult result, const char* call, const char* file, int line);
 
 } // namespace vkisect::detail

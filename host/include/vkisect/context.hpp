@@ -24,6 +24,15 @@ struct ContextOptions {
     std::optional<bool> validation;
     // Print each validation message to stderr as it arrives.
     bool print_validation_messages = true;
+    // Testing and interposition hook: the vkGetInstanceProcAddr through
+    // which the Context loads every Vulkan function it calls (null: the
+    // system loader's). The device functions come from the
+    // vkGetDeviceProcAddr it returns for the instance. A wrapper that hands
+    // out its own functions sees every call vkisect makes, and may change
+    // their results: tests/test_faults.cpp fails the n-th allocation, submit
+    // or fence wait this way. Not needed otherwise; engines that load Vulkan
+    // themselves lend their objects instead (BorrowedVulkan).
+    PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr;
 };
 
 struct DeviceInfo {
@@ -86,6 +95,20 @@ struct BorrowedVulkan {
 // several threads at once; queries on one Context are serialized internally
 // (they share its command buffer, fence and descriptor sets), so two threads
 // each get correct results and run one after the other on the device.
+//
+// Faults: a Vulkan call that fails during a query throws Error naming the
+// call and its VkResult, after waiting for any work the query had submitted;
+// the query's buffers are freed. After VK_ERROR_OUT_OF_HOST_MEMORY or
+// VK_ERROR_OUT_OF_DEVICE_MEMORY (ErrorCode::out_of_memory) the context stays
+// usable: a later query that fits runs normally. After VK_ERROR_DEVICE_LOST
+// (ErrorCode::device_lost) the context is lost: every later query, recorded
+// query and scene build throws Error(device_lost) naming the call that
+// reported the loss, without touching the device; destroying the context
+// and its backends remains safe, and a new Context starts afresh. A failed
+// fence wait that does not report a loss is retried once, so that no buffer
+// is freed while the device may still use it; should that fail too, the
+// context counts as lost. A Recorder that throws leaves the caller's command
+// buffer partly recorded: reset or free it (and call Recorder::reset).
 class Context {
 public:
     explicit Context(const ContextOptions& options = {});
@@ -107,6 +130,9 @@ public:
     // Whether vkisect created the instance and device (false for BorrowedVulkan).
     bool owns_device() const;
     bool validation_enabled() const;
+    // Whether a Vulkan call on this context reported VK_ERROR_DEVICE_LOST (or
+    // a fence wait failed twice); every query then throws Error(device_lost).
+    bool device_lost() const;
     // Every validation message (warnings and errors) reported so far.
     std::vector<std::string> validation_messages() const;
 

@@ -16,7 +16,11 @@ enum class ErrorCode {
     layer_missing,        // validation was requested but VK_LAYER_KHRONOS_validation is absent
     validation_message,   // the validation layer reported a message during a query
     invalid_input,        // NaN/Inf coordinates, too many elements, a bad argument
-    out_of_memory,        // no memory type can hold a buffer the query needs
+    out_of_memory,        // no memory type can hold a buffer the query needs, or a Vulkan call returned
+                          // VK_ERROR_OUT_OF_HOST_MEMORY or VK_ERROR_OUT_OF_DEVICE_MEMORY (vk_result() says which);
+                          // the context stays usable
+    device_lost,          // a Vulkan call returned VK_ERROR_DEVICE_LOST, or an earlier one did: the context
+                          // refuses every later query with this code (Context::device_lost); make a new one
 };
 
 std::string_view to_string(ErrorCode code);
