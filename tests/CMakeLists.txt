@@ -36,6 +36,9 @@ vkisect_test(test_record)
 # submit and wait of a few queries; a validation message printed as a
 # context is destroyed fails the test too.
 vkisect_test(test_faults FAIL_REGULAR_EXPRESSION "vkisect: validation (error|warning)")
+# Several threads on one context (backends and scenes of their own, shared
+# ones, recorders) and one context per thread, against the CPU reference.
+vkisect_test(test_threads FAIL_REGULAR_EXPRESSION "vkisect: validation (error|warning)")
 vkisect_test(test_version)
 target_compile_definitions(test_version PRIVATE VKISECT_EXPECTED_VERSION="${PROJECT_VERSION}")
 vkisect_test(test_seg2d_large LABELS large TIMEOUT 1200)

@@ -91,10 +91,19 @@ struct BorrowedVulkan {
 // created by vkisect (headless: no window system, no surface extension) or
 // lent by an engine (BorrowedVulkan).
 //
-// Thread safety: a Context and the backends made from it may be used from
-// several threads at once; queries on one Context are serialized internally
-// (they share its command buffer, fence and descriptor sets), so two threads
-// each get correct results and run one after the other on the device.
+// Thread safety: a Context and the backends and GPU scenes made from it may
+// be used from several threads at once, each backend or scene by several
+// threads too; queries on one Context are serialized internally (they share
+// its command buffer, fence and descriptor sets), so two threads each get
+// correct results and run one after the other on the device. For work that
+// should overlap, use one Context per thread (tests/test_threads.cpp). The
+// CPU backends and CPU scenes keep no state between queries and may be
+// queried from several threads at once too. Refit is the exception: a GPU
+// scene's refit waits for the queries running on its context, and a query
+// issued while another thread refits sees the mesh before or after the
+// refit (hits(), whose count and fill passes lock separately, possibly a mix
+// of both); a CPU scene's refit must not overlap any query on that scene.
+// Recorders: one per thread (vkisect/record.hpp).
 //
 // Faults: a Vulkan call that fails during a query throws Error naming the
 // call and its VkResult, after waiting for any work the query had submitted;

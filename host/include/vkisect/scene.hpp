@@ -78,7 +78,9 @@ public:
     // a new build. Results stay equal to all pairs on the moved mesh; their
     // speed degrades as the motion breaks up the build's clusters (rebuild
     // then). Throws Error(invalid_input) for another triangle count or
-    // non-finite coordinates, leaving the scene as it was.
+    // non-finite coordinates, leaving the scene as it was. Threads: a CPU
+    // scene's refit must not overlap a query on it; a GPU scene's waits for
+    // the queries on its context (vkisect/context.hpp, "Thread safety").
     virtual void refit(std::span<const Triangle3D> triangles) = 0;
 };
 
