@@ -521,6 +521,54 @@ TEST_F(RecordTest, SceneBuiltOrRefitFromTheEngineMeshAndRecordedQueriesEqualAllP
     }
 }
 
+// Recorded scene hits against the host API's, for both builds: the count
+// from the engine's buffer (650 of 700 segments), room for every hit, room
+// for fewer (counted, not stored past the capacity); and with traversals cut
+// short after one node step, the counter marks the query unfinished.
+TEST_F(RecordTest, SceneHitsEqualTheHostApi)
+{
+    const std::vector<Triangle3D> sphere = tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f);
+    const std::vector<Segment3D> s = tools::sphere_workload_segments(700, 93, 0.5f);
+    const uint32_t counted = 650;
+    GpuBuffer segments = buffer_of<Segment3D>(s);
+    GpuBuffer count = buffer_of<uint32_t>(std::vector<uint32_t>{counted});
+    const std::vector<Segment3D> first(s.begin(), s.begin() + counted);
+    for (BvhBuilder builder : {BvhBuilder::host_sah, BvhBuilder::device_lbvh}) {
+        SCOPED_TRACE(int(builder));
+        auto scene = make_gpu_scene(context(), sphere, builder);
+        const std::vector<SegTriHit> want = scene->hits({first, false});
+        ASSERT_GT(want.size(), 150u);
+        SceneBuffers in{span(segments), {static_cast<uint32_t>(s.size()), span(count)}, false};
+        for (uint32_t capacity : {static_cast<uint32_t>(want.size()), 100u}) {
+            SCOPED_TRACE(capacity);
+            GpuBuffer hits = filled(uint64_t(capacity) * sizeof(SegTriHit), 0xab);
+            GpuBuffer counter = filled(sizeof(HitCounter), 0xab);
+            run([&](Recorder& r, VkCommandBuffer cb) { r.scene_hits(cb, *scene, in, span(hits), capacity, span(counter)); });
+            const HitCounter c = read<HitCounter>(counter, 1)[0];
+            EXPECT_EQ(c.hits, want.size());
+            EXPECT_EQ(c.vertex_count, std::min<uint32_t>(capacity, c.hits));
+            std::vector<SegTriHit> got = sorted(read<SegTriHit>(hits, c.vertex_count));
+            if (capacity >= want.size()) {
+                expect_identical<SegTriHit>(got, want, "recorded scene hits");
+            } else {
+                for (const SegTriHit& h : got) { // each stored record is one of the query's
+                    EXPECT_TRUE(std::any_of(want.begin(), want.end(), [&](const SegTriHit& w) {
+                        return std::memcmp(&w, &h, sizeof h) == 0;
+                    })) << describe(h);
+                }
+            }
+        }
+        QueryOptions cut;
+        cut.max_traversal_steps = 1;
+        GpuBuffer hits = filled(want.size() * sizeof(SegTriHit), 0);
+        GpuBuffer counter = filled(sizeof(HitCounter), 0);
+        run([&](Recorder& r, VkCommandBuffer cb) {
+            r.scene_hits(cb, *scene, in, span(hits), static_cast<uint32_t>(want.size()), span(counter));
+        }, cut);
+        EXPECT_EQ(read<HitCounter>(counter, 1)[0].hits, scene_unfinished);
+    }
+}
+
 TEST_F(RecordTest, SceneArgumentsAreChecked)
 {
     std::vector<Triangle3D> t = tools::lattice_cube(2);

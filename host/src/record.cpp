@@ -180,6 +180,21 @@ struct Recorder::Impl {
         check(call, "output", out, n * record_bytes);
         PairSpan count = count_span(call, "segment_count.count", in.segment_count);
         std::lock_guard lock(ctx.query_mutex);
+        record_scene_kernel(cb, v, in, count, kernel, {out.buffer, out.offset, out.range}, record_bytes, {}, 0);
+    }
+
+    // Dispatches of a scene kernel over the segments of `in` (at most the
+    // device's workgroup count each, each starting at a multiple of 64
+    // segments: offsets aligned for any minStorageBufferOffsetAlignment up
+    // to 1536 bytes of segments, 4096 of closest records). `per_segment`
+    // holds record_bytes a segment (fill: the offsets, one more than the
+    // segments); `hits` the fill's records, `capacity` of them.
+    void record_scene_kernel(VkCommandBuffer cb, const detail::GpuSceneView& v, const SceneBuffers& in,
+                             const PairSpan& count, const PairKernel& kernel, const PairSpan& per_segment,
+                             uint64_t record_bytes, const PairSpan& hits, uint32_t capacity)
+    {
+        const uint64_t n = in.segment_count.max;
+        const bool fill = hits.buffer != VK_NULL_HANDLE;
         const uint64_t per_dispatch = uint64_t(ctx.properties.limits.maxComputeWorkGroupCount[0]) * 64;
         for (uint64_t first = 0; first < n; first += per_dispatch) {
             const uint64_t m = std::min(per_dispatch, n - first);
@@ -189,15 +204,68 @@ struct Recorder::Impl {
             pc.flags = in.rays ? shared::PAIR_FLAG_A_RAYS : 0u;
             pc.node_count = v.node_count;
             pc.step_budget = tiling.max_traversal_steps != 0 ? tiling.max_traversal_steps : v.step_budget;
+            pc.out_capacity = capacity;
             std::array<VkDescriptorBufferInfo, 7> b{};
             b[0] = {in.segments.buffer, in.segments.offset + first * sizeof(Segment3D), m * sizeof(Segment3D)};
             b[1] = v.triangles;
-            b[2] = {out.buffer, out.offset + first * record_bytes, m * record_bytes};
+            b[2] = {per_segment.buffer, per_segment.offset + first * record_bytes, (m + (fill ? 1 : 0)) * record_bytes};
+            if (fill) {
+                b[3] = {hits.buffer, hits.offset, hits.range};
+            }
             b[4] = v.nodes;
             b[5] = v.triangle_index;
             b[6] = {count.buffer, count.offset, sizeof(uint32_t)};
             detail::record_dispatch(ctx, cb, arena, kernel, b, &pc, sizeof pc, static_cast<uint32_t>((m + 63) / 64));
         }
+    }
+
+    // Scene hits: counts (zeroed first, so that segments past the count
+    // have none), their offsets and the HitCounter on the device (the hit
+    // scan, in chunks within llvmpipe's loop cap), then the fill.
+    void scene_hits(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, const BufferSpan& hits_span,
+                    uint32_t capacity, const BufferSpan& counter)
+    {
+        const char* call = "scene_hits";
+        detail::GpuSceneView v = detail::gpu_scene_view(scene, ctx, call);
+        const uint64_t n = in.segment_count.max;
+        check(call, "segments", in.segments, n * sizeof(Segment3D));
+        check(call, "hits", hits_span, uint64_t(capacity) * sizeof(SegTriHit));
+        check(call, "counter", counter, sizeof(HitCounter));
+        PairSpan count = count_span(call, "segment_count.count", in.segment_count);
+        std::lock_guard lock(ctx.query_mutex);
+        // One more entry than segments: after the scan, the total.
+        scratch.emplace_back(ctx, (n + 1) * sizeof(uint32_t));
+        const PairSpan offsets{scratch.back().handle(), 0, scratch.back().size()};
+        scratch.emplace_back(ctx, sizeof(uint32_t));
+        *scratch.back().as<uint32_t>() = static_cast<uint32_t>(n + 1);
+        const PairSpan scan_total{scratch.back().handle(), 0, sizeof(uint32_t)};
+        ctx.vk.vkCmdFillBuffer(cb, offsets.buffer, 0, offsets.range, 0);
+        VkMemoryBarrier barrier{};
+        barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+        barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+        barrier.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT;
+        ctx.vk.vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                                    &barrier, 0, nullptr, 0, nullptr);
+        record_scene_kernel(cb, v, in, count, detail::segtri_bvh_count_kernel, offsets, sizeof(uint32_t), {}, 0);
+        // The scan: chunks of 2^19 counts (shaders/hit_scan.comp), each
+        // continuing the running total in the counter.
+        const uint64_t chunk = uint64_t(1) << 19;
+        for (uint64_t first = 0; first < n + 1; first += chunk) {
+            const uint64_t m = std::min(chunk, n + 1 - first);
+            shared::PairDispatch pc{};
+            pc.a_first = static_cast<uint32_t>(first);
+            pc.a_count = static_cast<uint32_t>(m);
+            pc.flags = shared::PAIR_FLAG_UNFINISHED_COUNTS | (first == 0 ? shared::PAIR_FLAG_FIRST_TILE : 0u);
+            pc.out_capacity = capacity;
+            std::array<VkDescriptorBufferInfo, 7> b{};
+            b[2] = {offsets.buffer, first * sizeof(uint32_t), m * sizeof(uint32_t)};
+            b[4] = {scan_total.buffer, 0, sizeof(uint32_t)};
+            b[6] = {counter.buffer, counter.offset, sizeof(HitCounter)};
+            detail::record_dispatch(ctx, cb, arena, detail::hit_scan_kernel, b, &pc, sizeof pc, 1);
+        }
+        record_scene_kernel(cb, v, in, count, detail::segtri_bvh_fill_kernel, offsets, sizeof(uint32_t),
+                            {hits_span.buffer, hits_span.offset, std::max<uint64_t>(uint64_t(capacity) * sizeof(SegTriHit), 4)},
+                            capacity);
     }
 
     // The mesh's buffers checked for `call` against the scene's triangles.
@@ -385,6 +453,12 @@ void Recorder::seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan
 void Recorder::scene_refit(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)
 {
     impl_->scene_refit(cb, scene, mesh);
+}
+
+void Recorder::scene_hits(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan hits,
+                          uint32_t capacity, BufferSpan counter)
+{
+    impl_->scene_hits(cb, scene, in, hits, capacity, counter);
 }
 
 void Recorder::scene_build(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh)

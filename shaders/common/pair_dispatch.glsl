@@ -17,6 +17,8 @@ const uint PAIR_FLAG_ACCUMULATE = 4u; // per-A kernels combine with the existing
 const uint PAIR_FLAG_FIRST_TILE = 8u; // hit scan: the query's first tile (its running total starts at 0)
 const uint PAIR_FLAG_GLOBAL_COLUMNS = 16u; // pairs kernels: column of pair (i, j) is b_first + j, not j
 const uint PAIR_FLAG_RANGE_FROM_COUNTER = 32u; // finish kernels: the records end at the HitCounter's total
+const uint PAIR_FLAG_UNFINISHED_COUNTS = 64u;  // hit scan: a count of 0xffffffff (a scene traversal left
+                                               // unfinished) counts 0 and makes the total 0xffffffff
 
 // Push constants of every pair kernel (std430, 32 bytes).
 struct PairDispatch {

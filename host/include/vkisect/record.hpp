@@ -184,6 +184,16 @@ public:
     void scene_closest(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan closest);
     void scene_any(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan any);
     void scene_count(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan counts);
+    // Every hit of the scene's segments, into `hits` (room for `capacity`
+    // SegTriHit records; the rest are counted, not stored) and the
+    // HitCounter into `counter`, as segtri_hits: grouped by segment in
+    // segment order, each segment's in traversal order (the host API sorts
+    // them by triangle, this does not). A count pass, the offsets on the
+    // device, a fill pass. If a segment is left unfinished (see
+    // scene_unfinished) the counter's hits is scene_unfinished and the
+    // records are incomplete: use the host API for that query.
+    void scene_hits(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan hits,
+                    uint32_t capacity, BufferSpan counter);
 
     // Releases the descriptor sets and scratch buffers of everything recorded
     // so far. Call when those command buffers have completed (or were never
