@@ -14,8 +14,8 @@
 //   submit the wrapper keeps reporting the loss, as a lost device would;
 // and once the context is destroyed, every object it created is destroyed,
 // none that a failed call's undefined output could have named. A failed
-// call writes a poison handle into its outputs: destroying one counts as a
-// failure. The validation layer is on, and stays silent.
+// create call writes a poison handle into its output (where Vulkan leaves it
+// undefined): destroying one counts as a failure. The validation layer is on, and stays silent.
 #include "context_impl.hpp"
 #include "gpu_buffer.hpp"
 #include "scenes.hpp"
@@ -131,7 +131,9 @@ Pfn real(const char* name)
     return reinterpret_cast<Pfn>(faults().real.at(name));
 }
 
-// What a failed call leaves in its outputs (Vulkan: undefined contents).
+// What a failed call leaves in its outputs: Vulkan leaves them undefined,
+// except that a failed vkAllocateCommandBuffers, vkAllocateDescriptorSets or
+// pipeline creation sets them to VK_NULL_HANDLE (the hooks below do so).
 template <class Handle>
 Handle poison()
 {
@@ -287,7 +289,7 @@ VKAPI_ATTR VkResult VKAPI_CALL hook_vkAllocateDescriptorSets(VkDevice device, co
                                                              VkDescriptorSet* sets)
 {
     if (std::optional<VkResult> r = intercept("vkAllocateDescriptorSets", false)) {
-        std::fill_n(sets, info->descriptorSetCount, poison<VkDescriptorSet>());
+        std::fill_n(sets, info->descriptorSetCount, VkDescriptorSet(VK_NULL_HANDLE)); // as Vulkan requires
         return *r;
     }
     return real<PFN_vkAllocateDescriptorSets>("vkAllocateDescriptorSets")(device, info, sets);
@@ -297,7 +299,7 @@ VKAPI_ATTR VkResult VKAPI_CALL hook_vkAllocateCommandBuffers(VkDevice device, co
                                                              VkCommandBuffer* buffers)
 {
     if (std::optional<VkResult> r = intercept("vkAllocateCommandBuffers", false)) {
-        std::fill_n(buffers, info->commandBufferCount, poison<VkCommandBuffer>());
+        std::fill_n(buffers, info->commandBufferCount, VkCommandBuffer(VK_NULL_HANDLE)); // as Vulkan requires
         return *r;
     }
     return real<PFN_vkAllocateCommandBuffers>("vkAllocateCommandBuffers")(device, info, buffers);
@@ -309,7 +311,7 @@ VKAPI_ATTR VkResult VKAPI_CALL hook_vkCreateComputePipelines(VkDevice device, Vk
                                                              VkPipeline* pipelines)
 {
     if (std::optional<VkResult> r = intercept("vkCreateComputePipelines", false)) {
-        std::fill_n(pipelines, count, poison<VkPipeline>());
+        std::fill_n(pipelines, count, VkPipeline(VK_NULL_HANDLE)); // as Vulkan requires of a failed pipeline
         return *r;
     }
     VkResult r = real<PFN_vkCreateComputePipelines>("vkCreateComputePipelines")(device, cache, count, infos,
