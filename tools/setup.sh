@@ -12,7 +12,7 @@ packages=(
   libglm-dev libcli11-dev libfast-float-dev libgtest-dev
   gnuplot-nox                                                 # vkisect-bench --plot
   libglfw3-dev libstb-dev xvfb xauth                          # vkisect-view: window, PNG screenshots; its window test (xvfb-run needs xauth)
-  libcgal-dev libembree-dev                                   # optional: vkisect-bench's CGAL and Embree baselines
+  libcgal-dev libembree-dev libgeos-dev                       # optional: vkisect-bench's CGAL, Embree and GEOS baselines
   clang libclang-rt-14-dev                                    # tools/fuzz: libFuzzer targets, the fuzz tests
 )
 missing=()

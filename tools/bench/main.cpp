@@ -7,6 +7,9 @@
 //
 //   vkisect-bench [--sizes 1024,4096,16384] [--repeat R] [--filter REGEX] [--device NAME]
 //                 [--json OUT.json] [--plot OUT.png] [--latency] [--lavapipe-bits 128|256|512] [--list]
+//   vkisect-bench --scenes [--scene-segments N] [--sphere-slices S] [--sphere-stacks S] [--no-cgal]
+//   vkisect-bench --scenes-2d [--map-segments N] [--rays R] [--geos-segments G] [--no-cgal] [--no-geos] [--no-loop]
+//                 [--no-all-pairs]
 //
 // Exit status 0 when every vkisect result equals the reference, 1 when one
 // differs or a query fails (validation messages included), 2 on bad usage.
@@ -18,6 +21,7 @@
 #include "machine_info.hpp"
 #include "peers.hpp"
 #include "report_table.hpp"
+#include "scene2d_benchmarks.hpp"
 #include "scene_benchmarks.hpp"
 #include "throughput_plot.hpp"
 
@@ -129,6 +133,30 @@ int main(int argc, char** argv)
         ->check(CLI::Range(2, 100000))
         ->capture_default_str();
     app.add_flag("--no-cgal", no_cgal, "scene benchmarks without CGAL (its queries take minutes at 1M segments)");
+    bool scenes_2d = false;
+    Scene2DBenchOptions scene2d_options;
+    bool no_geos = false;
+    bool no_loop = false;
+    bool no_all_pairs = false;
+    app.add_flag("--scenes-2d", scenes_2d, "run the 2D scene benchmarks instead (the 2D broad phase: every crossing "
+                                           "of a 100k-segment map and of a mixed-length set, the closest walls of "
+                                           "1M rays; against the plain loop, CGAL and GEOS)");
+    app.add_option("--map-segments", scene2d_options.map_segments,
+                   "segments of the 2D crossing benchmarks (the map and the mixed set)")
+        ->check(CLI::Range(size_t(2), size_t(1) << 24))
+        ->capture_default_str();
+    app.add_option("--rays", scene2d_options.rays, "rays of the 2D ray benchmark (against 100k walls)")
+        ->check(CLI::Range(size_t(1), size_t(1) << 28))
+        ->capture_default_str();
+    app.add_flag("--no-geos", no_geos, "2D scene benchmarks without GEOS's noder");
+    app.add_option("--geos-segments", scene2d_options.geos_segments,
+                   "GEOS nodes the 2D sets whole up to this size, else their first this many segments (its noder "
+                   "took 11 minutes and 14 GB on the whole 100000-segment map)")
+        ->check(CLI::Range(size_t(2), size_t(1) << 24))
+        ->capture_default_str();
+    app.add_flag("--no-loop", no_loop, "2D scene benchmarks without the plain loop (all pairs of A x A)");
+    app.add_flag("--no-all-pairs", no_all_pairs,
+                 "2D scene benchmarks without the map's GPU query with Accel::all_pairs (20 to 30 s on lavapipe)");
     app.footer(std::string("Kernels: seg2d_count, seg2d_hits, segtri_count, segtri_closest, segtri_any; "
                            "backends: gpu, cpu, loop, cgal (seg2d_count), embree (segtri_closest, segtri_any) where "
                            "built in.\n\n") +
@@ -187,6 +215,32 @@ int main(int argc, char** argv)
         }
         std::fflush(stdout);
 
+        if (scenes_2d) {
+            scene2d_options.cgal = !no_cgal;
+            scene2d_options.geos = !no_geos;
+            scene2d_options.loop = !no_loop;
+            scene2d_options.gpu_all_pairs = !no_all_pairs;
+            if (!have_geos()) {
+                std::printf("peers:   geos skipped (built without GEOS: install libgeos-dev and rebuild)\n");
+            }
+            const Scene2DBenchResults results = run_scene2d_benchmarks(context, scene2d_options, stderr);
+            print_scene2d_table(stdout, results);
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::printf("\n%zu 2D scene benchmarks in %.1f s\n", results.rows.size(), seconds);
+            for (const Scene2DBenchRow& r : results.rows) {
+                if (r.failed) {
+                    std::fprintf(stderr, "vkisect-bench: FAILED: %s/%s differs from the CPU backend\n",
+                                 r.benchmark.c_str(), r.backend.c_str());
+                    return 1;
+                }
+            }
+            if (!context.validation_messages().empty()) {
+                std::fprintf(stderr, "vkisect-bench: the validation layer reported: %s\n",
+                             context.validation_messages().front().c_str());
+                return 1;
+            }
+            return 0;
+        }
         if (scenes) {
             scene_options.cgal = !no_cgal;
             const std::vector<SceneBenchRow> rows = run_scene_benchmarks(context, scene_options, stderr);

@@ -6,18 +6,22 @@
 //   inner loop over B branch-free. These are the machine's practical CPU limit
 //   for the method;
 // - CGAL (optional): exact predicates on every 2D pair;
-// - Embree (optional): a BVH over the triangles, one ray query per segment.
+// - Embree (optional): a BVH over the triangles, one ray query per segment;
+// - GEOS (optional): its noder over a 2D set (the 2D scene benchmarks).
 // The optional peers are compiled in when CMake finds the package; the target
-// then defines VKISECT_BENCH_HAVE_CGAL or VKISECT_BENCH_HAVE_EMBREE publicly,
-// and have_cgal() / have_embree() say so at run time.
+// then defines VKISECT_BENCH_HAVE_CGAL, VKISECT_BENCH_HAVE_EMBREE or
+// VKISECT_BENCH_HAVE_GEOS publicly, and have_cgal() / have_embree() /
+// have_geos() say so at run time.
 #pragma once
 
 #include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace vkisect::bench {
@@ -132,6 +136,68 @@ private:
     std::unique_ptr<Tree> tree_;
 };
 
+// A pair (i, j) of one 2D set, i < j.
+using SegmentPair = std::pair<uint32_t, uint32_t>;
+
+// Wall seconds of a peer's two phases: its input converted and any structure
+// built (build), then the answer (query).
+struct PeerSeconds {
+    double build = 0;
+    double query = 0;
+};
+
+// Every intersecting pair i < j of `segments` (pairs replaced, ordered by
+// (i, j)): CGAL::box_self_intersection_d (CGAL Intersecting Sequences of
+// d-dimensional Iso-oriented Boxes manual: a streamed segment tree over the
+// closed bounding boxes, converted to double exactly) finds the candidate
+// pairs; CGAL::do_intersect(Segment_2, Segment_2) of
+// Exact_predicates_inexact_constructions_kernel decides each, exactly for
+// the float input (touching and collinear pairs included).
+// One thread. build: the segments and boxes converted; query: the box
+// intersection and the predicates. Throws std::runtime_error("built without
+// CGAL") when not built in.
+PeerSeconds cgal_seg2d_self_pairs(std::span<const Segment2D> segments, std::vector<SegmentPair>& pairs);
+
+// The intersection points of `segments` by CGAL's surface sweep
+// (CGAL::compute_intersection_points with Arr_segment_traits_2 over
+// Exact_predicates_exact_constructions_kernel, endpoints not reported: 2D
+// Intersection of Curves manual): the distinct points where two or more
+// segments meet and which lie inside at least one of them (a point that is
+// an endpoint of every segment through it is not counted), constructed
+// exactly. Each crossing of two segments is one point; k segments through
+// one point, one; `points` is their number. Zero-length segments are left
+// out (the sweep's curves must not be degenerate), as `skipped` reports. One
+// thread. build: the conversion; query: the sweep. Throws
+// std::runtime_error("built without CGAL") when not built in.
+PeerSeconds cgal_seg2d_sweep_points(std::span<const Segment2D> segments, uint64_t& points, size_t& skipped);
+
+// 2D walls in a CGAL AABB_tree, extruded into 3D (CGAL 5.5's AABB tree is
+// 3D): wall (p0, p1) becomes the rectangle from (p0, -h) to (p1, h), h =
+// 2^-16, as two triangles whose sections at z = 0 make up the wall, built at
+// construction with Exact_predicates_inexact_constructions_kernel, as
+// CgalAabbSegTri. closest_rays casts each ray (origin (x0, y0), direction
+// (x1 - x0, y1 - y0)) at z = 0 with first_intersection: wall[i] is the wall
+// it meets first, UINT32_MAX where none (or where the direction is zero).
+// The predicates are exact on the float input; the distances along the ray
+// that pick the first wall are constructed in double, and of walls met at
+// one distance CGAL reports one of its choice. Queries split the rays over
+// every core with OpenMP. Without CGAL the constructor throws
+// std::runtime_error("built without CGAL").
+class CgalAabbWalls2D {
+public:
+    explicit CgalAabbWalls2D(std::span<const Segment2D> walls);
+    ~CgalAabbWalls2D();
+    CgalAabbWalls2D(CgalAabbWalls2D&&) noexcept;
+    CgalAabbWalls2D& operator=(CgalAabbWalls2D&&) noexcept;
+    // Wall time of the conversion and the tree's build, measured in the constructor.
+    double build_seconds() const;
+    void closest_rays(std::span<const Segment2D> rays, std::vector<uint32_t>& wall) const;
+
+private:
+    struct Tree;
+    std::unique_ptr<Tree> tree_;
+};
+
 // --- Embree ------------------------------------------------------------------
 
 // Whether the Embree peer is built in.
@@ -171,5 +237,30 @@ private:
     struct Scene;
     std::unique_ptr<Scene> scene_;
 };
+
+// --- GEOS --------------------------------------------------------------------
+
+// Whether the GEOS peer is built in.
+bool have_geos();
+
+// What GEOS's noder made of a 2D set.
+struct GeosNoding {
+    PeerSeconds seconds;     // build: the MultiLineString made; query: GEOSNode_r
+    size_t input_lines = 0;  // the segments given, one 2-point LineString each
+    size_t output_lines = 0; // LineStrings of the noded linework
+};
+
+// The segments noded by GEOS (GEOS C API, geos_c.h: one MultiLineString of
+// 2-point LineStrings, then GEOSNode_r, whose GeometryNoder runs GEOS's
+// IteratedNoder in the input's floating precision: a monotone-chain index
+// finds candidate pairs, each intersection is computed in double, and noding
+// repeats until it adds no node). The result is linework, not pairs: every
+// segment split at each point where it meets another, duplicate pieces
+// removed. Each crossing of two segments' interiors splits both, so
+// (output_lines - input_lines) / 2 counts the crossings where every meeting
+// is such a crossing (random floats). One thread. Throws std::runtime_error
+// with GEOS's message when GEOS fails, or "built without GEOS" when not
+// built in.
+GeosNoding geos_node(std::span<const Segment2D> segments);
 
 } // namespace vkisect::bench
