@@ -42,6 +42,8 @@ struct Walk {
 #define BVH_UNROLL
 #undef VKISECT_BVH_TRAVERSE_GLSL
 #include "common/bvh_traverse.glsl"
+#undef VKISECT_BVH_OVERLAP_GLSL
+#include "common/bvh_overlap.glsl"
 #undef BVH_UNROLL
 #pragma GCC diagnostic pop
 };
@@ -212,12 +214,29 @@ struct Seg2DVisit {
     }
 };
 
+// The slab traversal (closest, and rays), nearer child first.
 template <class Visitor>
 void traverse_2d(const Seg2DVisit& v, Visitor& visitor)
 {
     Walk<Visitor> walk{v.bvh.nodes, visitor};
     walk.bvh_traverse(vec3(v.p0, 0.0f), vec3(v.p1, 0.0f), v.ray, v.bvh.node_count,
                       std::numeric_limits<uint32_t>::max());
+}
+
+// Every candidate, in no order (counts and hits): a segment walks the tree
+// with its padded box (shaders/common/bvh_overlap.glsl, faster here than
+// the slab test), a ray with the slab test. The kernels keep the slab test
+// (bvh_overlap.glsl says why); the candidates differ, the results do not.
+template <class Visitor>
+void traverse_2d_all(const Seg2DVisit& v, Visitor& visitor)
+{
+    if (v.ray) {
+        traverse_2d(v, visitor);
+        return;
+    }
+    Walk<Visitor> walk{v.bvh.nodes, visitor};
+    const shared::BvhBox box = shared::bvh_segment2d_box(v.p0, v.p1);
+    walk.bvh_overlap_traverse(box.lo, box.hi, v.bvh.node_count, std::numeric_limits<uint32_t>::max());
 }
 
 inline Seg2DVisit seg2d_visit(const Bvh2DView& bvh, const Segment2D& a, bool ray, Seg2DPairFilter filter)
@@ -269,7 +288,7 @@ inline uint32_t bvh2d_count(const Bvh2DView& bvh, const Segment2D& a, bool ray, 
     };
     const bvh_cpu::Seg2DVisit v = bvh_cpu::seg2d_visit(bvh, a, ray, filter);
     Count c{v};
-    bvh_cpu::traverse_2d(v, c);
+    bvh_cpu::traverse_2d_all(v, c);
     return c.n;
 }
 
@@ -293,7 +312,7 @@ inline void bvh2d_hits(const Bvh2DView& bvh, const Segment2D& a, bool ray, Seg2D
     const size_t first = out.size();
     const bvh_cpu::Seg2DVisit v = bvh_cpu::seg2d_visit(bvh, a, ray, filter);
     Hits h{v, out};
-    bvh_cpu::traverse_2d(v, h);
+    bvh_cpu::traverse_2d_all(v, h);
     std::sort(out.begin() + first, out.end(), [](const Hit2D& x, const Hit2D& y) { return x.b < y.b; });
 }
 
