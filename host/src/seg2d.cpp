@@ -28,7 +28,7 @@ Seg2DQuery Seg2DQuery::within(std::span<const Segment2D> a, bool a_rays)
 
 bool seg2d_broad_phase_pays_off(std::string_view backend, uint64_t a_elements, uint64_t b_elements)
 {
-    // tools/bench/probes/seg2d_crossover.cpp (BENCHMARKS.md, "2D broad
+    // tools/bench/probes/accel_crossover.cpp --2d (BENCHMARKS.md, "2D broad
     // phase or all pairs"): the C++ traversal beat the C++ all-pairs loop
     // from 16 segments of B on, but for 64 x 16; the all-pairs kernels on
     // lavapipe, 16 to 32 A elements per invocation against each B element,

@@ -78,6 +78,29 @@ const char* const json_help =
     "number aggregated on its own). A failed benchmark has error_occurred and error_message instead of figures "
     "(tools/bench/gbench_json.hpp).";
 
+// The end of a --scenes or --scenes-2d run: its duration, then exit status
+// 1 if a GPU row differed from `reference` or the validation layer spoke.
+template <class Row>
+int scene_run_status(vkisect::Context& context, const std::vector<Row>& rows, const char* what, const char* reference,
+                     std::chrono::steady_clock::time_point start)
+{
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("\n%zu %s in %.1f s\n", rows.size(), what, seconds);
+    for (const Row& r : rows) {
+        if (r.failed) {
+            std::fprintf(stderr, "vkisect-bench: FAILED: %s/%s differs from %s\n", r.benchmark.c_str(),
+                         r.backend.c_str(), reference);
+            return 1;
+        }
+    }
+    if (!context.validation_messages().empty()) {
+        std::fprintf(stderr, "vkisect-bench: the validation layer reported: %s\n",
+                     context.validation_messages().front().c_str());
+        return 1;
+    }
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -225,41 +248,13 @@ int main(int argc, char** argv)
             }
             const Scene2DBenchResults results = run_scene2d_benchmarks(context, scene2d_options, stderr);
             print_scene2d_table(stdout, results);
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            std::printf("\n%zu 2D scene benchmarks in %.1f s\n", results.rows.size(), seconds);
-            for (const Scene2DBenchRow& r : results.rows) {
-                if (r.failed) {
-                    std::fprintf(stderr, "vkisect-bench: FAILED: %s/%s differs from the CPU backend\n",
-                                 r.benchmark.c_str(), r.backend.c_str());
-                    return 1;
-                }
-            }
-            if (!context.validation_messages().empty()) {
-                std::fprintf(stderr, "vkisect-bench: the validation layer reported: %s\n",
-                             context.validation_messages().front().c_str());
-                return 1;
-            }
-            return 0;
+            return scene_run_status(context, results.rows, "2D scene benchmarks", "the CPU backend", start);
         }
         if (scenes) {
             scene_options.cgal = !no_cgal;
             const std::vector<SceneBenchRow> rows = run_scene_benchmarks(context, scene_options, stderr);
             print_scene_table(stdout, rows);
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            std::printf("\n%zu scene benchmarks in %.1f s\n", rows.size(), seconds);
-            for (const SceneBenchRow& r : rows) {
-                if (r.failed) {
-                    std::fprintf(stderr, "vkisect-bench: FAILED: %s/%s differs from the CPU scene\n",
-                                 r.benchmark.c_str(), r.backend.c_str());
-                    return 1;
-                }
-            }
-            if (!context.validation_messages().empty()) {
-                std::fprintf(stderr, "vkisect-bench: the validation layer reported: %s\n",
-                             context.validation_messages().front().c_str());
-                return 1;
-            }
-            return 0;
+            return scene_run_status(context, rows, "scene benchmarks", "the CPU scene", start);
         }
         const SuiteResults results = run_suite(context, options, stderr);
         print_table(stdout, results.records);
