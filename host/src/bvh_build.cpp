@@ -261,6 +261,21 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
     return out;
 }
 
+namespace {
+
+// The primitives in slot order.
+template <class T>
+std::vector<T> in_slot_order(std::span<const T> primitives, const std::vector<uint32_t>& slot_index)
+{
+    std::vector<T> out(primitives.size());
+    for (size_t slot = 0; slot < primitives.size(); ++slot) {
+        out[slot] = primitives[slot_index[slot]];
+    }
+    return out;
+}
+
+} // namespace
+
 BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads)
 {
     BvhTree tree = build_bvh_tree(triangles.size(), [&](size_t i) { return triangle_box(triangles[i]); }, threads);
@@ -268,10 +283,7 @@ BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads)
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
     out.triangle_index = std::move(tree.slot_index);
-    out.triangles.resize(triangles.size());
-    for (size_t slot = 0; slot < triangles.size(); ++slot) {
-        out.triangles[slot] = triangles[out.triangle_index[slot]];
-    }
+    out.triangles = in_slot_order(triangles, out.triangle_index);
     return out;
 }
 
@@ -288,10 +300,7 @@ Bvh2D build_bvh_2d(std::span<const Segment2D> segments, unsigned threads)
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
     out.segment_index = std::move(tree.slot_index);
-    out.segments.resize(segments.size());
-    for (size_t slot = 0; slot < segments.size(); ++slot) {
-        out.segments[slot] = segments[out.segment_index[slot]];
-    }
+    out.segments = in_slot_order(segments, out.segment_index);
     return out;
 }
 

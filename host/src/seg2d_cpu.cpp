@@ -30,14 +30,10 @@ public:
         detail::validate(query);
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
-        if (detail::use_broad_phase(name(), query, options)) {
-            const detail::BroadPhaseBuild build = detail::build_broad_phase(query, threads_);
-            const detail::Bvh2DView view = detail::view_of(build.bvh);
-            rows(query, options, [&](size_t chunk, size_t i) {
+        if (broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t chunk, size_t i) {
                 detail::bvh2d_hits(view, query.a[i], query.a_rays, detail::pair_filter(query, i, false),
                                    per_chunk[chunk]);
-            });
-            detail::report_build(options, build.seconds);
+            })) {
             return detail::concatenate(per_chunk);
         }
         detail::for_each_row(query.a.size(), query.self ? query.a.size() : query.b.size(), query.self, threads_, options, chunk_rows, [&](size_t chunk, size_t i, size_t j_begin, size_t n_b) {
@@ -58,13 +54,9 @@ public:
         detail::validate(query);
         std::vector<uint32_t> counts(query.a.size(), 0);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
-        if (detail::use_broad_phase(name(), query, options)) {
-            const detail::BroadPhaseBuild build = detail::build_broad_phase(query, threads_);
-            const detail::Bvh2DView view = detail::view_of(build.bvh);
-            rows(query, options, [&](size_t, size_t i) {
+        if (broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t, size_t i) {
                 counts[i] = detail::bvh2d_count(view, query.a[i], query.a_rays, detail::pair_filter(query, i, false));
-            });
-            detail::report_build(options, build.seconds);
+            })) {
             return counts;
         }
         detail::for_each_row(query.a.size(), query.self ? query.a.size() : query.b.size(), query.self, threads_, options, 64, [&](size_t, size_t i, size_t j_begin, size_t n_b) {
@@ -87,17 +79,13 @@ public:
         detail::validate(query);
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
-        if (detail::use_broad_phase(name(), query, options)) {
-            const detail::BroadPhaseBuild build = detail::build_broad_phase(query, threads_);
-            const detail::Bvh2DView view = detail::view_of(build.bvh);
-            rows(query, options, [&](size_t chunk, size_t i) {
+        if (broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t chunk, size_t i) {
                 shared::Hit2DRecord best =
                     detail::bvh2d_closest(view, query.a[i], query.a_rays, detail::pair_filter(query, i, true));
                 if (shared::seg2d_is_hit(best.kind)) {
                     per_chunk[chunk].push_back(detail::to_public(best));
                 }
-            });
-            detail::report_build(options, build.seconds);
+            })) {
             return detail::concatenate(per_chunk);
         }
         rows(query, options, [&](size_t chunk, size_t i) {
@@ -148,6 +136,23 @@ private:
     {
         detail::for_each_row(query.a.size(), detail::b_side(query).size(), query.self, threads_, options, chunk_rows,
                              [&](size_t chunk, size_t i, size_t, size_t) { row(chunk, i); });
+    }
+
+    // With the broad phase (QueryOptions::accel): builds the BVH of the
+    // query's B side, runs row(view, chunk, i) for every A element as rows()
+    // does, reports the build (QueryStats::build_seconds) and returns true;
+    // otherwise returns false and runs nothing.
+    template <class RowFn>
+    bool broad_phase_rows(const Seg2DQuery& query, const QueryOptions& options, RowFn&& row)
+    {
+        if (!detail::use_broad_phase(name(), query, options)) {
+            return false;
+        }
+        const detail::BroadPhaseBuild build = detail::build_broad_phase(query, threads_);
+        const detail::Bvh2DView view = detail::view_of(build.bvh);
+        rows(query, options, [&](size_t chunk, size_t i) { row(view, chunk, i); });
+        detail::report_build(options, build.seconds);
+        return true;
     }
 
     unsigned threads_;

@@ -2,8 +2,8 @@
 // every candidate and no order: every leaf whose box overlaps the query
 // box, by comparisons alone (no division, nothing rounds), each inner
 // node's children tested side by side. Same includer contract and GLSL/C++
-// subset as bvh_traverse.glsl (bvh_node, bvh_visit, BVH_UNROLL; bvh_end is
-// not used). The C++ 2D broad phase walks it for the hits and counts of
+// subset as bvh_traverse.glsl, which it includes (bvh_node, bvh_visit,
+// bvh_end, BVH_UNROLL). The C++ 2D broad phase walks it for the hits and counts of
 // segments (host/src/bvh_traversal.hpp): 1.45 to 1.6 times faster there
 // than the slab test. shaders/seg2d_bvh.comp does not: on lavapipe it was
 // as fast on the 100k map and 1.3 times slower on the mixed-length set,
@@ -15,6 +15,8 @@
 
 #ifndef VKISECT_BVH_OVERLAP_GLSL
 #define VKISECT_BVH_OVERLAP_GLSL
+
+#include "bvh_traverse.glsl" // bvh_visit_leaf
 
 bool bvh_boxes_overlap(BvhNode n, vec3 lo, vec3 hi)
 {
@@ -69,11 +71,7 @@ bool bvh_overlap_traverse(vec3 lo, vec3 hi, uint node_count, uint step_budget)
             return false;
         }
         ++steps;
-        BVH_UNROLL for (uint k = 0u; k < BVH_MAX_LEAF; ++k) {
-            if (!done && k < n.count) {
-                done = bvh_visit(n.first + k);
-            }
-        }
+        done = bvh_visit_leaf(n);
         if (!done) {
             if (sp == 0u) {
                 done = true;

@@ -55,6 +55,19 @@ float bvh_box_entry(BvhNode n, vec3 p0, vec3 d, vec3 inv, float pad, float end)
     return (entry <= t.y && entry <= end) ? entry : BVH_FAR;
 }
 
+// Visits the leaf's slots in order until bvh_visit asks to stop; returns
+// whether it did. (bvh_overlap.glsl's walk visits leaves through it too.)
+bool bvh_visit_leaf(BvhNode n)
+{
+    bool done = false;
+    BVH_UNROLL for (uint k = 0u; k < BVH_MAX_LEAF; ++k) {
+        if (!done && k < n.count) {
+            done = bvh_visit(n.first + k);
+        }
+    }
+    return done;
+}
+
 // Visits every triangle whose box the segment (p0 to p1; a ray from p0
 // through p1 when `ray`) may meet, until bvh_visit asks to stop. Returns
 // false if `step_budget` node steps did not suffice (then the caller's
@@ -133,11 +146,7 @@ bool bvh_traverse(vec3 p0, vec3 p1, bool ray, uint node_count, uint step_budget)
             return false;
         }
         ++steps;
-        BVH_UNROLL for (uint k = 0u; k < BVH_MAX_LEAF; ++k) {
-            if (!done && k < n.count) {
-                done = bvh_visit(n.first + k);
-            }
-        }
+        done = bvh_visit_leaf(n);
         bool next = false;
         while (!next && !done) {
             if (sp == 0u) {
