@@ -193,6 +193,17 @@ struct PairGpu::Run {
     std::optional<DescriptorArena> arena;
 };
 
+void record_zero_fill(Context::Impl& ctx, VkCommandBuffer cb, VkBuffer buffer, VkDeviceSize offset, VkDeviceSize bytes)
+{
+    ctx.vk.vkCmdFillBuffer(cb, buffer, offset, bytes, 0);
+    VkMemoryBarrier barrier{};
+    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT;
+    ctx.vk.vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                                &barrier, 0, nullptr, 0, nullptr);
+}
+
 namespace {
 
 // Counts one dispatch recorded into a submit of a query that wants its stats.
@@ -215,13 +226,7 @@ void record_per_a_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& 
     const uint32_t rows = b_rows_for(kernel, tile);
     if (rows > 1 && tile.first_b_tile) {
         const VkDeviceSize offset = src.per_a.offset + (src.per_a_tile_local ? 0 : tile.a_begin * src.per_a_bytes);
-        ctx.vk.vkCmdFillBuffer(cb, src.per_a.buffer, offset, tile.a_count * src.per_a_bytes, 0);
-        VkMemoryBarrier barrier{};
-        barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-        barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        barrier.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT;
-        ctx.vk.vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
-                                    &barrier, 0, nullptr, 0, nullptr);
+        record_zero_fill(ctx, cb, src.per_a.buffer, offset, tile.a_count * src.per_a_bytes);
         flags |= shared::PAIR_FLAG_ACCUMULATE;
     }
     record_pair_tile(ctx, cb, arena, kernel, src, tile, tile_push_constants(src, tile, flags), rows);

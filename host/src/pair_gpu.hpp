@@ -115,6 +115,10 @@ void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& ar
                      std::span<const VkDescriptorBufferInfo> bindings, const void* push_constants,
                      uint32_t push_constant_bytes, uint32_t groups_x, uint32_t groups_y = 1);
 
+// Records zeroing `bytes` of `buffer` from `offset` (a multiple of 4),
+// followed by a transfer-to-compute barrier.
+void record_zero_fill(Context::Impl& ctx, VkCommandBuffer cb, VkBuffer buffer, VkDeviceSize offset, VkDeviceSize bytes);
+
 // Workgroups in all that a query's dispatch aims for when its kernel
 // spreads_b: every core of a CPU device busy (lavapipe runs one workgroup
 // per thread at a time) and more than one per compute unit of a small GPU.

@@ -239,13 +239,7 @@ struct Recorder::Impl {
         scratch.emplace_back(ctx, sizeof(uint32_t));
         *scratch.back().as<uint32_t>() = static_cast<uint32_t>(n + 1);
         const PairSpan scan_total{scratch.back().handle(), 0, sizeof(uint32_t)};
-        ctx.vk.vkCmdFillBuffer(cb, offsets.buffer, 0, offsets.range, 0);
-        VkMemoryBarrier barrier{};
-        barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-        barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        barrier.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT;
-        ctx.vk.vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
-                                    &barrier, 0, nullptr, 0, nullptr);
+        detail::record_zero_fill(ctx, cb, offsets.buffer, 0, offsets.range);
         record_scene_kernel(cb, v, in, count, detail::segtri_bvh_count_kernel, offsets, sizeof(uint32_t), {}, 0);
         // The scan: chunks of 2^19 counts (shaders/hit_scan.comp), each
         // continuing the running total in the counter.

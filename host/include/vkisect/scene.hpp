@@ -89,14 +89,17 @@ enum class BvhBuilder : uint32_t {
     // On the host: binned SAH on every core (bvh_types.glsl's layout, leaves
     // of 1 or 2 triangles), then uploaded. The better tree for queries.
     host_sah = 0,
-    // On the device: an LBVH (Karras 2012; shaders/lbvh_build.comp), Morton
+    // On the device: an LBVH (Karras 2012; shaders/lbvh_build.comp): Morton
     // codes of the centroids, a radix sort, the hierarchy from the sorted
-    // codes and boxes fitted bottom-up, leaves of 1 triangle; the triangles
-    // are uploaded once and nothing comes back but the tree's depth. The
+    // codes, boxes from a segment tree over the sorted leaves, leaves of 1
+    // triangle. The triangles are uploaded once; the host reads back only
+    // the tree's shape (its depth and levels, from the mapped nodes). The
     // results are the same as with host_sah, record for record; the tree
-    // is shallower in quality (BENCHMARKS.md: build and query times).
-    // Memory during the build: about 28 bytes per triangle of scratch and
-    // 36 for the triangles in input order, on the device, freed after it.
+    // is of lower quality: queries 1.1 to 1.6 times slower on lavapipe
+    // (BENCHMARKS.md: build and query times). Memory during the build:
+    // about 80 bytes per triangle of scratch (32 of work buffer, 48 of box
+    // tree) and 36 for the triangles in input order, on the device, freed
+    // after it.
     device_lbvh = 1,
 };
 
