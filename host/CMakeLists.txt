@@ -13,6 +13,7 @@ add_library(vkisect
   src/seg2d.cpp
   src/seg2d_cpu.cpp
   src/seg2d_gpu.cpp
+  src/seg2d_groups.cpp
   src/segtri.cpp
   src/segtri_cpu.cpp
   src/segtri_gpu.cpp
@@ -92,6 +93,12 @@ foreach(mode IN ITEMS CLOSEST COUNT FILL)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_bvh.comp NAME seg2d_bvh_${lower}_spv
                        DEFINES SEG2D_BVH_MODE_${mode})
+endforeach()
+# The 2D broad phase by groups: hits and counts of segments.
+foreach(mode IN ITEMS COUNT FILL)
+  string(TOLOWER ${mode} lower)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_groups.comp NAME seg2d_groups_${lower}_spv
+                       DEFINES SEG2D_GROUPS_MODE_${mode})
 endforeach()
 # The scene's device refit from an engine's indexed mesh.
 foreach(mode IN ITEMS GATHER LEVEL)

@@ -201,6 +201,15 @@ void read_device_properties(Context::Impl& m)
 {
     m.vk.vkGetPhysicalDeviceProperties(m.physical_device, &m.properties);
     m.vk.vkGetPhysicalDeviceMemoryProperties(m.physical_device, &m.memory_properties);
+    if (m.properties.apiVersion >= VK_API_VERSION_1_1 && m.vk.vkGetPhysicalDeviceProperties2 != nullptr) {
+        VkPhysicalDeviceSubgroupProperties subgroup{};
+        subgroup.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES;
+        VkPhysicalDeviceProperties2 properties2{};
+        properties2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
+        properties2.pNext = &subgroup;
+        m.vk.vkGetPhysicalDeviceProperties2(m.physical_device, &properties2);
+        m.subgroup_size = std::max(1u, subgroup.subgroupSize);
+    }
     uint32_t family_count = 0;
     m.vk.vkGetPhysicalDeviceQueueFamilyProperties(m.physical_device, &family_count, nullptr);
     std::vector<VkQueueFamilyProperties> families(family_count);

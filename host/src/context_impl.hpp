@@ -35,6 +35,7 @@ struct Context::Impl {
     VkQueue queue = VK_NULL_HANDLE;
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memory_properties{};
+    uint32_t subgroup_size = 1; // VkPhysicalDeviceSubgroupProperties (Vulkan 1.1): lanes that run in lockstep
     DeviceInfo info;
     bool owns_device = true; // false: instance, device and queue are lent (BorrowedVulkan)
     VkPipelineCache pipeline_cache = VK_NULL_HANDLE;

@@ -1,6 +1,7 @@
 #include "pair_gpu.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <cstring>
 #include <optional>
 
@@ -40,7 +41,7 @@ VkDescriptorSet DescriptorArena::allocate(VkDescriptorSetLayout layout)
         if (!pools_.empty() && current_ + 1 < pools_.size()) {
             ++current_;
         } else {
-            VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets_per_pool * pair_binding_count};
+            VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets_per_pool * max_kernel_bindings};
             VkDescriptorPoolCreateInfo info{};
             info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
             info.maxSets = sets_per_pool;
@@ -131,10 +132,13 @@ void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& ar
                      std::span<const VkDescriptorBufferInfo> bindings, const void* push_constants,
                      uint32_t push_constant_bytes, uint32_t groups_x, uint32_t groups_y)
 {
+    if (bindings.size() > max_kernel_bindings) {
+        throw std::logic_error("record_dispatch: more bindings than max_kernel_bindings");
+    }
     const uint32_t binding_count = static_cast<uint32_t>(bindings.size());
     ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, binding_count, push_constant_bytes);
     VkDescriptorSet set = arena.allocate(p.set_layout);
-    std::array<VkWriteDescriptorSet, pair_binding_count> writes{};
+    std::array<VkWriteDescriptorSet, max_kernel_bindings> writes{};
     uint32_t n = 0;
     for (uint32_t b = 0; b < binding_count; ++b) {
         if (bindings[b].buffer == VK_NULL_HANDLE) {

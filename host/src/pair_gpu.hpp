@@ -60,6 +60,9 @@ enum PairBinding : uint32_t {
     pair_binding_count = 7
 };
 
+// The most storage buffers a kernel binds (shaders/seg2d_groups.comp: 8).
+constexpr uint32_t max_kernel_bindings = 8;
+
 // A buffer range a query reads or writes; elements of `stride` bytes.
 struct PairSpan {
     VkBuffer buffer = VK_NULL_HANDLE;
@@ -108,7 +111,7 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
 // Records one dispatch of `kernel` (groups_x x groups_y workgroups) with
 // its storage buffers (binding i = bindings[i]; a null buffer is left
 // unwritten: the kernel must not use that binding; at most
-// pair_binding_count) and push constants, followed by a compute-to-compute
+// max_kernel_bindings) and push constants, followed by a compute-to-compute
 // barrier. record_pair_tile and the scene kernels record through it. Call
 // with the context's query_mutex held.
 void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,

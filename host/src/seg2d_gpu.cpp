@@ -7,13 +7,16 @@
 #include "kernels.hpp"
 #include "pair_gpu.hpp"
 #include "seg2d_broad_phase.hpp"
+#include "seg2d_groups.hpp"
 #include "shared_types.hpp"
 
 #include <vkisect/seg2d.hpp>
 
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
+#include <optional>
 
 namespace vkisect {
 namespace {
@@ -61,6 +64,31 @@ struct BroadPhase {
     }
 };
 
+// The broad phase by groups (seg2d_groups.hpp) for the hits and counts of
+// segments: the BVH of B and the plan, or nothing for rays and for plans
+// that do not fit the device's bindings (then the per-element traversal).
+struct GroupedBroadPhase {
+    detail::Bvh2D bvh;
+    detail::Seg2DGroupPlan plan;
+    double build_seconds = 0;
+};
+
+std::optional<GroupedBroadPhase> grouped_broad_phase(Context::Impl& ctx, const Seg2DQuery& query,
+                                                     detail::BroadPhaseBuild& built, const QueryOptions& options)
+{
+    if (query.a_rays) {
+        return std::nullopt;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    std::optional<detail::Seg2DGroupPlan> plan =
+        detail::plan_seg2d_groups_for(ctx, detail::view_of(built.bvh), query, options);
+    if (!plan) {
+        return std::nullopt;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return GroupedBroadPhase{std::move(built.bvh), std::move(*plan), built.seconds + seconds};
+}
+
 class GpuSeg2D final : public Seg2DBackend {
 public:
     explicit GpuSeg2D(Context& context) : gpu_ctx_(context.impl()), gpu_(context.impl()) {}
@@ -72,7 +100,13 @@ public:
         detail::validate(query);
         std::vector<Hit2D> out;
         if (detail::use_broad_phase(name(), query, options)) {
-            BroadPhase bp(gpu_ctx_, query, detail::build_broad_phase(query, 0));
+            detail::BroadPhaseBuild built = detail::build_broad_phase(query, 0);
+            if (std::optional<GroupedBroadPhase> g = grouped_broad_phase(gpu_ctx_, query, built, options)) {
+                out = detail::seg2d_groups_hits(gpu_ctx_, g->bvh, g->plan, query, options);
+                detail::report_build(options, g->build_seconds);
+                return out;
+            }
+            BroadPhase bp(gpu_ctx_, query, std::move(built));
             bp.device.hits(
                 bp.elements, detail::seg2d_bvh_count_kernel, detail::seg2d_bvh_fill_kernel,
                 sizeof(shared::Hit2DRecord),
@@ -107,7 +141,13 @@ public:
         detail::validate(query);
         std::vector<uint32_t> counts(query.a.size(), 0);
         if (detail::use_broad_phase(name(), query, options)) {
-            BroadPhase bp(gpu_ctx_, query, detail::build_broad_phase(query, 0));
+            detail::BroadPhaseBuild built = detail::build_broad_phase(query, 0);
+            if (std::optional<GroupedBroadPhase> g = grouped_broad_phase(gpu_ctx_, query, built, options)) {
+                counts = detail::seg2d_groups_count(gpu_ctx_, g->bvh, g->plan, query, options);
+                detail::report_build(options, g->build_seconds);
+                return counts;
+            }
+            BroadPhase bp(gpu_ctx_, query, std::move(built));
             bp.device.per_element(
                 bp.elements, detail::seg2d_bvh_count_kernel, sizeof(uint32_t),
                 [&](uint64_t first, uint64_t n, const void* results) {

@@ -26,6 +26,7 @@ static_assert(sizeof(shared::PairDispatch) == 32);
 static_assert(sizeof(shared::HitCounter) == 32 && sizeof(HitCounter) == 32);
 static_assert(offsetof(HitCounter, vertex_count) == 4 && offsetof(HitCounter, groups_x) == 20);
 static_assert(sizeof(shared::Hit2DRecord) == 44);
+static_assert(sizeof(shared::Seg2DGroupsDispatch) == 32);
 static_assert(sizeof(Hit2D) == sizeof(shared::Hit2DRecord));
 static_assert(offsetof(Hit2D, a) == offsetof(shared::Hit2DRecord, a));
 static_assert(offsetof(Hit2D, b) == offsetof(shared::Hit2DRecord, b));

@@ -40,4 +40,19 @@ struct Hit2DRecord {
     float y_end;
 };
 
+// Push constants of shaders/seg2d_groups.comp (std430, 32 bytes). Positions
+// are A's elements in the host's group order (host/src/seg2d_groups.hpp):
+// below solo_first, group_size consecutive positions form a group; from
+// solo_first on, each position is a group of its own.
+struct Seg2DGroupsDispatch {
+    uint position_first; // position of invocation 0
+    uint position_count; // positions this dispatch decides
+    uint flags;          // PAIR_FLAG_SELF
+    uint group_size;     // positions per group below solo_first (1 or more)
+    uint solo_first;     // first position that is a group of its own
+    uint out_capacity;   // fill: records the hit binding holds
+    uint reserved0;
+    uint reserved1;
+};
+
 #endif

@@ -1,0 +1,89 @@
+// The GPU 2D broad phase for the hits and counts of segments, by groups
+// (shaders/seg2d_groups.comp): A's elements ordered so that neighbours sit
+// side by side, cut into groups of one subgroup's lanes, and for each group
+// the runs of B slots whose BVH leaves overlap the union of its members'
+// boxes. All lanes of a group loop over the same candidates, so a SIMD
+// group never diverges, where the per-element traversal (seg2d_bvh.comp)
+// diverges at every node; BENCHMARKS.md ("2D broad phase by groups") has
+// the measurements.
+//
+// Positions (the order the device sees A in):
+//   [0, solo_first)             groups of group_size, in spatial order: a
+//                               self query's BVH slot order, else the Morton
+//                               order of the box centres;
+//   [solo_first, device_end)    one element each: those whose box is much
+//                               larger than the median (4 times its extent),
+//                               which would widen their neighbours' lists,
+//                               and members of groups whose list would pass
+//                               the loop budget; their candidates are those
+//                               of their own slab traversal;
+//   [device_end, size)          decided on the host (bvh_traversal.hpp):
+//                               elements whose own list passes the budget.
+// A group's list is conservative: it holds every slot of every leaf whose
+// box overlaps one of its members' padded boxes (bvh_overlap.glsl), or for
+// an element of its own every slot its slab traversal visits
+// (bvh_traverse.glsl), as the C++ broad phase and seg2d_bvh.comp do.
+#pragma once
+
+#include "bvh_traversal.hpp"
+#include "context_impl.hpp"
+
+#include <vkisect/query_options.hpp>
+#include <vkisect/seg2d.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace vkisect::detail {
+
+// Consecutive B slots [first, first + count).
+struct SlotRun {
+  uint32_t first = 0;
+  uint32_t count = 0;
+};
+
+struct Seg2DGroupPlan {
+  std::vector<uint32_t> position_index; // position -> A index
+  std::vector<Segment2D> segments;      // A by position
+  std::vector<uint32_t>
+      group_first_run; // per group its first run, and one past the last group
+  std::vector<SlotRun> runs;
+  uint32_t group_size = 1;
+  uint32_t solo_first = 0;
+  uint32_t device_end = 0;
+  uint64_t candidate_pairs =
+      0; // pairs the device tests: each position times its list's slots
+};
+
+// The plan of a query of segments (not rays) `a` against the BVH `b` of B
+// (for a self query B is A and `b` its BVH). Groups hold `group_size`
+// positions; a list may take at most `loop_budget` loop iterations (runs +
+// slots) of the kernel.
+Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView &b,
+                                 std::span<const Segment2D> a, bool self,
+                                 uint32_t group_size, uint64_t loop_budget,
+                                 unsigned threads = 0);
+
+// The plan of `query` on the GPU context: its group size (the device's
+// subgroup size) and loop budget (options.max_traversal_steps if set, else
+// what llvmpipe's loop cap allows, on every device), or nothing if the
+// plan's buffers would not fit the device's bindings (then the caller uses
+// the per-element traversal).
+std::optional<Seg2DGroupPlan>
+plan_seg2d_groups_for(const Context::Impl &ctx, const Bvh2DView &b,
+                      const Seg2DQuery &query, const QueryOptions &options);
+
+// Seg2DBackend::count and ::hits of `query` (segments, not rays) through
+// `plan` and the BVH of B; the results are the all-pairs ones.
+std::vector<uint32_t> seg2d_groups_count(Context::Impl &ctx, const Bvh2D &b,
+                                         const Seg2DGroupPlan &plan,
+                                         const Seg2DQuery &query,
+                                         const QueryOptions &options);
+std::vector<Hit2D> seg2d_groups_hits(Context::Impl &ctx, const Bvh2D &b,
+                                     const Seg2DGroupPlan &plan,
+                                     const Seg2DQuery &query,
+                                     const QueryOptions &options);
+
+} // namespace vkisect::detail
