@@ -95,7 +95,7 @@ foreach(mode IN ITEMS CLOSEST COUNT FILL)
                        DEFINES SEG2D_BVH_MODE_${mode})
 endforeach()
 # The 2D broad phase by groups: hits and counts of segments.
-foreach(mode IN ITEMS COUNT FILL)
+foreach(mode IN ITEMS COUNT MASK)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_groups.comp NAME seg2d_groups_${lower}_spv
                        DEFINES SEG2D_GROUPS_MODE_${mode})

@@ -3,7 +3,8 @@
 // build time with -D (see host/CMakeLists.txt):
 //   SEG2D_MODE_COUNT  counts[i]  = hits of A element i (plus counts[i] with PAIR_FLAG_ACCUMULATE)
 //   SEG2D_MODE_FILL   hits[counts[i] - out_base + k].b = B index of the k-th hit of A element i, in B order
-//   SEG2D_MODE_FINISH the whole record of each hit stored by fill (common/hit_finish.glsl)
+//   SEG2D_MODE_FINISH the whole record of each hit stored by fill (common/hit_finish.glsl); with
+//                     PAIR_FLAG_OWNER_IN_RECORD each record's A index is read from it, not searched for
 //   SEG2D_MODE_PAIRS  kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 //   SEG2D_MODE_CLOSEST closest[i] = the hit of A element i with the smallest t, ties to the smaller
 //                     B index (kind disjoint if none); with PAIR_FLAG_ACCUMULATE the existing record
@@ -216,7 +217,12 @@ void main()
     uint end = hit_range_end();
     uint stride = gl_NumWorkGroups.x * SEG2D_WORKGROUP_SIZE;
     for (uint index = hit_range_begin() + gl_GlobalInvocationID.x; index < end; index += stride) {
-        uint i = hit_owner(index);
+        uint i;
+        if ((pc.flags & PAIR_FLAG_OWNER_IN_RECORD) != 0u) {
+            i = hits[index].a - pc.a_first;
+        } else {
+            i = hit_owner(index);
+        }
         uint j = hits[index].b - pc.b_first;
         vec4 a = seg_a[i];
         vec4 b = seg_b[j];

@@ -13,11 +13,15 @@
 // results are all pairs', record for record. One source, two variants chosen at build time
 // with -D (host/CMakeLists.txt):
 //   SEG2D_GROUPS_MODE_COUNT  counts[p] = hits of the A element at position p
-//   SEG2D_GROUPS_MODE_FILL   the B index of each of its hits at spans[p].x ..
-//                            spans[p].y of the hit binding, in slot order
-//                            (the host orders them by B index, and
-//                            seg2d.comp's finish kernel completes each
-//                            record); nothing where spans[p].x is NO_SPAN
+//   SEG2D_GROUPS_MODE_MASK   one bit per pair of the element and its list, in
+//                            list order (1: a hit), in words from
+//                            mask_first[p] of the mask
+//                            binding: one pass gives every hit, where a
+//                            count pass and a fill pass would store per hit
+//                            (a masked scatter that llvmpipe pays at every
+//                            step). The host turns the bits into B indices
+//                            in B order, and seg2d.comp's finish kernel
+//                            completes each record.
 // With PAIR_FLAG_SELF, B is A itself and the pairs are a < b (each once, at a).
 //
 // Loops: a lane runs at most two passes of one iteration per run and per
@@ -26,8 +30,8 @@
 // decides the elements it cannot keep so itself.
 //
 // Bindings: 0 A elements by position (x0, y0, x1, y1), 1 B in slot order,
-// 2 per-position results (count: counts; fill: spans), 3 the hits' B
-// indices (fill), 4 each group's first run (groups + 1 entries), 5 the runs
+// 2 count: counts per position; mask: each position's first word in the
+// mask binding, 3 the mask words (mask), 4 each group's first run (groups + 1 entries), 5 the runs
 // (first slot, slots), 6 each slot's B index, 7 each position's A index.
 #extension GL_GOOGLE_include_directive : require
 
@@ -41,30 +45,30 @@ layout(std430, set = 0, binding = 0) readonly buffer SegmentsA { vec4 seg_a[]; }
 layout(std430, set = 0, binding = 1) readonly buffer SegmentsB { vec4 seg_b[]; };
 #if defined(SEG2D_GROUPS_MODE_COUNT)
 layout(std430, set = 0, binding = 2) writeonly buffer Counts { uint counts[]; };
-#elif defined(SEG2D_GROUPS_MODE_FILL)
-layout(std430, set = 0, binding = 2) readonly buffer Spans { uvec2 spans[]; };
-layout(std430, set = 0, binding = 3) writeonly buffer HitB { uint hit_b[]; };
+#elif defined(SEG2D_GROUPS_MODE_MASK)
+layout(std430, set = 0, binding = 2) readonly buffer MaskFirst { uint mask_first[]; };
+layout(std430, set = 0, binding = 3) writeonly buffer Mask { uint mask[]; };
 #else
-#error "define one of SEG2D_GROUPS_MODE_COUNT, _FILL"
+#error "define one of SEG2D_GROUPS_MODE_COUNT, _MASK"
 #endif
 layout(std430, set = 0, binding = 4) readonly buffer GroupFirstRun { uint group_first_run[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Runs { uvec2 runs[]; };
 layout(std430, set = 0, binding = 6) readonly buffer SegmentIndex { uint segment_index[]; };
 layout(std430, set = 0, binding = 7) readonly buffer PositionIndex { uint position_index[]; };
 
-const uint NO_SPAN = 0xffffffffu;
-
-#if defined(SEG2D_GROUPS_MODE_FILL)
-// Stores B index b at `next` and advances it; the count pass saw the same
-// pairs, so `next` stays below the span's end (checked anyway, and against
-// the binding's capacity).
-void store_hit(inout uint next, uint end, uint b)
-{
-    if (next < end && next < pc.out_capacity) {
-        hit_b[next] = b;
+#if defined(SEG2D_GROUPS_MODE_COUNT)
+#define RECORD_PAIR(meets) n += (meets) ? 1u : 0u
+#else
+// Bit `bit` of the word being built is the pair with the list's next slot;
+// each full word is stored (at the same step in every lane of a group).
+#define RECORD_PAIR(meets)                   \
+    word |= (meets) ? (1u << bit) : 0u;      \
+    if (++bit == 32u) {                      \
+        mask[next_word] = word;              \
+        ++next_word;                         \
+        word = 0u;                           \
+        bit = 0u;                            \
     }
-    ++next;
-}
 #endif
 
 void main()
@@ -81,11 +85,9 @@ void main()
 #if defined(SEG2D_GROUPS_MODE_COUNT)
     uint n = 0u;
 #else
-    uvec2 span = spans[p];
-    if (span.x == NO_SPAN) {
-        return;
-    }
-    uint next = span.x;
+    uint next_word = mask_first[p];
+    uint word = 0u;
+    uint bit = 0u;
 #endif
     vec4 a = seg_a[p];
     precise vec2 r = a.zw - a.xy;
@@ -106,24 +108,22 @@ void main()
             precise vec2 s = b.zw - b.xy;
             precise vec2 qp = b.xy - a.xy;
             Seg2DCrossing c = seg2d_crossing(r, s, qp);
-            bool meets = wanted && seg2d_crossing_meets(c, false);
-#if defined(SEG2D_GROUPS_MODE_COUNT)
-            n += meets ? 1u : 0u;
-#else
-            if (meets) {
-                store_hit(next, span.y, b_index);
-            }
-#endif
+            RECORD_PAIR(wanted && seg2d_crossing_meets(c, false));
             parallel_seen = parallel_seen || (wanted && c.d == 0.0f);
         }
     }
 
     // Pass 2, flagged lanes only (none on general-position input): count
-    // adds the d == 0 hits; fill stores the lane's whole list again, d == 0
+    // adds the d == 0 hits; mask stores the lane's whole list again, d == 0
     // hits included, over what pass 1 stored. Together the two passes test
     // what seg2d_meets tests.
-#if defined(SEG2D_GROUPS_MODE_FILL)
-    next = span.x;
+#if defined(SEG2D_GROUPS_MODE_MASK)
+    if (bit != 0u) {
+        mask[next_word] = word;
+    }
+    next_word = mask_first[p];
+    word = 0u;
+    bit = 0u;
 #endif
     for (uint k = run_first; parallel_seen && k < run_end; ++k) {
         uvec2 run = runs[k];
@@ -138,15 +138,17 @@ void main()
             bool parallel_hit =
                 wanted && c.d == 0.0f && seg2d_parallel_meet(a.xy, r, rr, b.xy, b.zw, s, ss, qp, false);
 #if defined(SEG2D_GROUPS_MODE_COUNT)
-            n += parallel_hit ? 1u : 0u;
+            RECORD_PAIR(parallel_hit);
 #else
-            if (parallel_hit || (wanted && seg2d_crossing_meets(c, false))) {
-                store_hit(next, span.y, b_index);
-            }
+            RECORD_PAIR(parallel_hit || (wanted && seg2d_crossing_meets(c, false)));
 #endif
         }
     }
 #if defined(SEG2D_GROUPS_MODE_COUNT)
     counts[p] = n;
+#else
+    if (parallel_seen && bit != 0u) {
+        mask[next_word] = word;
+    }
 #endif
 }

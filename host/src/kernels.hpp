@@ -24,7 +24,7 @@
 #include <seg2d_bvh_fill_spv.h>
 #include <seg2d_closest_spv.h>
 #include <seg2d_groups_count_spv.h>
-#include <seg2d_groups_fill_spv.h>
+#include <seg2d_groups_mask_spv.h>
 #include <seg2d_count_spv.h>
 #include <seg2d_fill_spv.h>
 #include <seg2d_finish_spv.h>
@@ -97,7 +97,7 @@ const PairKernel seg2d_bvh_count_kernel{19, seg2d_bvh_count_spv};
 const PairKernel seg2d_bvh_fill_kernel{20, seg2d_bvh_fill_spv};
 // The 2D broad phase by groups (shaders/seg2d_groups.comp), Seg2DGroupsDispatch push constants.
 const PairKernel seg2d_groups_count_kernel{30, seg2d_groups_count_spv};
-const PairKernel seg2d_groups_fill_kernel{31, seg2d_groups_fill_spv};
+const PairKernel seg2d_groups_mask_kernel{31, seg2d_groups_mask_spv};
 
 // The scene's device build (shaders/lbvh_build.comp), LbvhDispatch push constants.
 const PairKernel lbvh_bounds_kernel{21, lbvh_bounds_spv};

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 namespace vkisect::detail {
@@ -21,7 +22,6 @@ namespace {
 
 constexpr uint32_t workgroup_size = 64;
 constexpr uint32_t binding_count = 8;
-constexpr uint32_t no_span = 0xffffffffu;
 // An element is a group of its own when its box's larger extent passes
 // this many times the median of the query's nonzero extents.
 constexpr float solo_extent_ratio = 4.0f;
@@ -29,563 +29,603 @@ constexpr float solo_extent_ratio = 4.0f;
 constexpr size_t plan_chunk = 256;
 
 // Spreads each of the low 16 bits of v to every other bit.
-uint32_t spread_bits(uint32_t v) {
-  v &= 0xffffu;
-  v = (v | (v << 8)) & 0x00ff00ffu;
-  v = (v | (v << 4)) & 0x0f0f0f0fu;
-  v = (v | (v << 2)) & 0x33333333u;
-  v = (v | (v << 1)) & 0x55555555u;
-  return v;
+uint32_t spread_bits(uint32_t v)
+{
+    v &= 0xffffu;
+    v = (v | (v << 8)) & 0x00ff00ffu;
+    v = (v | (v << 4)) & 0x0f0f0f0fu;
+    v = (v | (v << 2)) & 0x33333333u;
+    v = (v | (v << 1)) & 0x55555555u;
+    return v;
 }
 
 // The elements in the Morton order of their box centres (16 bits per axis
 // over the centres' bounds), ties by index.
-std::vector<uint32_t> morton_order(const std::vector<shared::BvhBox> &boxes) {
-  glm::vec2 lo(std::numeric_limits<float>::max()),
-      hi(-std::numeric_limits<float>::max());
-  for (const shared::BvhBox &b : boxes) {
-    const glm::vec2 c = (glm::vec2(b.lo) + glm::vec2(b.hi)) * 0.5f;
-    lo = glm::min(lo, c);
-    hi = glm::max(hi, c);
-  }
-  const glm::vec2 extent =
-      glm::max(hi - lo, glm::vec2(std::numeric_limits<float>::min()));
-  std::vector<uint64_t> keys(boxes.size());
-  for (size_t i = 0; i < boxes.size(); ++i) {
-    const glm::vec2 c =
-        (glm::vec2(boxes[i].lo) + glm::vec2(boxes[i].hi)) * 0.5f;
-    const glm::vec2 q = glm::clamp((c - lo) / extent, 0.0f, 1.0f) * 65535.0f;
-    const uint32_t code = spread_bits(static_cast<uint32_t>(q.x)) |
-                          (spread_bits(static_cast<uint32_t>(q.y)) << 1);
-    keys[i] = (uint64_t(code) << 32) | i;
-  }
-  std::sort(keys.begin(), keys.end());
-  std::vector<uint32_t> order(boxes.size());
-  for (size_t i = 0; i < keys.size(); ++i) {
-    order[i] = static_cast<uint32_t>(keys[i]);
-  }
-  return order;
+std::vector<uint32_t> morton_order(const std::vector<shared::BvhBox>& boxes)
+{
+    glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const shared::BvhBox& b : boxes) {
+        const glm::vec2 c = (glm::vec2(b.lo) + glm::vec2(b.hi)) * 0.5f;
+        lo = glm::min(lo, c);
+        hi = glm::max(hi, c);
+    }
+    const glm::vec2 extent = glm::max(hi - lo, glm::vec2(std::numeric_limits<float>::min()));
+    std::vector<uint64_t> keys(boxes.size());
+    for (size_t i = 0; i < boxes.size(); ++i) {
+        const glm::vec2 c = (glm::vec2(boxes[i].lo) + glm::vec2(boxes[i].hi)) * 0.5f;
+        const glm::vec2 q = glm::clamp((c - lo) / extent, 0.0f, 1.0f) * 65535.0f;
+        const uint32_t code = spread_bits(static_cast<uint32_t>(q.x)) | (spread_bits(static_cast<uint32_t>(q.y)) << 1);
+        keys[i] = (uint64_t(code) << 32) | i;
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<uint32_t> order(boxes.size());
+    for (size_t i = 0; i < keys.size(); ++i) {
+        order[i] = static_cast<uint32_t>(keys[i]);
+    }
+    return order;
 }
 
 // Collects the slots a walk visits as runs of consecutive slots, and stops
 // the walk once runs + slots pass `budget` (the list is then too long).
 struct RunCollector {
-  std::vector<SlotRun> &runs;
-  uint64_t budget;
-  uint64_t slots = 0;
-  size_t first_run;
-  bool over = false;
+    std::vector<SlotRun>& runs;
+    uint64_t budget;
+    uint64_t slots = 0;
+    size_t first_run;
+    bool over = false;
 
-  bool visit(shared::uint slot) {
-    if (runs.size() > first_run &&
-        runs.back().first + runs.back().count == slot) {
-      ++runs.back().count;
-    } else {
-      runs.push_back(SlotRun{slot, 1});
+    bool visit(shared::uint slot)
+    {
+        if (runs.size() > first_run && runs.back().first + runs.back().count == slot) {
+            ++runs.back().count;
+        } else {
+            runs.push_back(SlotRun{slot, 1});
+        }
+        ++slots;
+        over = (runs.size() - first_run) + slots > budget;
+        return over;
     }
-    ++slots;
-    over = (runs.size() - first_run) + slots > budget;
-    return over;
-  }
-  float end() const { return shared::BVH_FAR; }
+    float end() const { return shared::BVH_FAR; }
 };
 
 // The candidate list of one list: every slot of every leaf overlapping the
 // box (a group), or every slot the segment's slab traversal visits (an
 // element of its own). Appends to `runs`; returns the slots, or nothing if
 // the list passes the budget (then `runs` is as it was).
-std::optional<uint64_t> collect_runs(const Bvh2DView &b,
-                                     const shared::BvhBox *box,
-                                     const Segment2D *solo, uint64_t budget,
-                                     std::vector<SlotRun> &runs) {
-  RunCollector c{runs, budget, 0, runs.size()};
-  bvh_cpu::Walk<RunCollector> walk{b.nodes, c};
-  if (box != nullptr) {
-    walk.bvh_overlap_traverse(box->lo, box->hi, b.node_count,
-                              std::numeric_limits<uint32_t>::max());
-  } else {
-    walk.bvh_traverse(glm::vec3(solo->x0, solo->y0, 0.0f),
-                      glm::vec3(solo->x1, solo->y1, 0.0f), false, b.node_count,
-                      std::numeric_limits<uint32_t>::max());
-  }
-  if (c.over) {
-    runs.resize(c.first_run);
-    return std::nullopt;
-  }
-  return c.slots;
+std::optional<uint64_t> collect_runs(const Bvh2DView& b, const shared::BvhBox* box, const Segment2D* solo,
+                                     uint64_t budget, std::vector<SlotRun>& runs)
+{
+    RunCollector c{runs, budget, 0, runs.size()};
+    bvh_cpu::Walk<RunCollector> walk{b.nodes, c};
+    if (box != nullptr) {
+        walk.bvh_overlap_traverse(box->lo, box->hi, b.node_count, std::numeric_limits<uint32_t>::max());
+    } else {
+        walk.bvh_traverse(glm::vec3(solo->x0, solo->y0, 0.0f), glm::vec3(solo->x1, solo->y1, 0.0f), false, b.node_count,
+                          std::numeric_limits<uint32_t>::max());
+    }
+    if (c.over) {
+        runs.resize(c.first_run);
+        return std::nullopt;
+    }
+    return c.slots;
 }
 
 // One planned list: its runs (in a chunk's run vector from `first_run`) and
 // slots.
 struct PlannedList {
-  size_t first_run = 0;
-  size_t run_count = 0;
-  uint64_t slots = 0;
-  bool fits = false;
+    size_t first_run = 0;
+    size_t run_count = 0;
+    uint64_t slots = 0;
+    bool fits = false;
 };
 
 // Plans lists 0 .. count - 1 on `threads` threads; list(k, runs) appends
 // list k's runs and returns its slots or nothing. Chunks of plan_chunk
 // lists keep their own run vectors, stitched in order afterwards.
 template <class ListFn>
-void plan_lists(size_t count, unsigned threads, ListFn &&list,
-                std::vector<PlannedList> &planned,
-                std::vector<std::vector<SlotRun>> &chunk_runs) {
-  planned.assign(count, PlannedList{});
-  chunk_runs.assign((count + plan_chunk - 1) / plan_chunk, {});
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t chunk; (chunk = next.fetch_add(1)) < chunk_runs.size();) {
-      std::vector<SlotRun> &runs = chunk_runs[chunk];
-      for (size_t k = chunk * plan_chunk;
-           k < std::min(count, (chunk + 1) * plan_chunk); ++k) {
-        PlannedList &p = planned[k];
-        p.first_run = runs.size();
-        const std::optional<uint64_t> slots = list(k, runs);
-        p.fits = slots.has_value();
-        p.slots = slots.value_or(0);
-        p.run_count = runs.size() - p.first_run;
-      }
+void plan_lists(size_t count, unsigned threads, ListFn&& list, std::vector<PlannedList>& planned,
+                std::vector<std::vector<SlotRun>>& chunk_runs)
+{
+    planned.assign(count, PlannedList{});
+    chunk_runs.assign((count + plan_chunk - 1) / plan_chunk, {});
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+        for (size_t chunk; (chunk = next.fetch_add(1)) < chunk_runs.size();) {
+            std::vector<SlotRun>& runs = chunk_runs[chunk];
+            for (size_t k = chunk * plan_chunk; k < std::min(count, (chunk + 1) * plan_chunk); ++k) {
+                PlannedList& p = planned[k];
+                p.first_run = runs.size();
+                const std::optional<uint64_t> slots = list(k, runs);
+                p.fits = slots.has_value();
+                p.slots = slots.value_or(0);
+                p.run_count = runs.size() - p.first_run;
+            }
+        }
+    };
+    const unsigned n = std::max(1u, std::min<unsigned>(cpu_threads(threads), static_cast<unsigned>(chunk_runs.size())));
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < n; ++t) {
+        pool.emplace_back(worker);
     }
-  };
-  const unsigned n = std::max(
-      1u, std::min<unsigned>(cpu_threads(threads),
-                             static_cast<unsigned>(chunk_runs.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < n; ++t) {
-    pool.emplace_back(worker);
-  }
-  worker();
-  for (std::thread &t : pool) {
-    t.join();
-  }
+    worker();
+    for (std::thread& t : pool) {
+        t.join();
+    }
 }
 
 } // namespace
 
-Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView &b,
-                                 std::span<const Segment2D> a, bool self,
-                                 uint32_t group_size, uint64_t loop_budget,
-                                 unsigned threads) {
-  const size_t n = a.size();
-  std::vector<shared::BvhBox> boxes(n);
-  std::vector<float> extents;
-  extents.reserve(n);
-  for (size_t i = 0; i < n; ++i) {
-    boxes[i] = shared::bvh_segment2d_box(glm::vec2(a[i].x0, a[i].y0),
-                                         glm::vec2(a[i].x1, a[i].y1));
-    const float e =
-        std::max(boxes[i].hi.x - boxes[i].lo.x, boxes[i].hi.y - boxes[i].lo.y);
-    if (e > 0.0f) {
-      extents.push_back(e);
-    }
-  }
-  float solo_extent = std::numeric_limits<float>::infinity();
-  if (!extents.empty()) {
-    std::nth_element(extents.begin(), extents.begin() + extents.size() / 2,
-                     extents.end());
-    solo_extent = extents[extents.size() / 2] * solo_extent_ratio;
-  }
-  const std::vector<uint32_t> order =
-      self ? std::vector<uint32_t>(b.segment_index, b.segment_index + n)
-           : morton_order(boxes);
-
-  std::vector<uint32_t> grouped, solos;
-  for (uint32_t i : order) {
-    const float e =
-        std::max(boxes[i].hi.x - boxes[i].lo.x, boxes[i].hi.y - boxes[i].lo.y);
-    (e > solo_extent ? solos : grouped).push_back(i);
-  }
-
-  const size_t group_count = (grouped.size() + group_size - 1) / group_size;
-  std::vector<PlannedList> group_lists;
-  std::vector<std::vector<SlotRun>> group_runs;
-  plan_lists(
-      group_count, threads,
-      [&](size_t g, std::vector<SlotRun> &runs) {
-        shared::BvhBox box = boxes[grouped[g * group_size]];
-        for (size_t k = g * group_size + 1;
-             k < std::min(grouped.size(), (g + 1) * group_size); ++k) {
-          box.lo = glm::min(box.lo, boxes[grouped[k]].lo);
-          box.hi = glm::max(box.hi, boxes[grouped[k]].hi);
+Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> a, bool self, uint32_t group_size,
+                                 uint64_t loop_budget, unsigned threads)
+{
+    const size_t n = a.size();
+    std::vector<shared::BvhBox> boxes(n);
+    std::vector<float> extents;
+    extents.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+        boxes[i] = shared::bvh_segment2d_box(glm::vec2(a[i].x0, a[i].y0), glm::vec2(a[i].x1, a[i].y1));
+        const float e = std::max(boxes[i].hi.x - boxes[i].lo.x, boxes[i].hi.y - boxes[i].lo.y);
+        if (e > 0.0f) {
+            extents.push_back(e);
         }
-        return collect_runs(b, &box, nullptr, loop_budget, runs);
-      },
-      group_lists, group_runs);
+    }
+    float solo_extent = std::numeric_limits<float>::infinity();
+    if (!extents.empty()) {
+        std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+        solo_extent = extents[extents.size() / 2] * solo_extent_ratio;
+    }
+    const std::vector<uint32_t> order =
+        self ? std::vector<uint32_t>(b.segment_index, b.segment_index + n) : morton_order(boxes);
 
-  Seg2DGroupPlan plan;
-  plan.group_size = group_size;
-  plan.position_index.reserve(n);
-  plan.group_first_run.reserve(group_count + solos.size() + 1);
-  for (size_t g = 0; g < group_count; ++g) {
-    const size_t first = g * group_size;
-    const size_t last = std::min(grouped.size(), first + group_size);
-    if (!group_lists[g].fits) {
-      solos.insert(solos.end(), grouped.begin() + first,
-                   grouped.begin() + last);
-      continue;
+    std::vector<uint32_t> grouped, solos;
+    for (uint32_t i : order) {
+        const float e = std::max(boxes[i].hi.x - boxes[i].lo.x, boxes[i].hi.y - boxes[i].lo.y);
+        (e > solo_extent ? solos : grouped).push_back(i);
+    }
+
+    const size_t group_count = (grouped.size() + group_size - 1) / group_size;
+    std::vector<PlannedList> group_lists;
+    std::vector<std::vector<SlotRun>> group_runs;
+    plan_lists(
+        group_count, threads,
+        [&](size_t g, std::vector<SlotRun>& runs) {
+            shared::BvhBox box = boxes[grouped[g * group_size]];
+            for (size_t k = g * group_size + 1; k < std::min(grouped.size(), (g + 1) * group_size); ++k) {
+                box.lo = glm::min(box.lo, boxes[grouped[k]].lo);
+                box.hi = glm::max(box.hi, boxes[grouped[k]].hi);
+            }
+            return collect_runs(b, &box, nullptr, loop_budget, runs);
+        },
+        group_lists, group_runs);
+
+    Seg2DGroupPlan plan;
+    plan.group_size = group_size;
+    plan.position_index.reserve(n);
+    plan.group_first_run.reserve(group_count + solos.size() + 1);
+    for (size_t g = 0; g < group_count; ++g) {
+        const size_t first = g * group_size;
+        const size_t last = std::min(grouped.size(), first + group_size);
+        if (!group_lists[g].fits) {
+            solos.insert(solos.end(), grouped.begin() + first, grouped.begin() + last);
+            continue;
+        }
+        plan.group_first_run.push_back(static_cast<uint32_t>(plan.runs.size()));
+        const std::vector<SlotRun>& runs = group_runs[g / plan_chunk];
+        plan.runs.insert(plan.runs.end(), runs.begin() + group_lists[g].first_run,
+                         runs.begin() + group_lists[g].first_run + group_lists[g].run_count);
+        plan.position_index.insert(plan.position_index.end(), grouped.begin() + first, grouped.begin() + last);
+        plan.candidate_pairs += (last - first) * group_lists[g].slots;
+    }
+    // Only the last group may be short: a group that did not fit moved whole.
+    plan.solo_first = static_cast<uint32_t>(plan.position_index.size());
+
+    std::vector<PlannedList> solo_lists;
+    std::vector<std::vector<SlotRun>> solo_runs;
+    plan_lists(
+        solos.size(), threads,
+        [&](size_t k, std::vector<SlotRun>& runs) { return collect_runs(b, nullptr, &a[solos[k]], loop_budget, runs); },
+        solo_lists, solo_runs);
+    std::vector<uint32_t> on_host;
+    for (size_t k = 0; k < solos.size(); ++k) {
+        if (!solo_lists[k].fits) {
+            on_host.push_back(solos[k]);
+            continue;
+        }
+        plan.group_first_run.push_back(static_cast<uint32_t>(plan.runs.size()));
+        const std::vector<SlotRun>& runs = solo_runs[k / plan_chunk];
+        plan.runs.insert(plan.runs.end(), runs.begin() + solo_lists[k].first_run,
+                         runs.begin() + solo_lists[k].first_run + solo_lists[k].run_count);
+        plan.position_index.push_back(solos[k]);
+        plan.candidate_pairs += solo_lists[k].slots;
     }
     plan.group_first_run.push_back(static_cast<uint32_t>(plan.runs.size()));
-    const std::vector<SlotRun> &runs = group_runs[g / plan_chunk];
-    plan.runs.insert(plan.runs.end(), runs.begin() + group_lists[g].first_run,
-                     runs.begin() + group_lists[g].first_run +
-                         group_lists[g].run_count);
-    plan.position_index.insert(plan.position_index.end(),
-                               grouped.begin() + first, grouped.begin() + last);
-    plan.candidate_pairs += (last - first) * group_lists[g].slots;
-  }
-  // Only the last group may be short: a group that did not fit moved whole.
-  plan.solo_first = static_cast<uint32_t>(plan.position_index.size());
+    plan.device_end = static_cast<uint32_t>(plan.position_index.size());
+    plan.position_index.insert(plan.position_index.end(), on_host.begin(), on_host.end());
 
-  std::vector<PlannedList> solo_lists;
-  std::vector<std::vector<SlotRun>> solo_runs;
-  plan_lists(
-      solos.size(), threads,
-      [&](size_t k, std::vector<SlotRun> &runs) {
-        return collect_runs(b, nullptr, &a[solos[k]], loop_budget, runs);
-      },
-      solo_lists, solo_runs);
-  std::vector<uint32_t> on_host;
-  for (size_t k = 0; k < solos.size(); ++k) {
-    if (!solo_lists[k].fits) {
-      on_host.push_back(solos[k]);
-      continue;
+    plan.segments.resize(n);
+    for (size_t p = 0; p < n; ++p) {
+        plan.segments[p] = a[plan.position_index[p]];
     }
-    plan.group_first_run.push_back(static_cast<uint32_t>(plan.runs.size()));
-    const std::vector<SlotRun> &runs = solo_runs[k / plan_chunk];
-    plan.runs.insert(plan.runs.end(), runs.begin() + solo_lists[k].first_run,
-                     runs.begin() + solo_lists[k].first_run +
-                         solo_lists[k].run_count);
-    plan.position_index.push_back(solos[k]);
-    plan.candidate_pairs += solo_lists[k].slots;
-  }
-  plan.group_first_run.push_back(static_cast<uint32_t>(plan.runs.size()));
-  plan.device_end = static_cast<uint32_t>(plan.position_index.size());
-  plan.position_index.insert(plan.position_index.end(), on_host.begin(),
-                             on_host.end());
-
-  plan.segments.resize(n);
-  for (size_t p = 0; p < n; ++p) {
-    plan.segments[p] = a[plan.position_index[p]];
-  }
-  return plan;
+    return plan;
 }
 
-std::optional<Seg2DGroupPlan>
-plan_seg2d_groups_for(const Context::Impl &ctx, const Bvh2DView &b,
-                      const Seg2DQuery &query, const QueryOptions &options) {
-  const TilingLimits limits = device_tiling_limits(ctx, options);
-  const uint64_t n_a = query.a.size();
-  const uint64_t n_b = b_side(query).size();
-  // A, B and the per-position arrays in one binding each (the runs are checked
-  // once planned).
-  if (std::max(n_a, n_b) * sizeof(Segment2D) > limits.max_binding_bytes ||
-      (n_a + 1) * sizeof(uint64_t) > limits.max_binding_bytes ||
-      n_a >= no_span) {
-    return std::nullopt;
-  }
-  const uint64_t budget = options.max_traversal_steps != 0
-                              ? options.max_traversal_steps
-                              : default_max_b_per_dispatch;
-  const uint32_t group_size =
-      std::clamp<uint32_t>(ctx.subgroup_size, 1, workgroup_size);
-  Seg2DGroupPlan plan =
-      plan_seg2d_groups(b, query.a, query.self, group_size, budget);
-  if (plan.runs.size() * sizeof(SlotRun) > limits.max_binding_bytes ||
-      plan.group_first_run.size() * sizeof(uint32_t) >
-          limits.max_binding_bytes) {
-    return std::nullopt;
-  }
-  return plan;
+std::optional<Seg2DGroupPlan> plan_seg2d_groups_for(const Context::Impl& ctx, const Bvh2DView& b,
+                                                    const Seg2DQuery& query, const QueryOptions& options)
+{
+    const TilingLimits limits = device_tiling_limits(ctx, options);
+    const uint64_t n_a = query.a.size();
+    const uint64_t n_b = b_side(query).size();
+    const uint64_t budget = options.max_traversal_steps != 0 ? options.max_traversal_steps : default_max_b_per_dispatch;
+    // A, B, the per-position arrays and one list's mask in one binding each
+    // (the runs are checked once planned).
+    if (std::max(n_a, n_b) * sizeof(Segment2D) > limits.max_binding_bytes ||
+        (n_a + 1) * sizeof(uint32_t) > limits.max_binding_bytes ||
+        (budget / 32 + 1) * sizeof(uint32_t) > limits.max_binding_bytes || n_a >= UINT32_MAX) {
+        return std::nullopt;
+    }
+    const uint32_t group_size = std::clamp<uint32_t>(ctx.subgroup_size, 1, workgroup_size);
+    Seg2DGroupPlan plan = plan_seg2d_groups(b, query.a, query.self, group_size, budget);
+    if (plan.runs.size() * sizeof(SlotRun) > limits.max_binding_bytes ||
+        plan.group_first_run.size() * sizeof(uint32_t) > limits.max_binding_bytes) {
+        return std::nullopt;
+    }
+    return plan;
 }
 
 namespace {
 
-GpuBuffer upload(Context::Impl &ctx, const void *data, uint64_t bytes) {
-  GpuBuffer buffer(ctx, std::max<uint64_t>(bytes, 16));
-  if (bytes != 0) {
-    std::memcpy(buffer.data(), data, bytes);
-  }
-  return buffer;
+GpuBuffer upload(Context::Impl& ctx, const void* data, uint64_t bytes)
+{
+    GpuBuffer buffer(ctx, std::max<uint64_t>(bytes, 16));
+    if (bytes != 0) {
+        std::memcpy(buffer.data(), data, bytes);
+    }
+    return buffer;
 }
 
 // The plan's buffers on the device and its dispatches.
 class DeviceGroups {
 public:
-  DeviceGroups(Context::Impl &ctx, const Bvh2D &b, const Seg2DGroupPlan &plan)
-      : ctx_(ctx), arena_(ctx), plan_(plan),
-        a_(upload(ctx, plan.segments.data(),
-                  uint64_t(plan.device_end) * sizeof(Segment2D))),
-        b_(upload(ctx, b.segments.data(),
-                  b.segments.size() * sizeof(Segment2D))),
-        group_first_run_(
-            upload(ctx, plan.group_first_run.data(),
-                   plan.group_first_run.size() * sizeof(uint32_t))),
-        runs_(
-            upload(ctx, plan.runs.data(), plan.runs.size() * sizeof(SlotRun))),
-        slot_index_(upload(ctx, b.segment_index.data(),
-                           b.segment_index.size() * sizeof(uint32_t))),
-        position_index_(upload(ctx, plan.position_index.data(),
-                               uint64_t(plan.device_end) * sizeof(uint32_t))) {}
+    DeviceGroups(Context::Impl& ctx, const Bvh2D& b, const Seg2DGroupPlan& plan)
+        : ctx_(ctx),
+          arena_(ctx),
+          plan_(plan),
+          a_(upload(ctx, plan.segments.data(), uint64_t(plan.device_end) * sizeof(Segment2D))),
+          b_(upload(ctx, b.segments.data(), b.segments.size() * sizeof(Segment2D))),
+          group_first_run_(upload(ctx, plan.group_first_run.data(), plan.group_first_run.size() * sizeof(uint32_t))),
+          runs_(upload(ctx, plan.runs.data(), plan.runs.size() * sizeof(SlotRun))),
+          slot_index_(upload(ctx, b.segment_index.data(), b.segment_index.size() * sizeof(uint32_t))),
+          position_index_(upload(ctx, plan.position_index.data(), uint64_t(plan.device_end) * sizeof(uint32_t)))
+    {}
 
-  // Runs `kernel` over every device position, per_position (bytes per
-  // position) and, for fill, `hits` (out_capacity B indices) bound.
-  void run(const PairKernel &kernel, GpuBuffer &per_position,
-           uint64_t per_position_bytes, GpuBuffer *hits, uint32_t out_capacity,
-           uint32_t flags, const QueryOptions &options) {
-    const TilingLimits limits = device_tiling_limits(ctx_, options);
-    const uint64_t chunk =
-        std::max<uint64_t>(1, limits.max_workgroups_x) * workgroup_size;
-    for (uint64_t first = 0; first < plan_.device_end; first += chunk) {
-      shared::Seg2DGroupsDispatch pc{};
-      pc.position_first = static_cast<uint32_t>(first);
-      pc.position_count = static_cast<uint32_t>(
-          std::min<uint64_t>(chunk, plan_.device_end - first));
-      pc.flags = flags;
-      pc.group_size = plan_.group_size;
-      pc.solo_first = plan_.solo_first;
-      pc.out_capacity = out_capacity;
-      std::array<VkDescriptorBufferInfo, binding_count> bindings{};
-      bindings[0] = a_.range(0, a_.size());
-      bindings[1] = b_.range(0, b_.size());
-      bindings[2] = per_position.range(
-          0, std::max<uint64_t>(16, plan_.device_end * per_position_bytes));
-      if (hits != nullptr) {
-        bindings[3] =
-            hits->range(0, std::max<uint64_t>(16, uint64_t(out_capacity) *
-                                                      sizeof(uint32_t)));
-      }
-      bindings[4] = group_first_run_.range(0, group_first_run_.size());
-      bindings[5] = runs_.range(0, runs_.size());
-      bindings[6] = slot_index_.range(0, slot_index_.size());
-      bindings[7] = position_index_.range(0, position_index_.size());
-      ctx_.submit_and_wait(
-          [&](VkCommandBuffer cb) {
-            record_dispatch(
-                ctx_, cb, arena_, kernel, bindings, &pc, sizeof pc,
-                static_cast<uint32_t>((pc.position_count + workgroup_size - 1) /
-                                      workgroup_size));
-          },
-          options.stats);
-      if (options.stats != nullptr) {
-        ++options.stats->dispatches;
-      }
-      arena_.reset();
+    // Runs `kernel` over device positions [first, last) with `per_position`
+    // (binding 2) and `out` (binding 3; null for count) bound.
+    void run(const PairKernel& kernel, uint64_t first, uint64_t last, VkDescriptorBufferInfo per_position,
+             VkDescriptorBufferInfo out, uint32_t flags, const QueryOptions& options)
+    {
+        const TilingLimits limits = device_tiling_limits(ctx_, options);
+        const uint64_t chunk = std::max<uint64_t>(1, limits.max_workgroups_x) * workgroup_size;
+        for (uint64_t begin = first; begin < last; begin += chunk) {
+            shared::Seg2DGroupsDispatch pc{};
+            pc.position_first = static_cast<uint32_t>(begin);
+            pc.position_count = static_cast<uint32_t>(std::min<uint64_t>(chunk, last - begin));
+            pc.flags = flags;
+            pc.group_size = plan_.group_size;
+            pc.solo_first = plan_.solo_first;
+            std::array<VkDescriptorBufferInfo, binding_count> bindings{};
+            bindings[0] = a_.range(0, a_.size());
+            bindings[1] = b_.range(0, b_.size());
+            bindings[2] = per_position;
+            bindings[3] = out;
+            bindings[4] = group_first_run_.range(0, group_first_run_.size());
+            bindings[5] = runs_.range(0, runs_.size());
+            bindings[6] = slot_index_.range(0, slot_index_.size());
+            bindings[7] = position_index_.range(0, position_index_.size());
+            ctx_.submit_and_wait(
+                [&](VkCommandBuffer cb) {
+                    record_dispatch(ctx_, cb, arena_, kernel, bindings, &pc, sizeof pc,
+                                    static_cast<uint32_t>((pc.position_count + workgroup_size - 1) / workgroup_size));
+                },
+                options.stats);
+            if (options.stats != nullptr) {
+                ++options.stats->dispatches;
+            }
+            arena_.reset();
+        }
     }
-  }
 
 private:
-  Context::Impl &ctx_;
-  DescriptorArena arena_;
-  const Seg2DGroupPlan &plan_;
-  GpuBuffer a_, b_, group_first_run_, runs_, slot_index_, position_index_;
+    Context::Impl& ctx_;
+    DescriptorArena arena_;
+    const Seg2DGroupPlan& plan_;
+    GpuBuffer a_, b_, group_first_run_, runs_, slot_index_, position_index_;
 };
 
-uint32_t query_flags(const Seg2DQuery &query) {
-  return query.self ? shared::PAIR_FLAG_SELF : 0u;
+uint32_t query_flags(const Seg2DQuery& query)
+{
+    return query.self ? shared::PAIR_FLAG_SELF : 0u;
 }
 
-void begin_stats(const Context::Impl &ctx, const QueryOptions &options) {
-  if (options.stats != nullptr) {
-    *options.stats = QueryStats{};
-    options.stats->device_timed = ctx.timestamp_valid_bits != 0;
-  }
+void begin_stats(const Context::Impl& ctx, const QueryOptions& options)
+{
+    if (options.stats != nullptr) {
+        *options.stats = QueryStats{};
+        options.stats->device_timed = ctx.timestamp_valid_bits != 0;
+    }
 }
 
 // Counts by A index: the device's for its positions, the host's for the rest.
-std::vector<uint32_t> counts_by_a(Context::Impl &ctx, DeviceGroups &device,
-                                  const Bvh2D &b, const Seg2DGroupPlan &plan,
-                                  const Seg2DQuery &query,
-                                  const QueryOptions &options) {
-  GpuBuffer counts(ctx, std::max<uint64_t>(16, uint64_t(plan.device_end) *
-                                                   sizeof(uint32_t)));
-  device.run(seg2d_groups_count_kernel, counts, sizeof(uint32_t), nullptr, 0,
-             query_flags(query), options);
-  std::vector<uint32_t> by_a(query.a.size(), 0);
-  const auto *c = counts.as<uint32_t>();
-  for (uint32_t p = 0; p < plan.device_end; ++p) {
-    by_a[plan.position_index[p]] = c[p];
-  }
-  const Bvh2DView view = view_of(b);
-  for (size_t p = plan.device_end; p < plan.position_index.size(); ++p) {
-    const uint32_t i = plan.position_index[p];
-    by_a[i] =
-        bvh2d_count(view, query.a[i], false, pair_filter(query, i, false));
-  }
-  return by_a;
+std::vector<uint32_t> counts_by_a(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b, const Seg2DGroupPlan& plan,
+                                  const Seg2DQuery& query, const QueryOptions& options)
+{
+    GpuBuffer counts(ctx, std::max<uint64_t>(16, uint64_t(plan.device_end) * sizeof(uint32_t)));
+    device.run(seg2d_groups_count_kernel, 0, plan.device_end, counts.range(0, counts.size()), VkDescriptorBufferInfo{},
+               query_flags(query), options);
+    std::vector<uint32_t> by_a(query.a.size(), 0);
+    const auto* c = counts.as<uint32_t>();
+    for (uint32_t p = 0; p < plan.device_end; ++p) {
+        by_a[plan.position_index[p]] = c[p];
+    }
+    const Bvh2DView view = view_of(b);
+    for (size_t p = plan.device_end; p < plan.position_index.size(); ++p) {
+        const uint32_t i = plan.position_index[p];
+        by_a[i] = bvh2d_count(view, query.a[i], false, pair_filter(query, i, false));
+    }
+    return by_a;
 }
 
 } // namespace
 
-std::vector<uint32_t> seg2d_groups_count(Context::Impl &ctx, const Bvh2D &b,
-                                         const Seg2DGroupPlan &plan,
-                                         const Seg2DQuery &query,
-                                         const QueryOptions &options) {
-  begin_stats(ctx, options);
-  std::lock_guard lock(ctx.query_mutex);
-  const size_t messages_before = ctx.message_count();
-  DeviceGroups device(ctx, b, plan);
-  std::vector<uint32_t> counts =
-      counts_by_a(ctx, device, b, plan, query, options);
-  ctx.throw_if_new_messages(messages_before);
-  if (options.progress) {
-    options.progress(query.pair_count(), query.pair_count());
-  }
-  return counts;
+std::vector<uint32_t> seg2d_groups_count(Context::Impl& ctx, const Bvh2D& b, const Seg2DGroupPlan& plan,
+                                         const Seg2DQuery& query, const QueryOptions& options)
+{
+    begin_stats(ctx, options);
+    std::lock_guard lock(ctx.query_mutex);
+    const size_t messages_before = ctx.message_count();
+    DeviceGroups device(ctx, b, plan);
+    std::vector<uint32_t> counts = counts_by_a(ctx, device, b, plan, query, options);
+    ctx.throw_if_new_messages(messages_before);
+    if (options.progress) {
+        options.progress(query.pair_count(), query.pair_count());
+    }
+    return counts;
 }
 
-std::vector<Hit2D> seg2d_groups_hits(Context::Impl &ctx, const Bvh2D &b,
-                                     const Seg2DGroupPlan &plan,
-                                     const Seg2DQuery &query,
-                                     const QueryOptions &options) {
-  begin_stats(ctx, options);
-  std::lock_guard lock(ctx.query_mutex);
-  const size_t messages_before = ctx.message_count();
-  DeviceGroups device(ctx, b, plan);
-  const std::vector<uint32_t> counts =
-      counts_by_a(ctx, device, b, plan, query, options);
-  const size_t n = query.a.size();
-  const std::span<const Segment2D> b_elements = b_side(query);
-  std::vector<uint64_t> first(
-      n + 1, 0); // A i's hits are the query's [first[i], first[i + 1])
-  for (size_t i = 0; i < n; ++i) {
-    first[i + 1] = first[i] + counts[i];
-  }
-  std::vector<uint32_t> position_of(n);
-  for (uint32_t p = 0; p < plan.position_index.size(); ++p) {
-    position_of[plan.position_index[p]] = p;
-  }
+namespace {
 
-  // seg2d.comp's finish kernel completes the records: its bindings, A and
-  // B in the caller's order.
-  GpuBuffer a_all = upload(ctx, query.a.data(), n * sizeof(Segment2D));
-  GpuBuffer b_all =
-      upload(ctx, b_elements.data(), b_elements.size() * sizeof(Segment2D));
-  const uint32_t a_count = static_cast<uint32_t>(n);
-  const uint32_t b_count = static_cast<uint32_t>(b_elements.size());
-  GpuBuffer a_total = upload(ctx, &a_count, sizeof a_count);
-  GpuBuffer b_total = upload(ctx, &b_count, sizeof b_count);
-  GpuBuffer unused_counter(ctx, sizeof(shared::HitCounter));
-  GpuBuffer offsets(ctx, std::max<uint64_t>(16, n * sizeof(uint32_t)));
-  GpuBuffer spans(ctx, std::max<uint64_t>(16, uint64_t(plan.device_end) * 2 *
-                                                  sizeof(uint32_t)));
-  GpuBuffer hit_b, records;
-  DescriptorArena arena(ctx);
+// The list position p takes: its group's, or its own from solo_first on.
+uint32_t list_of(const Seg2DGroupPlan& plan, uint32_t p)
+{
+    return p < plan.solo_first ? p / plan.group_size
+                               : (plan.solo_first + plan.group_size - 1) / plan.group_size + (p - plan.solo_first);
+}
 
-  // Runs of A indices whose records fit one binding: each takes one fill
-  // dispatch over every device position (writing only its own), the
-  // host's ordering by B index, and one finish dispatch.
-  const TilingLimits limits = device_tiling_limits(ctx, options);
-  const uint64_t capacity = std::max<uint64_t>(
-      1, limits.max_binding_bytes / sizeof(shared::Hit2DRecord));
-  std::vector<Hit2D> out;
-  out.reserve(first[n]);
-  advise_huge_pages(
-      out.data(),
-      out.capacity() *
-          sizeof(Hit2D)); // faulting 4 KiB pages costs more than the copy
-  const Bvh2DView view = view_of(b);
-  std::vector<Hit2D> host_hits;
-  for (size_t begin = 0; begin < n;) {
-    size_t end =
-        begin +
-        1; // a single element with more hits than a binding holds is one run
-    while (end < n && first[end + 1] - first[begin] <= capacity) {
-      ++end;
-    }
-    const uint64_t run_hits = first[end] - first[begin];
-    if (run_hits > capacity) {
-      // Decided on the host, in pieces (the vector holds them; a binding does
-      // not).
-      bvh2d_hits(view, query.a[begin], false, pair_filter(query, begin, false),
-                 out);
-      begin = end;
-      continue;
-    }
-    if (run_hits == 0) {
-      begin = end;
-      continue;
-    }
-    if (hit_b.handle() == VK_NULL_HANDLE ||
-        hit_b.size() < run_hits * sizeof(uint32_t)) {
-      hit_b = GpuBuffer();
-      records = GpuBuffer();
-      hit_b =
-          GpuBuffer(ctx, std::max<uint64_t>(16, run_hits * sizeof(uint32_t)));
-      records = GpuBuffer(ctx, run_hits * sizeof(shared::Hit2DRecord));
-    }
-    auto *span = spans.as<uint32_t>();
-    auto *offset = offsets.as<uint32_t>();
-    std::fill(span, span + 2 * uint64_t(plan.device_end), no_span);
-    bool on_device = false;
-    for (size_t i = begin; i < end; ++i) {
-      offset[i] = static_cast<uint32_t>(first[i] - first[begin]);
-      const uint32_t p = position_of[i];
-      if (p < plan.device_end && counts[i] != 0) {
-        span[2 * p] = offset[i];
-        span[2 * p + 1] = static_cast<uint32_t>(first[i + 1] - first[begin]);
-        on_device = true;
-      }
-    }
-    if (on_device) {
-      device.run(seg2d_groups_fill_kernel, spans, 2 * sizeof(uint32_t), &hit_b,
-                 static_cast<uint32_t>(run_hits), query_flags(query), options);
-    }
-    // Each element's B indices in B order (the host's own for the
-    // elements it decides), and into the records for the finish.
-    auto *bs = hit_b.as<uint32_t>();
-    auto *rec = records.as<shared::Hit2DRecord>();
-    for (size_t i = begin; i < end; ++i) {
-      uint32_t *from = bs + (first[i] - first[begin]);
-      uint32_t *to = bs + (first[i + 1] - first[begin]);
-      if (position_of[i] >= plan.device_end) {
-        host_hits.clear();
-        bvh2d_hits(view, query.a[i], false, pair_filter(query, i, false),
-                   host_hits);
-        for (size_t k = 0; k < host_hits.size(); ++k) {
-          from[k] = host_hits[k].b;
+// Every hit of each device position as B indices in B order, from the mask
+// kernel: hit_b[first[p], first[p + 1]) for position p.
+struct PositionHits {
+    std::vector<uint64_t> first;
+    std::vector<uint32_t> hit_b;
+};
+
+PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b, const Seg2DGroupPlan& plan,
+                       uint32_t flags, const QueryOptions& options)
+{
+    const uint32_t positions = plan.device_end;
+    std::vector<uint64_t> list_slots(plan.group_first_run.size() - 1, 0);
+    for (size_t g = 0; g + 1 < plan.group_first_run.size(); ++g) {
+        for (uint32_t r = plan.group_first_run[g]; r < plan.group_first_run[g + 1]; ++r) {
+            list_slots[g] += plan.runs[r].count;
         }
-      } else {
-        std::sort(from, to);
-      }
     }
-    for (uint64_t k = 0; k < run_hits; ++k) {
-      rec[k].b = bs[k];
+    auto words_of = [&](uint32_t p) { return (list_slots[list_of(plan, p)] + 31) / 32; };
+
+    // Chunks of positions whose words fit one binding.
+    const TilingLimits limits = device_tiling_limits(ctx, options);
+    const uint64_t word_capacity = std::max<uint64_t>(4, limits.max_binding_bytes / sizeof(uint32_t));
+    GpuBuffer mask_first(ctx, std::max<uint64_t>(16, uint64_t(positions) * sizeof(uint32_t)));
+    GpuBuffer mask;
+    std::vector<uint32_t> counts(positions, 0);
+    std::vector<uint64_t> word_first(positions + 1, 0); // within the chunk
+    std::vector<std::vector<uint32_t>> chunk_masks;
+    std::vector<std::pair<uint32_t, uint32_t>> chunks;
+    PositionHits out;
+    for (uint32_t begin = 0; begin < positions;) {
+        uint32_t end = begin;
+        uint64_t words = 0;
+        auto* mf = mask_first.as<uint32_t>();
+        while (end < positions && (end == begin || words + words_of(end) <= word_capacity)) {
+            mf[end] = static_cast<uint32_t>(words);
+            word_first[end] = words;
+            words += words_of(end);
+            ++end;
+        }
+        word_first[end] = words;
+        if (words > word_capacity) {
+            // plan_seg2d_groups_for keeps every list's bits within one binding.
+            throw std::logic_error("a 2D group list's mask exceeds one storage binding");
+        }
+        if (mask.handle() == VK_NULL_HANDLE || mask.size() < words * sizeof(uint32_t)) {
+            mask = GpuBuffer();
+            mask = GpuBuffer(ctx, std::max<uint64_t>(16, words * sizeof(uint32_t)));
+        }
+        device.run(seg2d_groups_mask_kernel, begin, end, mask_first.range(0, mask_first.size()),
+                   mask.range(0, std::max<uint64_t>(16, words * sizeof(uint32_t))), flags, options);
+        chunk_masks.emplace_back(mask.as<uint32_t>(), mask.as<uint32_t>() + words);
+        chunks.emplace_back(begin, end);
+        const uint32_t* m = chunk_masks.back().data();
+        for (uint32_t p = begin; p < end; ++p) {
+            uint32_t n = 0;
+            for (uint64_t w = word_first[p]; w < word_first[p + 1]; ++w) {
+                n += static_cast<uint32_t>(__builtin_popcount(m[w]));
+            }
+            counts[p] = n;
+        }
+        begin = end;
     }
-    shared::PairDispatch pc{};
-    pc.a_begin = static_cast<uint32_t>(begin);
-    pc.a_count = static_cast<uint32_t>(end);
-    pc.b_count = static_cast<uint32_t>(b_elements.size());
-    pc.out_capacity = static_cast<uint32_t>(run_hits);
-    std::array<VkDescriptorBufferInfo, pair_binding_count> bindings{};
-    bindings[bind_a] = a_all.range(0, a_all.size());
-    bindings[bind_b] = b_all.range(0, b_all.size());
-    bindings[bind_per_a] = offsets.range(0, offsets.size());
-    bindings[bind_out] =
-        records.range(0, run_hits * sizeof(shared::Hit2DRecord));
-    bindings[bind_a_count] = a_total.range(0, sizeof(uint32_t));
-    bindings[bind_b_count] = b_total.range(0, sizeof(uint32_t));
-    bindings[bind_counter] = unused_counter.range(0, unused_counter.size());
-    ctx.submit_and_wait(
-        [&](VkCommandBuffer cb) {
-          record_dispatch(ctx, cb, arena, seg2d_finish_kernel, bindings, &pc,
-                          sizeof pc, finish_groups);
-        },
-        options.stats);
-    if (options.stats != nullptr) {
-      ++options.stats->dispatches;
+
+    out.first.assign(positions + 1, 0);
+    for (uint32_t p = 0; p < positions; ++p) {
+        out.first[p + 1] = out.first[p] + counts[p];
     }
-    arena.reset();
-    const auto *done =
-        records.as<Hit2D>(); // the same layout (shared_types.hpp)
-    out.insert(out.end(), done, done + run_hits);
-    if (options.progress) {
-      options.progress(query.pair_count() / n * end, query.pair_count());
+    out.hit_b.resize(out.first[positions]);
+    // Bits to B indices, in list order, then sorted: on every core.
+    const auto* word_first_of = mask_first.as<uint32_t>();
+    auto decode = [&](size_t chunk_index, uint32_t p) {
+        const uint32_t* m = chunk_masks[chunk_index].data() + word_first_of[p];
+        const uint32_t g = list_of(plan, p);
+        const uint64_t words = words_of(p);
+        uint32_t* to = out.hit_b.data() + out.first[p];
+        uint32_t r = plan.group_first_run[g];
+        uint64_t run_base = 0; // list index of run r's first slot
+        for (uint64_t w = 0; w < words; ++w) {
+            for (uint32_t bits = m[w]; bits != 0; bits &= bits - 1) {
+                const uint64_t c = w * 32 + static_cast<uint64_t>(__builtin_ctz(bits));
+                while (run_base + plan.runs[r].count <= c) {
+                    run_base += plan.runs[r].count;
+                    ++r;
+                }
+                *to++ = b.segment_index[plan.runs[r].first + (c - run_base)];
+            }
+        }
+        std::sort(out.hit_b.data() + out.first[p], to);
+    };
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+        constexpr uint32_t step = 1024;
+        for (size_t k; (k = next.fetch_add(step)) < positions;) {
+            for (uint32_t p = static_cast<uint32_t>(k); p < std::min<size_t>(positions, k + step); ++p) {
+                const size_t chunk_index =
+                    std::upper_bound(chunks.begin(), chunks.end(), std::make_pair(p, UINT32_MAX)) - chunks.begin() - 1;
+                decode(chunk_index, p);
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < cpu_threads(0); ++t) {
+        pool.emplace_back(worker);
     }
-    begin = end;
-  }
-  ctx.throw_if_new_messages(messages_before);
-  return out;
+    worker();
+    for (std::thread& t : pool) {
+        t.join();
+    }
+    return out;
+}
+
+} // namespace
+
+std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const Seg2DGroupPlan& plan,
+                                     const Seg2DQuery& query, const QueryOptions& options)
+{
+    begin_stats(ctx, options);
+    std::lock_guard lock(ctx.query_mutex);
+    const size_t messages_before = ctx.message_count();
+    DeviceGroups device(ctx, b, plan);
+    const PositionHits device_hits = mask_hits(ctx, device, b, plan, query_flags(query), options);
+
+    // The hits of the elements the host decides, and every element's range
+    // of the result: A i's hits are out[first[i], first[i + 1]).
+    const size_t n = query.a.size();
+    const Bvh2DView view = view_of(b);
+    std::vector<std::vector<uint32_t>> host_hit_b(plan.position_index.size() - plan.device_end);
+    std::vector<Hit2D> host_hits;
+    std::vector<uint32_t> position_of(n);
+    for (uint32_t p = 0; p < plan.position_index.size(); ++p) {
+        const uint32_t i = plan.position_index[p];
+        position_of[i] = p;
+        if (p >= plan.device_end) {
+            host_hits.clear();
+            bvh2d_hits(view, query.a[i], false, pair_filter(query, i, false), host_hits);
+            for (const Hit2D& h : host_hits) {
+                host_hit_b[p - plan.device_end].push_back(h.b);
+            }
+        }
+    }
+    auto hits_of = [&](size_t i) -> std::span<const uint32_t> {
+        const uint32_t p = position_of[i];
+        if (p >= plan.device_end) {
+            return host_hit_b[p - plan.device_end];
+        }
+        return {device_hits.hit_b.data() + device_hits.first[p], device_hits.hit_b.data() + device_hits.first[p + 1]};
+    };
+    std::vector<uint64_t> first(n + 1, 0);
+    for (size_t i = 0; i < n; ++i) {
+        first[i + 1] = first[i] + hits_of(i).size();
+    }
+
+    // seg2d.comp's finish kernel completes the records, with A and B in the
+    // caller's order, in runs of A elements whose records fit one binding.
+    const std::span<const Segment2D> b_elements = b_side(query);
+    GpuBuffer a_all = upload(ctx, query.a.data(), n * sizeof(Segment2D));
+    GpuBuffer b_all = upload(ctx, b_elements.data(), b_elements.size() * sizeof(Segment2D));
+    const uint32_t a_count = static_cast<uint32_t>(n);
+    const uint32_t b_count = static_cast<uint32_t>(b_elements.size());
+    GpuBuffer a_total = upload(ctx, &a_count, sizeof a_count);
+    GpuBuffer b_total = upload(ctx, &b_count, sizeof b_count);
+    GpuBuffer unused_counter(ctx, sizeof(shared::HitCounter));
+    GpuBuffer offsets(ctx, std::max<uint64_t>(16, n * sizeof(uint32_t)));
+    GpuBuffer records;
+    DescriptorArena arena(ctx);
+    const TilingLimits limits = device_tiling_limits(ctx, options);
+    const uint64_t capacity = std::max<uint64_t>(1, limits.max_binding_bytes / sizeof(shared::Hit2DRecord));
+    std::vector<Hit2D> out;
+    out.reserve(first[n]);
+    advise_huge_pages(out.data(), out.capacity() * sizeof(Hit2D)); // faulting 4 KiB pages costs more than the copy
+    for (size_t begin = 0; begin < n;) {
+        size_t end = begin + 1; // an element with more hits than one binding holds is a run of its own
+        while (end < n && first[end + 1] - first[begin] <= capacity) {
+            ++end;
+        }
+        const uint64_t run_hits = first[end] - first[begin];
+        if (run_hits > capacity) {
+            bvh2d_hits(view, query.a[begin], false, pair_filter(query, begin, false), out);
+        } else if (run_hits != 0) {
+            if (records.handle() == VK_NULL_HANDLE || records.size() < run_hits * sizeof(shared::Hit2DRecord)) {
+                records = GpuBuffer();
+                records = GpuBuffer(ctx, run_hits * sizeof(shared::Hit2DRecord));
+            }
+            auto* rec = records.as<shared::Hit2DRecord>();
+            auto* offset = offsets.as<uint32_t>();
+            for (size_t i = begin; i < end; ++i) {
+                offset[i] = static_cast<uint32_t>(first[i] - first[begin]);
+                const std::span<const uint32_t> hit_b = hits_of(i);
+                for (size_t k = 0; k < hit_b.size(); ++k) {
+                    rec[offset[i] + k].a = static_cast<uint32_t>(i);
+                    rec[offset[i] + k].b = hit_b[k];
+                }
+            }
+            shared::PairDispatch pc{};
+            pc.a_begin = static_cast<uint32_t>(begin);
+            pc.a_count = static_cast<uint32_t>(end);
+            pc.b_count = b_count;
+            pc.out_capacity = static_cast<uint32_t>(run_hits);
+            pc.flags = shared::PAIR_FLAG_OWNER_IN_RECORD;
+            std::array<VkDescriptorBufferInfo, pair_binding_count> bindings{};
+            bindings[bind_a] = a_all.range(0, a_all.size());
+            bindings[bind_b] = b_all.range(0, b_all.size());
+            bindings[bind_per_a] = offsets.range(0, offsets.size());
+            bindings[bind_out] = records.range(0, run_hits * sizeof(shared::Hit2DRecord));
+            bindings[bind_a_count] = a_total.range(0, sizeof(uint32_t));
+            bindings[bind_b_count] = b_total.range(0, sizeof(uint32_t));
+            bindings[bind_counter] = unused_counter.range(0, unused_counter.size());
+            ctx.submit_and_wait(
+                [&](VkCommandBuffer cb) {
+                    record_dispatch(ctx, cb, arena, seg2d_finish_kernel, bindings, &pc, sizeof pc, finish_groups);
+                },
+                options.stats);
+            if (options.stats != nullptr) {
+                ++options.stats->dispatches;
+            }
+            arena.reset();
+            const auto* done = records.as<Hit2D>(); // the same layout (shared_types.hpp)
+            out.insert(out.end(), done, done + run_hits);
+        }
+        if (options.progress) {
+            options.progress(query.pair_count() / n * end, query.pair_count());
+        }
+        begin = end;
+    }
+    ctx.throw_if_new_messages(messages_before);
+    return out;
 }
 
 } // namespace vkisect::detail

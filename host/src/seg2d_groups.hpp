@@ -40,50 +40,41 @@ namespace vkisect::detail {
 
 // Consecutive B slots [first, first + count).
 struct SlotRun {
-  uint32_t first = 0;
-  uint32_t count = 0;
+    uint32_t first = 0;
+    uint32_t count = 0;
 };
 
 struct Seg2DGroupPlan {
-  std::vector<uint32_t> position_index; // position -> A index
-  std::vector<Segment2D> segments;      // A by position
-  std::vector<uint32_t>
-      group_first_run; // per group its first run, and one past the last group
-  std::vector<SlotRun> runs;
-  uint32_t group_size = 1;
-  uint32_t solo_first = 0;
-  uint32_t device_end = 0;
-  uint64_t candidate_pairs =
-      0; // pairs the device tests: each position times its list's slots
+    std::vector<uint32_t> position_index;  // position -> A index
+    std::vector<Segment2D> segments;       // A by position
+    std::vector<uint32_t> group_first_run; // per group its first run, and one past the last group
+    std::vector<SlotRun> runs;
+    uint32_t group_size = 1;
+    uint32_t solo_first = 0;
+    uint32_t device_end = 0;
+    uint64_t candidate_pairs = 0; // pairs the device tests: each position times its list's slots
 };
 
 // The plan of a query of segments (not rays) `a` against the BVH `b` of B
 // (for a self query B is A and `b` its BVH). Groups hold `group_size`
 // positions; a list may take at most `loop_budget` loop iterations (runs +
 // slots) of the kernel.
-Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView &b,
-                                 std::span<const Segment2D> a, bool self,
-                                 uint32_t group_size, uint64_t loop_budget,
-                                 unsigned threads = 0);
+Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> a, bool self, uint32_t group_size,
+                                 uint64_t loop_budget, unsigned threads = 0);
 
 // The plan of `query` on the GPU context: its group size (the device's
 // subgroup size) and loop budget (options.max_traversal_steps if set, else
 // what llvmpipe's loop cap allows, on every device), or nothing if the
 // plan's buffers would not fit the device's bindings (then the caller uses
 // the per-element traversal).
-std::optional<Seg2DGroupPlan>
-plan_seg2d_groups_for(const Context::Impl &ctx, const Bvh2DView &b,
-                      const Seg2DQuery &query, const QueryOptions &options);
+std::optional<Seg2DGroupPlan> plan_seg2d_groups_for(const Context::Impl& ctx, const Bvh2DView& b,
+                                                    const Seg2DQuery& query, const QueryOptions& options);
 
 // Seg2DBackend::count and ::hits of `query` (segments, not rays) through
 // `plan` and the BVH of B; the results are the all-pairs ones.
-std::vector<uint32_t> seg2d_groups_count(Context::Impl &ctx, const Bvh2D &b,
-                                         const Seg2DGroupPlan &plan,
-                                         const Seg2DQuery &query,
-                                         const QueryOptions &options);
-std::vector<Hit2D> seg2d_groups_hits(Context::Impl &ctx, const Bvh2D &b,
-                                     const Seg2DGroupPlan &plan,
-                                     const Seg2DQuery &query,
-                                     const QueryOptions &options);
+std::vector<uint32_t> seg2d_groups_count(Context::Impl& ctx, const Bvh2D& b, const Seg2DGroupPlan& plan,
+                                         const Seg2DQuery& query, const QueryOptions& options);
+std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const Seg2DGroupPlan& plan,
+                                     const Seg2DQuery& query, const QueryOptions& options);
 
 } // namespace vkisect::detail

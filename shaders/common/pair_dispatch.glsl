@@ -19,6 +19,8 @@ const uint PAIR_FLAG_GLOBAL_COLUMNS = 16u; // pairs kernels: column of pair (i, 
 const uint PAIR_FLAG_RANGE_FROM_COUNTER = 32u; // finish kernels: the records end at the HitCounter's total
 const uint PAIR_FLAG_UNFINISHED_COUNTS = 64u;  // hit scan: a count of 0xffffffff (a scene traversal left
                                                // unfinished) counts 0 and makes the total 0xffffffff
+const uint PAIR_FLAG_OWNER_IN_RECORD = 128u;   // 2D finish: each stored record holds its global A index in
+                                               // `a` beside `b` (the 2D broad phase's groups): no search
 
 // Push constants of every pair kernel (std430, 32 bytes).
 struct PairDispatch {
