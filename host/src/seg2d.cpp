@@ -30,13 +30,14 @@ bool seg2d_broad_phase_pays_off(std::string_view backend, uint64_t a_elements, u
 {
     // tools/bench/probes/accel_crossover.cpp --2d (BENCHMARKS.md, "2D broad
     // phase or all pairs"): the C++ traversal beat the C++ all-pairs loop
-    // from 16 segments of B on, but for 64 x 16; the all-pairs kernels on
-    // lavapipe, 16 to 32 A elements per invocation against each B element,
-    // stay ahead for many A elements against up to 256 of B.
+    // from 16 segments of B on, but for 64 x 16; on lavapipe the broad phase
+    // by groups (seg2d_groups.hpp) beat the all-pairs kernels from 256
+    // segments of B on, at every size of A measured (64 to 16384), and tied
+    // or lost below.
     if (backend == "cpu") {
         return b_elements >= 64 || (b_elements >= 16 && a_elements >= 256);
     }
-    return b_elements >= 1024 || (b_elements >= 16 && a_elements <= 4096);
+    return b_elements >= 256;
 }
 
 uint64_t Seg2DQuery::pair_count() const

@@ -23,6 +23,12 @@
 // box overlaps one of its members' padded boxes (bvh_overlap.glsl), or for
 // an element of its own every slot its slab traversal visits
 // (bvh_traverse.glsl), as the C++ broad phase and seg2d_bvh.comp do.
+//
+// Memory: the plan holds A by position (20 bytes an element) and 8 bytes a
+// run of slots (the 100,000-segment map: 1.2 million runs, 9.4 MB); a hits
+// query adds one bit per candidate pair, on the device and on the host
+// (the map's 78 million: 10 MB), 4 bytes per hit for the B indices, and
+// 44 per record in runs of one storage binding, besides the result.
 #pragma once
 
 #include "bvh_traversal.hpp"
