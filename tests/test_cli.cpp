@@ -4,6 +4,8 @@
 #include "scenes.hpp"
 #include "temp_dir_test.hpp"
 
+#include <vkisect/context.hpp>
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -58,10 +60,13 @@ TEST_F(Cli, OverlapReportsBothEndsAndRaysAreUnbounded)
 {
     std::string a = file("a.csv", "0,0,4,0\n");
     std::string b = file("b.csv", "1,0,6,0\n9,-1,9,1\n");
-    Outcome overlap = run("seg2d " + a + " " + b);
-    EXPECT_EQ(overlap.out, "a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end\n0,0,overlap,0.25,0,1,0,1,0.6,4,0\n");
-    Outcome rays = run("seg2d " + a + " " + b + " --rays --mode count");
-    EXPECT_EQ(rays.out, "a,hits\n0,2\n");
+    for (const char* backend : {"gpu", "cpu"}) {
+        SCOPED_TRACE(backend);
+        Outcome overlap = run("seg2d " + a + " " + b + " --backend " + backend);
+        EXPECT_EQ(overlap.out, "a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end\n0,0,overlap,0.25,0,1,0,1,0.6,4,0\n");
+        Outcome rays = run("seg2d " + a + " " + b + " --rays --mode count --backend " + backend);
+        EXPECT_EQ(rays.out, "a,hits\n0,2\n");
+    }
 }
 
 // Ray casting by hand: a ray from (0, 0) along +x meets the walls x = 3
@@ -122,6 +127,44 @@ TEST_F(Cli, Seg2DAccelChoicesWriteTheSameOutput)
                 }
             }
         }
+    }
+}
+
+// --backend auto (the default of seg2d and segtri): --timing names the
+// backend it chose and why; the output is that backend's, byte for byte;
+// on a CPU device (lavapipe) small queries go to the CPU backend, and a
+// device named with --device keeps the GPU backend.
+TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
+{
+    const std::string segs2d = file("a.csv", "0,0,4,0\n1,-1,1,3\n2,2,2,-2\n0,0,0,0\n");
+    const std::string segs3d = file("s.csv", "0,0,1,0,0,-1\n0.25,0.25,1,0.25,0.25,-1\n5,5,5,6,6,6\n");
+    const std::string mesh = file("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    std::vector<vkisect::DeviceInfo> devices = vkisect::Context::list_devices();
+    const auto chosen = std::find_if(devices.begin(), devices.end(), [](const vkisect::DeviceInfo& d) { return d.chosen; });
+    ASSERT_NE(chosen, devices.end()) << "the GPU tests need a device";
+    const bool cpu_device = chosen->type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    for (const std::string& query : {"seg2d " + segs2d, "segtri " + segs3d + " " + mesh}) {
+        SCOPED_TRACE(query);
+        Outcome got = run(query + " --timing");
+        ASSERT_EQ(got.status, 0) << got.err;
+        const std::string tag = "vkisect: backend: ";
+        const size_t at = got.err.find(tag);
+        ASSERT_NE(at, std::string::npos) << got.err;
+        const std::string backend = got.err.substr(at + tag.size(), 3);
+        ASSERT_TRUE(backend == "cpu" || backend == "gpu") << got.err;
+        EXPECT_NE(got.err.find("(auto: "), std::string::npos) << got.err;
+        EXPECT_NE(got.err.find("vkisect: " + backend + " ("), std::string::npos) << "the query ran elsewhere: " << got.err;
+        if (cpu_device) {
+            EXPECT_EQ(backend, "cpu") << "a small query on " << chosen->name << ": " << got.err;
+        }
+        Outcome explicit_choice = run(query + " --backend " + backend);
+        EXPECT_EQ(explicit_choice.status, 0) << explicit_choice.err;
+        EXPECT_EQ(got.out, explicit_choice.out);
+        EXPECT_GT(std::count(got.out.begin(), got.out.end(), '\n'), 1) << "no hit: the test compares nothing";
+
+        Outcome named = run(query + " --timing --device \"" + chosen->name + "\"");
+        EXPECT_EQ(named.status, 0) << named.err;
+        EXPECT_NE(named.err.find(tag + "gpu (auto: a device was named)"), std::string::npos) << named.err;
     }
 }
 
@@ -292,10 +335,13 @@ TEST_F(Cli, SegTriRaysAreUnbounded)
 {
     std::string rays = file("rays.csv", "1,3,-1,1,3,-0.5\n1,3,-1,1,3,-2\n");
     std::string mesh = file("square.obj", square_obj);
-    Outcome r = run("segtri " + rays + " " + mesh + " --rays --mode closest");
-    EXPECT_EQ(r.status, 0) << r.err;
-    EXPECT_EQ(r.out, std::string(segtri_header) + "0,1,inside,,2,0.25,0.5,1,3,0,2,0.25,0.5,1,3,0\n");
-    EXPECT_EQ(run("segtri " + rays + " " + mesh + " --mode count").out, "seg,hits\n0,0\n1,0\n");
+    for (const char* backend : {"gpu", "cpu"}) {
+        SCOPED_TRACE(backend);
+        Outcome r = run("segtri " + rays + " " + mesh + " --rays --mode closest --backend " + backend);
+        EXPECT_EQ(r.status, 0) << r.err;
+        EXPECT_EQ(r.out, std::string(segtri_header) + "0,1,inside,,2,0.25,0.5,1,3,0,2,0.25,0.5,1,3,0\n");
+        EXPECT_EQ(run("segtri " + rays + " " + mesh + " --mode count --backend " + backend).out, "seg,hits\n0,0\n1,0\n");
+    }
 }
 
 TEST_F(Cli, SegTriBadInputsNameFileAndLine)

@@ -18,7 +18,7 @@ namespace vkisect::tools::cli {
 
 struct CommonOptions {
     std::string mode = "hits";
-    std::string backend = "gpu";
+    std::string backend = "auto"; // seg2d, segtri: auto, gpu, cpu; demo: gpu, cpu, both
     std::string output;
     std::string device;
     bool rays = false;
@@ -34,8 +34,13 @@ inline void add_common(CLI::App& cmd, CommonOptions& o, bool allow_both, const s
                        const char* mode_help)
 {
     cmd.add_option("--mode", o.mode, mode_help)->check(CLI::IsMember(modes));
-    cmd.add_option("--backend", o.backend, allow_both ? "gpu, cpu, or both (compared pair for pair)" : "gpu or cpu")
-        ->check(allow_both ? CLI::IsMember({"gpu", "cpu", "both"}) : CLI::IsMember({"gpu", "cpu"}));
+    cmd.add_option("--backend", o.backend,
+                   allow_both ? "gpu, cpu, or both (compared pair for pair)"
+                              : "auto (the CPU backend where the chosen Vulkan device is itself a CPU implementation, "
+                                "such as lavapipe, and the query was measured to answer sooner there, or where no "
+                                "device is usable; gpu otherwise), gpu or cpu")
+        ->check(allow_both ? CLI::IsMember({"gpu", "cpu", "both"}) : CLI::IsMember({"auto", "gpu", "cpu"}))
+        ->capture_default_str();
     cmd.add_option("-o,--output", o.output, "write the CSV here instead of stdout");
     cmd.add_option("--device", o.device, "Vulkan device name substring (default: $VKISECT_DEVICE, then the best GPU, then lavapipe)");
     cmd.add_flag("--validation", o.validation, "enable VK_LAYER_KHRONOS_validation (also VKISECT_VALIDATION=1)");

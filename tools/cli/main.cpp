@@ -1,8 +1,8 @@
 // vkisect: command-line front end.
 //
-//   vkisect seg2d A.csv [B.csv] [--rays] [--mode hits|closest|count|pairs] [--backend gpu|cpu]
+//   vkisect seg2d A.csv [B.csv] [--rays] [--mode hits|closest|count|pairs] [--backend auto|gpu|cpu]
 //                 [--accel auto|on|off] [-o OUT.csv]
-//   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend gpu|cpu]
+//   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend auto|gpu|cpu]
 //                  [--accel auto|on|off] [-o OUT.csv]
 //   vkisect demo [--3d] [--uniform N] [--mode ...] [--backend gpu|cpu|both] [-o OUT.csv]
 //   vkisect info
@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <cstdio>
 #include <map>
@@ -115,6 +116,60 @@ private:
     std::unique_ptr<Seg2DBackend> gpu2d_, cpu2d_;
     std::unique_ptr<SegTriBackend> gpu3d_, cpu3d_;
 };
+
+// --backend auto. On a device that is itself a CPU implementation
+// (lavapipe), the CPU backend answers sooner on the same cores: at every 3D
+// size measured (up to 1e10 pairs, all pairs and scenes) and for 2D
+// queries below 2e9 pairs, beyond which the GPU backend's kernels win
+// (BENCHMARKS.md, "Backend choice"). Any other device: gpu. No usable
+// device: cpu. A device named with --device or VKISECT_DEVICE: gpu.
+constexpr uint64_t cpu_device_gpu_from_pairs_2d = 2000000000ull;
+
+struct BackendChoice {
+    std::string backend; // gpu or cpu
+    std::string reason;  // for --timing
+};
+
+BackendChoice choose_backend(const CommonOptions& o, bool three_d, uint64_t pair_count)
+{
+    if (o.backend != "auto") {
+        return {o.backend, "--backend " + o.backend};
+    }
+    const char* env_device = std::getenv("VKISECT_DEVICE");
+    if (!o.device.empty() || (env_device != nullptr && *env_device != '\0')) {
+        return {"gpu", "auto: a device was named"};
+    }
+    std::vector<DeviceInfo> devices;
+    try {
+        devices = Context::list_devices();
+    } catch (const Error& e) {
+        return {"cpu", std::string("auto: no Vulkan device (") + e.what() + ")"};
+    }
+    const auto chosen = std::find_if(devices.begin(), devices.end(), [](const DeviceInfo& d) { return d.chosen; });
+    if (chosen == devices.end()) {
+        return {"cpu", "auto: no usable Vulkan device"};
+    }
+    if (chosen->type != VK_PHYSICAL_DEVICE_TYPE_CPU) {
+        return {"gpu", "auto: " + chosen->name + " is a " + to_string(chosen->type) + " device"};
+    }
+    if (!three_d && pair_count >= cpu_device_gpu_from_pairs_2d) {
+        return {"gpu", "auto: " + chosen->name + " is a CPU device, and 2D queries of 2e9 pairs or more answer sooner there"};
+    }
+    return {"cpu", "auto: " + chosen->name + " is a CPU device, where the CPU backend answers " +
+                       (three_d ? "3D queries" : "2D queries below 2e9 pairs") + " sooner"};
+}
+
+// The options with --backend auto resolved; --timing says what was chosen and why.
+CommonOptions with_backend(const CommonOptions& o, bool three_d, uint64_t pair_count)
+{
+    const BackendChoice choice = choose_backend(o, three_d, pair_count);
+    if (o.timing) {
+        std::fprintf(stderr, "vkisect: backend: %s (%s)\n", choice.backend.c_str(), choice.reason.c_str());
+    }
+    CommonOptions resolved = o;
+    resolved.backend = choice.backend;
+    return resolved;
+}
 
 struct Result {
     std::vector<Hit2D> hits; // hits or closest
@@ -262,7 +317,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
 // build time comes from QueryStats::build_seconds). --timing: one line per
 // phase, reading, the BVH's build (when there is one), the query (its time
 // includes the build), writing.
-int cmd_seg2d(const std::string& a_path, const std::string& b_path, const CommonOptions& o)
+int cmd_seg2d(const std::string& a_path, const std::string& b_path, const CommonOptions& options)
 {
     auto t0 = std::chrono::steady_clock::now();
     std::vector<Segment2D> a = tools::read_segments2d(a_path);
@@ -271,8 +326,9 @@ int cmd_seg2d(const std::string& a_path, const std::string& b_path, const Common
         b = tools::read_segments2d(b_path);
     }
     const double read_seconds = seconds_since(t0);
-    Seg2DQuery q = b_path.empty() ? Seg2DQuery::within(a, o.rays) : Seg2DQuery::between(a, b, o.rays);
-    check_pair_limit(q.pair_count(), o.mode);
+    Seg2DQuery q = b_path.empty() ? Seg2DQuery::within(a, options.rays) : Seg2DQuery::between(a, b, options.rays);
+    check_pair_limit(q.pair_count(), options.mode);
+    const CommonOptions o = with_backend(options, false, q.pair_count());
     Backends backends(o);
     Result r = run_query(backends.seg2d(o.backend), q, o.mode, accel_of(o.accel));
     if (o.timing) {
@@ -401,12 +457,13 @@ void write_segtri_result(const SegTriResult& r, const SegTriQuery& q, const Comm
 // --accel: on builds a scene (a BVH) and queries it, off tests all pairs,
 // auto does what vkisect::bvh_pays_off says. --mode pairs always tests all
 // pairs. --timing reports the build and the query on a line each.
-int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, const CommonOptions& o)
+int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, const CommonOptions& options)
 {
     std::vector<Segment3D> segments = tools::read_segments3d(segments_path);
     std::vector<Triangle3D> triangles = tools::read_triangles(mesh_path);
-    SegTriQuery q{segments, triangles, o.rays};
-    check_pair_limit(q.pair_count(), o.mode);
+    SegTriQuery q{segments, triangles, options.rays};
+    check_pair_limit(q.pair_count(), options.mode);
+    const CommonOptions o = with_backend(options, true, q.pair_count());
     Backends backends(o);
     const bool use_bvh =
         o.mode != "pairs" && (o.accel == "on" || (o.accel == "auto" && bvh_pays_off(o.backend, segments.size(), triangles.size())));
