@@ -87,14 +87,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     const int parsed = int(cli.seg2d->parsed()) + int(cli.segtri->parsed()) + int(cli.demo->parsed()) +
                        int(cli.info->parsed());
     check(parsed == 1, "a parse that goes on without exactly one subcommand");
-    const std::vector<std::string> gpu_cpu = {"gpu", "cpu"};
+    const std::vector<std::string> auto_gpu_cpu = {"auto", "gpu", "cpu"};
     if (cli.seg2d->parsed()) {
         check(one_of(cli.seg2d_options.mode, seg2d_modes), "seg2d: --mode not checked");
-        check(one_of(cli.seg2d_options.backend, gpu_cpu), "seg2d: --backend not checked");
+        check(one_of(cli.seg2d_options.backend, auto_gpu_cpu), "seg2d: --backend not checked");
     }
     if (cli.segtri->parsed()) {
         check(one_of(cli.segtri_options.mode, segtri_modes), "segtri: --mode not checked");
-        check(one_of(cli.segtri_options.backend, gpu_cpu), "segtri: --backend not checked");
+        check(one_of(cli.segtri_options.backend, auto_gpu_cpu), "segtri: --backend not checked");
         check(one_of(cli.segtri_options.accel, {"auto", "on", "off"}), "segtri: --accel not checked");
     }
     if (cli.demo->parsed()) {
