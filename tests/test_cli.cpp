@@ -5,6 +5,7 @@
 #include "temp_dir_test.hpp"
 
 #include <vkisect/context.hpp>
+#include <vkisect/seg2d.hpp>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -166,6 +168,35 @@ TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
         EXPECT_EQ(named.status, 0) << named.err;
         EXPECT_NE(named.err.find(tag + "gpu (auto: a device was named)"), std::string::npos) << named.err;
     }
+}
+
+// The CLI's pipeline cache file (VKISECT_PIPELINE_CACHE): written back
+// where the driver keeps more than the cache's header, never otherwise,
+// and a file that cannot be written is a warning, not a failure.
+TEST_F(Cli, PipelineCacheFileIsKeptWhereTheDriverUsesIt)
+{
+    const std::string a = file("a.csv", crossing_pair);
+    const fs::path cache = dir_ / "cache" / "pipeline-cache.bin";
+    bool driver_keeps_pipelines = false;
+    {
+        vkisect::ContextOptions o;
+        o.pipeline_cache_file = cache.string();
+        vkisect::Context context(o);
+        std::vector<vkisect::Segment2D> s = {{0, 0, 2, 2}, {0, 2, 2, 0}};
+        vkisect::make_gpu_seg2d(context)->hits(vkisect::Seg2DQuery::within(s));
+        driver_keeps_pipelines = context.pipeline_cache_data().size() > sizeof(VkPipelineCacheHeaderVersionOne);
+    }
+    ::setenv("VKISECT_PIPELINE_CACHE", cache.string().c_str(), 1);
+    Outcome r = run("seg2d " + a + " --backend gpu");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(fs::exists(cache), driver_keeps_pipelines) << r.err;
+    EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+    Outcome again = run("seg2d " + a + " --backend gpu"); // from the file, where there is one
+    EXPECT_EQ(again.status, 0) << again.err;
+    EXPECT_EQ(again.out, r.out);
+    ::setenv("VKISECT_PIPELINE_CACHE", "off", 1);
+    EXPECT_EQ(run("seg2d " + a + " --backend gpu").out, r.out);
+    ::unsetenv("VKISECT_PIPELINE_CACHE");
 }
 
 TEST_F(Cli, OutputFileOption)

@@ -7,6 +7,7 @@
 #include "pair_gpu.hpp"
 #include "scenes.hpp"
 #include "scenes3d.hpp"
+#include "temp_dir_test.hpp"
 #include "test_support.hpp"
 
 #include <vkisect/vkisect.hpp>
@@ -84,6 +85,77 @@ TEST(BorrowedContext, InvalidHandlesAreNamed)
 }
 
 // Two threads share one context and its backends; each checks every result.
+// ContextOptions::pipeline_cache_file and Context::save_pipeline_cache:
+// the cache's data round-trips through the file (a driver that keeps
+// nothing returns its header alone, as lavapipe does), a foreign or
+// damaged file is ignored, and a path that cannot be written is named.
+class PipelineCacheFile : public TempDirTest {};
+
+TEST_F(PipelineCacheFile, RoundTripsAndIgnoresForeignFiles)
+{
+    const std::string path = (dir_ / "cache.bin").string();
+    std::vector<Segment2D> a = tools::uniform_segments(300, 4);
+    const std::vector<Hit2D> want = make_cpu_seg2d()->hits(Seg2DQuery::within(a));
+    std::vector<uint8_t> saved;
+    {
+        ContextOptions o;
+        o.pipeline_cache_file = path; // absent: an empty cache
+        Context context(o);
+        expect_same_hits(make_gpu_seg2d(context)->hits(Seg2DQuery::within(a)), want, a, "with a new cache");
+        saved = context.pipeline_cache_data();
+        ASSERT_GE(saved.size(), sizeof(VkPipelineCacheHeaderVersionOne));
+        VkPipelineCacheHeaderVersionOne header{};
+        std::memcpy(&header, saved.data(), sizeof header);
+        EXPECT_GE(header.headerSize, sizeof header);
+        EXPECT_EQ(header.headerVersion, VK_PIPELINE_CACHE_HEADER_VERSION_ONE);
+        EXPECT_EQ(context.save_pipeline_cache(path), saved.size());
+        EXPECT_EQ(slurp(path), std::string(saved.begin(), saved.end()));
+        EXPECT_TRUE(context.validation_messages().empty());
+    }
+    {
+        ContextOptions o;
+        o.pipeline_cache_file = path; // the saved cache
+        Context context(o);
+        expect_same_hits(make_gpu_seg2d(context)->hits(Seg2DQuery::within(a)), want, a, "with the saved cache");
+        const std::vector<uint8_t> again = context.pipeline_cache_data();
+        ASSERT_GE(again.size(), sizeof(VkPipelineCacheHeaderVersionOne));
+        EXPECT_EQ(std::memcmp(again.data(), saved.data(), sizeof(VkPipelineCacheHeaderVersionOne)), 0);
+    }
+    // Damaged and foreign files: short, garbage, another device's UUID.
+    std::string foreign(saved.begin(), saved.end());
+    foreign[16] = static_cast<char>(foreign[16] ^ 0x5a); // pipelineCacheUUID's first byte
+    for (const std::string& content : {std::string("vk"), std::string(100, '\x7f'), foreign}) {
+        file("cache.bin", content);
+        ContextOptions o;
+        o.pipeline_cache_file = path;
+        Context context(o);
+        expect_same_hits(make_gpu_seg2d(context)->hits(Seg2DQuery::within(a)), want, a, "with a foreign file");
+        EXPECT_TRUE(context.validation_messages().empty()) << context.validation_messages().front();
+    }
+}
+
+TEST_F(PipelineCacheFile, WithoutACacheNothingIsWrittenAndBadPathsAreNamed)
+{
+    {
+        Context context;
+        EXPECT_TRUE(context.pipeline_cache_data().empty());
+        EXPECT_EQ(context.save_pipeline_cache((dir_ / "none.bin").string()), 0u);
+        EXPECT_FALSE(std::filesystem::exists(dir_ / "none.bin"));
+    }
+    ContextOptions o;
+    o.pipeline_cache_file = (dir_ / "cache.bin").string();
+    Context context(o);
+    const std::string bad = (dir_ / "no" / "such" / "dir" / "cache.bin").string();
+    try {
+        context.save_pipeline_cache(bad);
+        ADD_FAILURE() << "no error for " << bad;
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::invalid_input);
+        EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(dir_)) << "a temporary file was left behind";
+}
+
 TEST(ContextThreads, TwoThreadsQueryOneContext)
 {
     ContextOptions options;

@@ -2,11 +2,16 @@
 
 #include <vkisect/error.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 
 namespace vkisect {
 namespace {
@@ -170,6 +175,46 @@ std::string device_list(const std::vector<Candidate>& candidates)
 // The objects vkisect creates on any device, lent or its own: command pool
 // and buffer, fence. Each handle is stored once its call succeeded (the
 // destructor destroys what is stored; a failed call's outputs are undefined).
+// The data of a pipeline cache file whose header names this device, or
+// nothing (VkPipelineCacheHeaderVersionOne: headerSize, headerVersion,
+// vendorID, deviceID, pipelineCacheUUID).
+std::vector<uint8_t> read_pipeline_cache_file(const std::string& path, const VkPhysicalDeviceProperties& device)
+{
+    std::vector<uint8_t> data;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        return data;
+    }
+    data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    VkPipelineCacheHeaderVersionOne header{};
+    if (in.bad() || data.size() < sizeof header) {
+        return {};
+    }
+    std::memcpy(&header, data.data(), sizeof header);
+    const bool ours = header.headerSize >= sizeof header && header.headerSize <= data.size() &&
+                      header.headerVersion == VK_PIPELINE_CACHE_HEADER_VERSION_ONE &&
+                      header.vendorID == device.vendorID && header.deviceID == device.deviceID &&
+                      std::memcmp(header.pipelineCacheUUID, device.pipelineCacheUUID, VK_UUID_SIZE) == 0;
+    return ours ? data : std::vector<uint8_t>{};
+}
+
+// The owned context's pipeline cache, from ContextOptions::pipeline_cache_file.
+void create_pipeline_cache(Context::Impl& m, const std::string& path)
+{
+    if (path.empty()) {
+        return;
+    }
+    const std::vector<uint8_t> data = read_pipeline_cache_file(path, m.properties);
+    VkPipelineCacheCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO;
+    info.initialDataSize = data.size();
+    info.pInitialData = data.empty() ? nullptr : data.data();
+    VkPipelineCache cache = VK_NULL_HANDLE;
+    VK_CHECK(m.vk.vkCreatePipelineCache(m.device, &info, m.allocator, &cache));
+    m.pipeline_cache = cache;
+    m.owns_pipeline_cache = true;
+}
+
 void create_own_objects(Context::Impl& m)
 {
     VkCommandPoolCreateInfo pool_info{};
@@ -326,6 +371,7 @@ Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>()
     m.vk.load_device(m.device);
     m.vk.vkGetDeviceQueue(m.device, m.queue_family, 0, &m.queue);
 
+    create_pipeline_cache(m, options.pipeline_cache_file);
     create_own_objects(m);
 }
 
@@ -407,6 +453,9 @@ Context::Impl::~Impl()
         if (timestamp_pool != VK_NULL_HANDLE) {
             vk.vkDestroyQueryPool(device, timestamp_pool, allocator);
         }
+        if (owns_pipeline_cache && pipeline_cache != VK_NULL_HANDLE) {
+            vk.vkDestroyPipelineCache(device, pipeline_cache, allocator);
+        }
         if (fence != VK_NULL_HANDLE) {
             vk.vkDestroyFence(device, fence, allocator);
         }
@@ -473,6 +522,56 @@ std::vector<std::string> Context::validation_messages() const
 {
     std::lock_guard lock(impl_->message_mutex);
     return impl_->messages;
+}
+
+std::vector<uint8_t> Context::pipeline_cache_data() const
+{
+    const Impl& m = *impl_;
+    if (m.pipeline_cache == VK_NULL_HANDLE) {
+        return {};
+    }
+    std::lock_guard lock(impl_->query_mutex); // no pipeline is being made meanwhile
+    std::vector<uint8_t> data;
+    for (int attempt = 0; attempt < 4; ++attempt) { // the cache may grow between the two calls
+        size_t size = 0;
+        VK_CHECK(m.vk.vkGetPipelineCacheData(m.device, m.pipeline_cache, &size, nullptr));
+        data.resize(size);
+        const VkResult r = m.vk.vkGetPipelineCacheData(m.device, m.pipeline_cache, &size, data.data());
+        if (r == VK_SUCCESS) {
+            data.resize(size);
+            return data;
+        }
+        if (r != VK_INCOMPLETE) {
+            VK_CHECK(r);
+        }
+    }
+    throw Error(ErrorCode::vulkan_call_failed, "vkGetPipelineCacheData kept returning VK_INCOMPLETE", VK_INCOMPLETE);
+}
+
+size_t Context::save_pipeline_cache(const std::string& path) const
+{
+    const std::vector<uint8_t> data = pipeline_cache_data();
+    if (data.empty()) {
+        return 0;
+    }
+    const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+    auto fail = [&](const char* what) {
+        const std::string reason = std::strerror(errno);
+        std::remove(temporary.c_str());
+        throw Error(ErrorCode::invalid_input, "pipeline cache '" + path + "': " + what + ": " + reason);
+    };
+    std::FILE* f = std::fopen(temporary.c_str(), "wb");
+    if (f == nullptr) {
+        fail("cannot create its temporary file");
+    }
+    const bool written = std::fwrite(data.data(), 1, data.size(), f) == data.size();
+    if (std::fclose(f) != 0 || !written) {
+        fail("cannot write it");
+    }
+    if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+        fail("cannot rename the temporary file over it");
+    }
+    return data.size();
 }
 
 size_t Context::Impl::message_count() const

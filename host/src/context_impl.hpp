@@ -39,6 +39,7 @@ struct Context::Impl {
     DeviceInfo info;
     bool owns_device = true; // false: instance, device and queue are lent (BorrowedVulkan)
     VkPipelineCache pipeline_cache = VK_NULL_HANDLE;
+    bool owns_pipeline_cache = false; // made from ContextOptions::pipeline_cache_file
     const VkAllocationCallbacks* allocator = nullptr; // for every object vkisect creates
     std::mutex* queue_mutex = nullptr;                // locked around vkQueueSubmit when lent
     bool validation = false;

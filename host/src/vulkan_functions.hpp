@@ -43,6 +43,9 @@ namespace vkisect::detail {
     X(vkCreatePipelineLayout)           \
     X(vkDestroyPipelineLayout)          \
     X(vkCreateComputePipelines)         \
+    X(vkCreatePipelineCache)            \
+    X(vkDestroyPipelineCache)           \
+    X(vkGetPipelineCacheData)           \
     X(vkDestroyPipeline)                \
     X(vkCreateDescriptorPool)           \
     X(vkDestroyDescriptorPool)          \

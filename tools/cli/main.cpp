@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -67,10 +68,47 @@ ProgressFn terminal_progress(const char* label)
     };
 }
 
+// The CLI's pipeline cache file: $VKISECT_PIPELINE_CACHE if set ("off": none),
+// else $XDG_CACHE_HOME/vkisect/pipeline-cache.bin, else
+// $HOME/.cache/vkisect/pipeline-cache.bin (none without either).
+std::string pipeline_cache_path()
+{
+    if (const char* p = std::getenv("VKISECT_PIPELINE_CACHE")) {
+        return std::string(p) == "off" ? std::string() : std::string(p);
+    }
+    if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg == '/') {
+        return std::string(xdg) + "/vkisect/pipeline-cache.bin";
+    }
+    if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+        return std::string(home) + "/.cache/vkisect/pipeline-cache.bin";
+    }
+    return {};
+}
+
 // The backends of one command, created on first use (one Vulkan context).
+// The context's pipelines go through the pipeline cache file, written back
+// when the command ends, where the driver keeps more than the cache's
+// header in it (lavapipe of Mesa 22.3 keeps nothing: its compiled shaders
+// live in Mesa's own disk cache).
 class Backends {
 public:
     explicit Backends(const CommonOptions& o) : options_(o) {}
+    ~Backends()
+    {
+        if (!context_ || cache_path_.empty()) {
+            return;
+        }
+        try {
+            if (context_->pipeline_cache_data().size() > sizeof(VkPipelineCacheHeaderVersionOne)) {
+                std::filesystem::create_directories(std::filesystem::path(cache_path_).parent_path());
+                context_->save_pipeline_cache(cache_path_);
+            }
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "vkisect: warning: the pipeline cache was not saved: %s\n", e.what());
+        }
+    }
+    Backends(const Backends&) = delete;
+    Backends& operator=(const Backends&) = delete;
     Seg2DBackend& seg2d(const std::string& name)
     {
         if (name == "cpu") {
@@ -106,12 +144,15 @@ private:
             if (options_.validation) {
                 c.validation = true;
             }
+            cache_path_ = pipeline_cache_path();
+            c.pipeline_cache_file = cache_path_;
             context_ = std::make_unique<Context>(c);
         }
         return *context_;
     }
 
     const CommonOptions& options_;
+    std::string cache_path_;
     std::unique_ptr<Context> context_;
     std::unique_ptr<Seg2DBackend> gpu2d_, cpu2d_;
     std::unique_ptr<SegTriBackend> gpu3d_, cpu3d_;

@@ -33,6 +33,14 @@ struct ContextOptions {
     // or fence wait this way. Not needed otherwise; engines that load Vulkan
     // themselves lend their objects instead (BorrowedVulkan).
     PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr;
+    // A pipeline cache file (empty: none). Every pipeline the Context creates
+    // goes through a VkPipelineCache made from this file's data when the file
+    // exists and its header (VkPipelineCacheHeaderVersionOne) names this
+    // device (vendorID, deviceID, pipelineCacheUUID); a missing, unreadable,
+    // short or foreign file is ignored and the cache starts empty.
+    // Context::save_pipeline_cache writes the cache back. A lent context
+    // (BorrowedVulkan) uses the engine's pipeline_cache instead.
+    std::string pipeline_cache_file;
 };
 
 struct DeviceInfo {
@@ -144,6 +152,19 @@ public:
     bool device_lost() const;
     // Every validation message (warnings and errors) reported so far.
     std::vector<std::string> validation_messages() const;
+
+    // The pipeline cache's data as vkGetPipelineCacheData returns it: the
+    // context's own cache (ContextOptions::pipeline_cache_file) or the
+    // engine's; empty without a cache. Drivers that keep nothing in a
+    // pipeline cache return the 32-byte header alone (lavapipe of Mesa 22.3,
+    // which relies on Mesa's own disk shader cache; BENCHMARKS.md).
+    std::vector<uint8_t> pipeline_cache_data() const;
+    // Writes pipeline_cache_data() to `path` through a temporary file in the
+    // same directory renamed over it, so that a reader never sees half a
+    // file. Returns the bytes written (0 without a cache: nothing is
+    // written). Throws Error(invalid_input) naming the path and the reason
+    // when it cannot be written.
+    size_t save_pipeline_cache(const std::string& path) const;
 
     struct Impl;
     Impl& impl() { return *impl_; }
