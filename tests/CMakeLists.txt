@@ -53,8 +53,20 @@ add_dependencies(test_cli vkisect_cli)
 # screenshots of scenes with known hits checked pixel by pixel, bad input, no
 # display; and, when xvfb-run is installed, the window presenting 30 frames
 # under Xvfb (2D, 3D and visibility scenes).
+# Under AddressSanitizer (the asan-ubsan preset) the viewer's tests run with
+# leak detection off, ASan and UBSan on: lavapipe's graphics path leaves two
+# 56-byte blocks pointing at each other that its own globals keep reachable
+# until the loader unloads it at vkDestroyInstance; LeakSanitizer then
+# reports them from "<unknown module>", which no suppression can name
+# (tools/sanitizers/lsan.supp: preloading libvulkan_lvp.so, so that it stays
+# mapped, makes the report vanish).
+set(vkisect_view_test_env "${VKISECT_TEST_ENV}")
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  list(APPEND vkisect_view_test_env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 if(TARGET vkisect_view)
   vkisect_test(test_view TIMEOUT 600)
+  set_tests_properties(test_view PROPERTIES ENVIRONMENT "${vkisect_view_test_env}")
   target_link_libraries(test_view PRIVATE vkisect_view_geometry)
   target_include_directories(test_view PRIVATE ${STB_INCLUDE_DIR})
   target_compile_definitions(test_view PRIVATE VKISECT_VIEW="$<TARGET_FILE:vkisect_view>")
@@ -71,7 +83,7 @@ if(TARGET vkisect_view)
       add_test(NAME view_window_xvfb_${scene}
         COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DVIEWER=$<TARGET_FILE:vkisect_view> "-DARGS=${args}"
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/test_view_window.cmake)
-      set_tests_properties(view_window_xvfb_${scene} PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 600)
+      set_tests_properties(view_window_xvfb_${scene} PROPERTIES ENVIRONMENT "${vkisect_view_test_env}" TIMEOUT 600)
     endforeach()
   else()
     message(STATUS "vkisect-view: xvfb-run not found (Debian xvfb); the window tests view_window_xvfb_* are not registered")
@@ -98,13 +110,16 @@ set_tests_properties(accuracy_smoke PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
 # the source tree (which builds the library again, in the test's folder).
 # vkisect_consumer_test(NAME MODE [run_consumer.cmake -D arguments]): one such
 # run, in a folder of its own; without -DCXX_STANDARD the consumer sets no C++
-# standard and gets C++20 from vkisect::vkisect.
+# standard and gets C++20 from vkisect::vkisect. The consumer is built with
+# this build's compiler and linker flags, so that a sanitizer build's
+# consumer links the sanitizers' runtime its instrumented library needs.
 string(REPLACE ";" "|" vkisect_consumer_prefix_path "${CMAKE_PREFIX_PATH}")
 function(vkisect_consumer_test name mode)
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DVKISECT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DVKISECT_BINARY_DIR=${PROJECT_BINARY_DIR}
             -DCONFIG=$<CONFIG> -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-            -DEXTRA_PREFIX_PATH=${vkisect_consumer_prefix_path} ${ARGN}
+            -DEXTRA_PREFIX_PATH=${vkisect_consumer_prefix_path} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+            "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" ${ARGN}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}" TIMEOUT 900)
 endfunction()

@@ -9,9 +9,12 @@
 # cmake -DMODE=... -DVKISECT_SOURCE_DIR=... [-DVKISECT_BINARY_DIR=...]
 #       -DWORK_DIR=... [-DCONFIG=Release] [-DGENERATOR=...] [-DCXX_COMPILER=...]
 #       [-DEXTRA_PREFIX_PATH=a|b] [-DCXX_STANDARD=20] [-DFIND_VERSION=0.1]
+#       [-DCXX_FLAGS=...] [-DEXE_LINKER_FLAGS=...]
 #       [-DEXPECT_VERSION_REFUSED=ON] -P run_consumer.cmake
 #
 #   CXX_STANDARD            the standard the consumer sets; without it, none
+#   CXX_FLAGS, EXE_LINKER_FLAGS  the consumer's CMAKE_CXX_FLAGS and
+#                           CMAKE_EXE_LINKER_FLAGS (a sanitizer build's)
 #   FIND_VERSION            package mode: the version find_package asks for
 #   EXPECT_VERSION_REFUSED  package mode: the consumer's configure must fail,
 #                           the package's version file refusing FIND_VERSION;
@@ -65,6 +68,12 @@ if(GENERATOR)
 endif()
 if(CXX_COMPILER)
   list(APPEND configure_args -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
+endif()
+if(CXX_FLAGS)
+  list(APPEND configure_args "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
+endif()
+if(EXE_LINKER_FLAGS)
+  list(APPEND configure_args "-DCMAKE_EXE_LINKER_FLAGS=${EXE_LINKER_FLAGS}")
 endif()
 if(CXX_STANDARD)
   list(APPEND configure_args -DVKISECT_CONSUMER_CXX_STANDARD=${CXX_STANDARD})
