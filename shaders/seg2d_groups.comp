@@ -24,8 +24,8 @@
 //                            completes each record.
 // With PAIR_FLAG_SELF, B is A itself and the pairs are a < b (each once, at a).
 //
-// Loops: a lane runs at most two passes of one iteration per run and per
-// slot of its group's list; the host keeps each list within half of
+// Loops: a lane runs two passes of one iteration per slot of its list (one
+// flat loop each, ListCursor); the host keeps each list within half of
 // llvmpipe's 65535 loop iterations (pair_tiling.hpp), on every device, and
 // decides the elements it cannot keep so itself.
 //
@@ -71,6 +71,46 @@ layout(std430, set = 0, binding = 7) readonly buffer PositionIndex { uint positi
     }
 #endif
 
+// A position in a list of runs: one loop over the list's slots, not a loop
+// over runs around a loop over slots. llvmpipe counts the iterations of a
+// SIMD vector's loops together: with nested loops, lanes whose lists differ
+// (elements of their own) would cost the sum over runs of their longest
+// k-th run, more than any lane's list; one flat loop costs the longest
+// list, which the host keeps within the budget.
+struct ListCursor {
+    uint run;      // the run being walked (run_end once the list is done)
+    uint slot;     // the next slot
+    uint slot_end; // one past the run's last slot
+};
+
+ListCursor list_begin(uint run_first, uint run_end)
+{
+    ListCursor c;
+    c.run = run_first;
+    c.slot = 0u;
+    c.slot_end = 0u;
+    if (run_first < run_end) {
+        uvec2 first = runs[run_first];
+        c.slot = first.x;
+        c.slot_end = first.x + first.y;
+    }
+    return c;
+}
+
+// Moves past the current slot (runs hold at least one slot each).
+void list_next(inout ListCursor c, uint run_end)
+{
+    ++c.slot;
+    if (c.slot == c.slot_end) {
+        ++c.run;
+        if (c.run < run_end) {
+            uvec2 next = runs[c.run];
+            c.slot = next.x;
+            c.slot_end = next.x + next.y;
+        }
+    }
+}
+
 void main()
 {
     uint local = gl_GlobalInvocationID.x;
@@ -99,18 +139,18 @@ void main()
     // test; a lane that saw a wanted d == 0 pair (parallel, collinear,
     // points) is flagged for pass 2.
     bool parallel_seen = false;
-    for (uint k = run_first; k < run_end; ++k) {
-        uvec2 run = runs[k];
-        for (uint slot = run.x; slot < run.x + run.y; ++slot) {
-            vec4 b = seg_b[slot];
-            uint b_index = segment_index[slot];
-            bool wanted = !self || b_index > a_index;
-            precise vec2 s = b.zw - b.xy;
-            precise vec2 qp = b.xy - a.xy;
-            Seg2DCrossing c = seg2d_crossing(r, s, qp);
-            RECORD_PAIR(wanted && seg2d_crossing_meets(c, false));
-            parallel_seen = parallel_seen || (wanted && c.d == 0.0f);
-        }
+    ListCursor c1 = list_begin(run_first, run_end);
+    while (c1.run < run_end) {
+        uint slot = c1.slot;
+        list_next(c1, run_end);
+        vec4 b = seg_b[slot];
+        uint b_index = segment_index[slot];
+        bool wanted = !self || b_index > a_index;
+        precise vec2 s = b.zw - b.xy;
+        precise vec2 qp = b.xy - a.xy;
+        Seg2DCrossing c = seg2d_crossing(r, s, qp);
+        RECORD_PAIR(wanted && seg2d_crossing_meets(c, false));
+        parallel_seen = parallel_seen || (wanted && c.d == 0.0f);
     }
 
     // Pass 2, flagged lanes only (none on general-position input): count
@@ -125,24 +165,24 @@ void main()
     word = 0u;
     bit = 0u;
 #endif
-    for (uint k = run_first; parallel_seen && k < run_end; ++k) {
-        uvec2 run = runs[k];
-        for (uint slot = run.x; slot < run.x + run.y; ++slot) {
-            vec4 b = seg_b[slot];
-            uint b_index = segment_index[slot];
-            bool wanted = !self || b_index > a_index;
-            precise vec2 s = b.zw - b.xy;
-            precise float ss = seg2d_dot(s, s);
-            precise vec2 qp = b.xy - a.xy;
-            Seg2DCrossing c = seg2d_crossing(r, s, qp);
-            bool parallel_hit =
-                wanted && c.d == 0.0f && seg2d_parallel_meet(a.xy, r, rr, b.xy, b.zw, s, ss, qp, false);
+    ListCursor c2 = list_begin(run_first, run_end);
+    while (parallel_seen && c2.run < run_end) {
+        uint slot = c2.slot;
+        list_next(c2, run_end);
+        vec4 b = seg_b[slot];
+        uint b_index = segment_index[slot];
+        bool wanted = !self || b_index > a_index;
+        precise vec2 s = b.zw - b.xy;
+        precise float ss = seg2d_dot(s, s);
+        precise vec2 qp = b.xy - a.xy;
+        Seg2DCrossing c = seg2d_crossing(r, s, qp);
+        bool parallel_hit =
+            wanted && c.d == 0.0f && seg2d_parallel_meet(a.xy, r, rr, b.xy, b.zw, s, ss, qp, false);
 #if defined(SEG2D_GROUPS_MODE_COUNT)
-            RECORD_PAIR(parallel_hit);
+        RECORD_PAIR(parallel_hit);
 #else
-            RECORD_PAIR(parallel_hit || (wanted && seg2d_crossing_meets(c, false)));
+        RECORD_PAIR(parallel_hit || (wanted && seg2d_crossing_meets(c, false)));
 #endif
-        }
     }
 #if defined(SEG2D_GROUPS_MODE_COUNT)
     counts[p] = n;

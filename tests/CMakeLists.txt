@@ -1,8 +1,10 @@
 find_package(GTest CONFIG REQUIRED)
 
 # Every test runs with the validation layer on (the GPU suites also require it
-# explicitly); VKISECT_DEVICE may select a device, lavapipe otherwise.
-set(VKISECT_TEST_ENV "VKISECT_VALIDATION=1")
+# explicitly); VKISECT_DEVICE may select a device, lavapipe otherwise. The
+# CLI's pipeline cache file stays off (nothing written under the user's
+# ~/.cache; tests/test_cli.cpp sets its own).
+set(VKISECT_TEST_ENV "VKISECT_VALIDATION=1" "VKISECT_PIPELINE_CACHE=off")
 
 function(vkisect_test name)
   add_executable(${name} ${name}.cpp)

@@ -141,6 +141,11 @@ TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
     const std::string segs2d = file("a.csv", "0,0,4,0\n1,-1,1,3\n2,2,2,-2\n0,0,0,0\n");
     const std::string segs3d = file("s.csv", "0,0,1,0,0,-1\n0.25,0.25,1,0.25,0.25,-1\n5,5,5,6,6,6\n");
     const std::string mesh = file("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    // VKISECT_DEVICE names a device, and auto then takes the GPU backend:
+    // this test looks at the choice without one (restored afterwards).
+    const char* env_device = std::getenv("VKISECT_DEVICE");
+    const std::string saved_device = env_device != nullptr ? env_device : "";
+    ::unsetenv("VKISECT_DEVICE");
     std::vector<vkisect::DeviceInfo> devices = vkisect::Context::list_devices();
     const auto chosen = std::find_if(devices.begin(), devices.end(), [](const vkisect::DeviceInfo& d) { return d.chosen; });
     ASSERT_NE(chosen, devices.end()) << "the GPU tests need a device";
@@ -167,6 +172,12 @@ TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
         Outcome named = run(query + " --timing --device \"" + chosen->name + "\"");
         EXPECT_EQ(named.status, 0) << named.err;
         EXPECT_NE(named.err.find(tag + "gpu (auto: a device was named)"), std::string::npos) << named.err;
+        if (!cpu_device) {
+            EXPECT_EQ(backend, "gpu") << "on " << chosen->name << ": " << got.err;
+        }
+    }
+    if (!saved_device.empty()) {
+        ::setenv("VKISECT_DEVICE", saved_device.c_str(), 1);
     }
 }
 

@@ -260,8 +260,10 @@ TEST_F(Seg2DBroadPhaseGpu, GroupsEqualAllPairsInRunsAndOnTheHost)
         if (o.max_traversal_steps != 0) {
             EXPECT_LT(plan.device_end, plan.position_index.size()) << "no element decided on the host";
         }
-        ASSERT_LE(plan.runs.size() * sizeof(detail::SlotRun), o.max_binding_bytes != 0 ? o.max_binding_bytes : ~0ull)
-            << "the plan would not fit: the groups would not run";
+        // The plan the backend makes on this device (its subgroup size) fits:
+        // the groups, not the traversal, answer below.
+        ASSERT_TRUE(detail::plan_seg2d_groups_for(context().impl(), detail::view_of(bvh), q, o).has_value())
+            << "the groups would not run";
         expect_identical<Hit2D>(gpu->hits(q, accel(Accel::bvh, o)), want, "hits");
         expect_identical<uint32_t>(gpu->count(q, accel(Accel::bvh, o)), want_counts, "count");
     }
@@ -269,6 +271,7 @@ TEST_F(Seg2DBroadPhaseGpu, GroupsEqualAllPairsInRunsAndOnTheHost)
 
     QueryOptions too_small;
     too_small.max_binding_bytes = 4096; // A does not fit: the traversal answers
+    EXPECT_FALSE(detail::plan_seg2d_groups_for(context().impl(), detail::view_of(bvh), q, too_small).has_value());
     expect_identical<Hit2D>(gpu->hits(q, accel(Accel::bvh, too_small)), want, "hits");
 }
 TEST_F(Seg2DBroadPhaseGpu, ClosestAllPairsTiledEqualsTheMinimumOfHits)

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -210,7 +211,16 @@ void create_pipeline_cache(Context::Impl& m, const std::string& path)
     info.initialDataSize = data.size();
     info.pInitialData = data.empty() ? nullptr : data.data();
     VkPipelineCache cache = VK_NULL_HANDLE;
-    VK_CHECK(m.vk.vkCreatePipelineCache(m.device, &info, m.allocator, &cache));
+    VkResult result = m.vk.vkCreatePipelineCache(m.device, &info, m.allocator, &cache);
+    if (result != VK_SUCCESS && !data.empty()) {
+        // A body the driver refuses behind a header that names this device
+        // (a file cut short, say): start empty instead.
+        cache = VK_NULL_HANDLE;
+        info.initialDataSize = 0;
+        info.pInitialData = nullptr;
+        result = m.vk.vkCreatePipelineCache(m.device, &info, m.allocator, &cache);
+    }
+    detail::check(result, "vkCreatePipelineCache(device, &info, allocator, &cache)", __FILE__, __LINE__);
     m.pipeline_cache = cache;
     m.owns_pipeline_cache = true;
 }
@@ -530,7 +540,9 @@ std::vector<uint8_t> Context::pipeline_cache_data() const
     if (m.pipeline_cache == VK_NULL_HANDLE) {
         return {};
     }
-    std::lock_guard lock(impl_->query_mutex); // no pipeline is being made meanwhile
+    // No lock: a pipeline cache is internally synchronized (the context's
+    // own always is; a lent one unless the engine made it externally
+    // synchronized, BorrowedVulkan::pipeline_cache).
     std::vector<uint8_t> data;
     for (int attempt = 0; attempt < 4; ++attempt) { // the cache may grow between the two calls
         size_t size = 0;
@@ -554,7 +566,8 @@ size_t Context::save_pipeline_cache(const std::string& path) const
     if (data.empty()) {
         return 0;
     }
-    const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+    static std::atomic<unsigned> saves{0};
+    const std::string temporary = path + ".tmp" + std::to_string(::getpid()) + "." + std::to_string(saves++);
     auto fail = [&](const char* what) {
         const std::string reason = std::strerror(errno);
         std::remove(temporary.c_str());
@@ -564,7 +577,10 @@ size_t Context::save_pipeline_cache(const std::string& path) const
     if (f == nullptr) {
         fail("cannot create its temporary file");
     }
-    const bool written = std::fwrite(data.data(), 1, data.size(), f) == data.size();
+    // Flushed to the disk before the rename, so that a crash leaves the old
+    // file or the new one, never a cut one under the final name.
+    const bool written = std::fwrite(data.data(), 1, data.size(), f) == data.size() && std::fflush(f) == 0 &&
+                         ::fsync(::fileno(f)) == 0;
     if (std::fclose(f) != 0 || !written) {
         fail("cannot write it");
     }

@@ -43,18 +43,27 @@ uint32_t spread_bits(uint32_t v)
 // over the centres' bounds), ties by index.
 std::vector<uint32_t> morton_order(const std::vector<shared::BvhBox>& boxes)
 {
-    glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-    for (const shared::BvhBox& b : boxes) {
-        const glm::vec2 c = (glm::vec2(b.lo) + glm::vec2(b.hi)) * 0.5f;
-        lo = glm::min(lo, c);
-        hi = glm::max(hi, c);
+    // In double: finite float boxes may span more than FLT_MAX.
+    double lo[2] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+    double hi[2] = {-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
+    auto centre = [&](size_t i, int axis) {
+        return (double(boxes[i].lo[axis]) + double(boxes[i].hi[axis])) * 0.5;
+    };
+    for (size_t i = 0; i < boxes.size(); ++i) {
+        for (int axis = 0; axis < 2; ++axis) {
+            lo[axis] = std::min(lo[axis], centre(i, axis));
+            hi[axis] = std::max(hi[axis], centre(i, axis));
+        }
     }
-    const glm::vec2 extent = glm::max(hi - lo, glm::vec2(std::numeric_limits<float>::min()));
     std::vector<uint64_t> keys(boxes.size());
     for (size_t i = 0; i < boxes.size(); ++i) {
-        const glm::vec2 c = (glm::vec2(boxes[i].lo) + glm::vec2(boxes[i].hi)) * 0.5f;
-        const glm::vec2 q = glm::clamp((c - lo) / extent, 0.0f, 1.0f) * 65535.0f;
-        const uint32_t code = spread_bits(static_cast<uint32_t>(q.x)) | (spread_bits(static_cast<uint32_t>(q.y)) << 1);
+        uint32_t q[2];
+        for (int axis = 0; axis < 2; ++axis) {
+            const double extent = hi[axis] - lo[axis];
+            const double f = extent > 0 ? (centre(i, axis) - lo[axis]) / extent : 0.0;
+            q[axis] = static_cast<uint32_t>(std::clamp(f, 0.0, 1.0) * 65535.0);
+        }
+        const uint32_t code = spread_bits(q[0]) | (spread_bits(q[1]) << 1);
         keys[i] = (uint64_t(code) << 32) | i;
     }
     std::sort(keys.begin(), keys.end());
@@ -255,7 +264,11 @@ std::optional<Seg2DGroupPlan> plan_seg2d_groups_for(const Context::Impl& ctx, co
     const TilingLimits limits = device_tiling_limits(ctx, options);
     const uint64_t n_a = query.a.size();
     const uint64_t n_b = b_side(query).size();
-    const uint64_t budget = options.max_traversal_steps != 0 ? options.max_traversal_steps : default_max_b_per_dispatch;
+    // At most half of llvmpipe's loop cap on every device (two passes);
+    // options.max_traversal_steps lowers it (tests), never raises it.
+    const uint64_t budget =
+        std::min<uint64_t>(options.max_traversal_steps != 0 ? options.max_traversal_steps : default_max_b_per_dispatch,
+                           default_max_b_per_dispatch);
     // A, B, the per-position arrays and one list's mask in one binding each
     // (the runs are checked once planned).
     if (std::max(n_a, n_b) * sizeof(Segment2D) > limits.max_binding_bytes ||

@@ -163,7 +163,8 @@ private:
 // size measured (up to 1e10 pairs, all pairs and scenes) and for 2D
 // queries below 2e9 pairs, beyond which the GPU backend's kernels win
 // (BENCHMARKS.md, "Backend choice"). Any other device: gpu. No usable
-// device: cpu. A device named with --device or VKISECT_DEVICE: gpu.
+// device: cpu. A device named with --device or VKISECT_DEVICE, or
+// --validation: gpu.
 constexpr uint64_t cpu_device_gpu_from_pairs_2d = 2000000000ull;
 
 struct BackendChoice {
@@ -179,6 +180,9 @@ BackendChoice choose_backend(const CommonOptions& o, bool three_d, uint64_t pair
     const char* env_device = std::getenv("VKISECT_DEVICE");
     if (!o.device.empty() || (env_device != nullptr && *env_device != '\0')) {
         return {"gpu", "auto: a device was named"};
+    }
+    if (o.validation) {
+        return {"gpu", "auto: --validation asks for the Vulkan device"};
     }
     std::vector<DeviceInfo> devices;
     try {
