@@ -113,16 +113,8 @@ void BvhDeviceQueries::dispatch(const PairKernel& kernel, const shared::BvhDispa
     b[4] = nodes_.range(0, nodes_.size());
     b[5] = index_.range(0, index_.size());
     b[6] = no_limit_.range(0, sizeof(uint32_t));
-    ctx_.submit_and_wait(
-        [&](VkCommandBuffer cb) {
-            record_dispatch(ctx_, cb, arena_, kernel, b, &pc, sizeof pc,
-                            (pc.seg_count + workgroup_size - 1) / workgroup_size);
-        },
-        options.stats);
-    if (options.stats != nullptr) {
-        ++options.stats->dispatches;
-    }
-    arena_.reset();
+    submit_dispatch(ctx_, arena_, kernel, b, &pc, sizeof pc, (pc.seg_count + workgroup_size - 1) / workgroup_size,
+                    options.stats);
 }
 
 void BvhDeviceQueries::per_element(const BvhQueryElements& q, const PairKernel& kernel, uint64_t record_bytes,

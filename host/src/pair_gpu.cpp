@@ -128,6 +128,21 @@ void record_pair_tile(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& a
     record_dispatch(ctx, cb, arena, kernel, info, &pc, sizeof pc, groups, b_rows);
 }
 
+void submit_dispatch(Context::Impl& ctx, DescriptorArena& arena, const PairKernel& kernel,
+                     std::span<const VkDescriptorBufferInfo> bindings, const void* push_constants,
+                     uint32_t push_constant_bytes, uint32_t groups_x, QueryStats* stats)
+{
+    ctx.submit_and_wait(
+        [&](VkCommandBuffer cb) {
+            record_dispatch(ctx, cb, arena, kernel, bindings, push_constants, push_constant_bytes, groups_x);
+        },
+        stats);
+    if (stats != nullptr) {
+        ++stats->dispatches;
+    }
+    arena.reset();
+}
+
 void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& arena, const PairKernel& kernel,
                      std::span<const VkDescriptorBufferInfo> bindings, const void* push_constants,
                      uint32_t push_constant_bytes, uint32_t groups_x, uint32_t groups_y)

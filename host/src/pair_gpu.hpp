@@ -118,6 +118,14 @@ void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& ar
                      std::span<const VkDescriptorBufferInfo> bindings, const void* push_constants,
                      uint32_t push_constant_bytes, uint32_t groups_x, uint32_t groups_y = 1);
 
+// One dispatch on its own: recorded (record_dispatch) into the context's
+// command buffer, submitted and waited for (Context::Impl::submit_and_wait,
+// `stats` filled in and its dispatches counted), the arena's descriptor
+// sets then reset. Call with the context's query_mutex held.
+void submit_dispatch(Context::Impl& ctx, DescriptorArena& arena, const PairKernel& kernel,
+                     std::span<const VkDescriptorBufferInfo> bindings, const void* push_constants,
+                     uint32_t push_constant_bytes, uint32_t groups_x, QueryStats* stats);
+
 // Records zeroing `bytes` of `buffer` from `offset` (a multiple of 4),
 // followed by a transfer-to-compute barrier.
 void record_zero_fill(Context::Impl& ctx, VkCommandBuffer cb, VkBuffer buffer, VkDeviceSize offset, VkDeviceSize bytes);

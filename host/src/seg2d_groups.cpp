@@ -334,16 +334,9 @@ public:
             bindings[5] = runs_.range(0, runs_.size());
             bindings[6] = slot_index_.range(0, slot_index_.size());
             bindings[7] = position_index_.range(0, position_index_.size());
-            ctx_.submit_and_wait(
-                [&](VkCommandBuffer cb) {
-                    record_dispatch(ctx_, cb, arena_, kernel, bindings, &pc, sizeof pc,
-                                    static_cast<uint32_t>((pc.position_count + workgroup_size - 1) / workgroup_size));
-                },
-                options.stats);
-            if (options.stats != nullptr) {
-                ++options.stats->dispatches;
-            }
-            arena_.reset();
+            submit_dispatch(ctx_, arena_, kernel, bindings, &pc, sizeof pc,
+                            static_cast<uint32_t>((pc.position_count + workgroup_size - 1) / workgroup_size),
+                            options.stats);
         }
     }
 
@@ -620,15 +613,7 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
             bindings[bind_a_count] = a_total.range(0, sizeof(uint32_t));
             bindings[bind_b_count] = b_total.range(0, sizeof(uint32_t));
             bindings[bind_counter] = unused_counter.range(0, unused_counter.size());
-            ctx.submit_and_wait(
-                [&](VkCommandBuffer cb) {
-                    record_dispatch(ctx, cb, arena, seg2d_finish_kernel, bindings, &pc, sizeof pc, finish_groups);
-                },
-                options.stats);
-            if (options.stats != nullptr) {
-                ++options.stats->dispatches;
-            }
-            arena.reset();
+            submit_dispatch(ctx, arena, seg2d_finish_kernel, bindings, &pc, sizeof pc, finish_groups, options.stats);
             const auto* done = records.as<Hit2D>(); // the same layout (shared_types.hpp)
             out.insert(out.end(), done, done + run_hits);
         }
