@@ -7,6 +7,7 @@
 // origin; tiled, with the device's traversal cut short, and through the
 // backends' Accel choice.
 #include "bvh_build.hpp"
+#include "bvh_traversal.hpp"
 #include "gpu_fixture.hpp"
 #include "segtri_scene_gpu.hpp"
 #include "segtri_sets.hpp"
@@ -139,6 +140,38 @@ TEST(SegTriBvhCpu, SceneOwnsItsTrianglesAndServesManyQueries)
         Set set{"reused", tools::sphere_workload_segments(500 * seed % 700 + 100, seed, 0.5f), kept, false};
         expect_scene_equals_all_pairs(*scene, *cpu, set);
     }
+}
+
+// A root leaf with an inverted box is an empty tree (a scene made for
+// recording before its build executes): nothing in its slots is visited,
+// here a triangle every segment and ray below crosses. The slab test alone
+// takes an inverted box for the whole space; a query of such a scene once
+// read its uninitialized triangle buffer and, now and then, reported a hit.
+TEST(SegTriBvhCpu, AnInvertedRootBoxIsAnEmptyTree)
+{
+    shared::BvhNode root{};
+    root.lo = glm::vec3(shared::BVH_FAR);
+    root.hi = glm::vec3(-shared::BVH_FAR);
+    root.first = 0;
+    root.count = 1;
+    const Triangle3D crossed{-1, -1, 0, 3, -1, 0, -1, 3, 0};
+    const uint32_t index = 0;
+    const detail::BvhView view{&root, &crossed, &index, 1};
+    // Oblique ones too: an axis the segment does not move along rejects an
+    // inverted box by itself.
+    for (const Segment3D& seg : {Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1}, Segment3D{0.1f, 0.2f, -1, 0.3f, 0.4f, 1},
+                                 Segment3D{0.5f, 0.25f, -1, 0.55f, 0.3f, -0.5f}}) {
+        for (bool ray : {false, true}) {
+            EXPECT_EQ(detail::bvh_count(view, seg, ray), 0u);
+            EXPECT_FALSE(detail::bvh_any(view, seg, ray));
+        }
+    }
+    // The same leaf with the triangle's box: they cross it (the last as a ray).
+    root.lo = glm::vec3(-1, -1, 0);
+    root.hi = glm::vec3(3, 3, 0);
+    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1}, false), 1u);
+    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.1f, 0.2f, -1, 0.3f, 0.4f, 1}, false), 1u);
+    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.5f, 0.25f, -1, 0.55f, 0.3f, -0.5f}, true), 1u);
 }
 
 TEST(SegTriBvhCpu, EmptyScenesAndQueries)

@@ -56,8 +56,10 @@ public:
                              "triangles")
     {
         if (n != 0) {
-            // Until a recorded build executes: a root leaf with an empty box,
-            // which every traversal leaves at once (the scene answers as empty).
+            // Until a recorded build executes: a root leaf with an inverted
+            // box, which every traversal takes for an empty tree
+            // (bvh_traverse.glsl, bvh_overlap.glsl): the scene answers as
+            // empty, and its unfilled triangle buffer is never read.
             shared::BvhNode& root = device_.nodes().as<shared::BvhNode>()[0];
             root.lo = glm::vec3(shared::BVH_FAR);
             root.hi = glm::vec3(-shared::BVH_FAR);

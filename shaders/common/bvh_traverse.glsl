@@ -88,7 +88,12 @@ bool bvh_traverse(vec3 p0, vec3 p1, bool ray, uint node_count, uint step_budget)
     float stack_entry[BVH_STACK_SIZE];
     uint sp = 0u;
     uint node = 0u;
-    if (bvh_box_entry(bvh_node(0u), p0, d, inv, pad, min(fixed_end, bvh_end())) == BVH_FAR) {
+    // A root whose box is inverted (lo.x > hi.x) holds nothing: a scene made
+    // for recording answers as empty until its recorded build executes. The
+    // slab test alone would not say so: its per-axis min and max turn an
+    // inverted box into one that every segment enters.
+    BvhNode root = bvh_node(0u);
+    if (root.lo.x > root.hi.x || bvh_box_entry(root, p0, d, inv, pad, min(fixed_end, bvh_end())) == BVH_FAR) {
         return true;
     }
     uint steps = 0u;
