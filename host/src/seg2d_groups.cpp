@@ -431,7 +431,6 @@ PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b,
     GpuBuffer mask_first(ctx, std::max<uint64_t>(16, uint64_t(positions) * sizeof(uint32_t)));
     GpuBuffer mask;
     std::vector<uint32_t> counts(positions, 0);
-    std::vector<uint64_t> word_first(positions + 1, 0); // within the chunk
     std::vector<std::vector<uint32_t>> chunk_masks;
     std::vector<std::pair<uint32_t, uint32_t>> chunks;
     PositionHits out;
@@ -440,12 +439,10 @@ PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b,
         uint64_t words = 0;
         auto* mf = mask_first.as<uint32_t>();
         while (end < positions && (end == begin || words + words_of(end) <= word_capacity)) {
-            mf[end] = static_cast<uint32_t>(words);
-            word_first[end] = words;
+            mf[end] = static_cast<uint32_t>(words); // within the chunk
             words += words_of(end);
             ++end;
         }
-        word_first[end] = words;
         if (words > word_capacity) {
             // plan_seg2d_groups_for keeps every list's bits within one binding.
             throw std::logic_error("a 2D group list's mask exceeds one storage binding");
@@ -461,7 +458,7 @@ PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b,
         const uint32_t* m = chunk_masks.back().data();
         for (uint32_t p = begin; p < end; ++p) {
             uint32_t n = 0;
-            for (uint64_t w = word_first[p]; w < word_first[p + 1]; ++w) {
+            for (uint64_t w = mf[p]; w < mf[p] + words_of(p); ++w) {
                 n += static_cast<uint32_t>(__builtin_popcount(m[w]));
             }
             counts[p] = n;
