@@ -63,6 +63,9 @@ target_compile_definitions(vkisect PRIVATE
 # One SPIR-V variant per mode of a kernel family's source (seg2d, segtri):
 # <family>_<mode>_spv, compiled with <FAMILY>_MODE_<mode> and the family's
 # per-invocation count (the count kernel's own for COUNT).
+# VKISECT_PRECISION_VARIANTS (a variable the caller sets): with it, each 2D
+# mode also gets <family>_<mode>_float_spv, compiled with SEG2D_PRECISION_FLOAT
+# (float32 decisions, no exact stage, no shaderFloat64).
 function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
   string(TOUPPER ${family} prefix)
   foreach(mode IN LISTS ARGN)
@@ -73,11 +76,19 @@ function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
     endif()
     vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_spv
                          DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k})
+    if(VKISECT_PRECISION_VARIANTS)
+      vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_float_spv
+                           DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k} SEG2D_PRECISION_FLOAT)
+    endif()
   endforeach()
 endfunction()
 
+# The 2D kernels in two precisions: exact (the default; the exact stage needs
+# shaderFloat64) and float (*_float_spv).
+set(VKISECT_PRECISION_VARIANTS ON)
 vkisect_embed_kernel_family(seg2d ${VKISECT_SEG2D_COUNT_A_PER_INVOCATION} ${VKISECT_SEG2D_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST)
+set(VKISECT_PRECISION_VARIANTS OFF)
 vkisect_embed_kernel_family(segtri ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION} ${VKISECT_SEGTRI_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST ANY)
 
@@ -93,12 +104,16 @@ foreach(mode IN ITEMS CLOSEST COUNT FILL)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_bvh.comp NAME seg2d_bvh_${lower}_spv
                        DEFINES SEG2D_BVH_MODE_${mode})
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_bvh.comp NAME seg2d_bvh_${lower}_float_spv
+                       DEFINES SEG2D_BVH_MODE_${mode} SEG2D_PRECISION_FLOAT)
 endforeach()
 # The 2D broad phase by groups: hits and counts of segments.
 foreach(mode IN ITEMS COUNT MASK)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_groups.comp NAME seg2d_groups_${lower}_spv
                        DEFINES SEG2D_GROUPS_MODE_${mode})
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_groups.comp NAME seg2d_groups_${lower}_float_spv
+                       DEFINES SEG2D_GROUPS_MODE_${mode} SEG2D_PRECISION_FLOAT)
 endforeach()
 # The scene's device refit from an engine's indexed mesh.
 foreach(mode IN ITEMS GATHER LEVEL)

@@ -64,13 +64,17 @@ layout(std430, set = 0, binding = 2) buffer Closest { Hit2DRecord closest[]; };
 //
 // Two passes over B, each one loop iteration per B element (the host keeps
 // two passes below llvmpipe's loop-iteration cap, pair_tiling.hpp):
-//  1. every pair, without branches in the test: the pairs whose lines meet
-//     (d != 0) are counted, or their B index stored in B order; segments that
-//     saw a d == 0 pair of the query are flagged (in a self query, a segment
-//     against itself is not one);
+//  1. every pair, without branches in the test: the pairs that certainly
+//     meet (seg2d_crossing_meets: float precision, the lines meet with
+//     d != 0; exact precision, the filter certifies a crossing) are counted,
+//     or their B index stored in B order; segments that saw an undecided pair
+//     of the query (seg2d_crossing_undecided: d == 0, or within the exact
+//     filter's bound) are flagged (in a self query, a segment against itself
+//     is not one);
 //  2. only invocations with a flag (none on general-position input): count
-//     adds the d == 0 hits of flagged segments (seg2d_parallel_meet); fill
-//     stores a flagged segment's whole list again, d == 0 hits included, over
+//     adds the undecided pairs' hits of flagged segments
+//     (seg2d_undecided_meets: the exact stage in exact precision); fill
+//     stores a flagged segment's whole list again, those hits included, over
 //     what pass 1 stored.
 // Branches with work inside the pass would cost every pair: llvmpipe
 // evaluates a divergent branch under a mask (BENCHMARKS.md). The values
@@ -106,9 +110,9 @@ void store_hit_index(inout uint out_index, uint b)
         precise vec2 s = b.zw - b.xy;                                               \
         [[unroll]] for (uint k = 0u; k < K; ++k) {                                  \
             precise vec2 qp = b.xy - seg[k].xy;                                     \
-            Seg2DCrossing c = seg2d_crossing(r[k], s, qp);                          \
-            SEG2D_RECORD_MEETING(k, j, (WANTED) && seg2d_crossing_meets(c, a_ray)); \
-            parallel_seen[k] = parallel_seen[k] || ((WANTED) && c.d == 0.0f);       \
+            Seg2DCrossing c = seg2d_crossing(r[k], s, qp);                                       \
+            SEG2D_RECORD_MEETING(k, j, (WANTED) && seg2d_crossing_meets(c, a_ray, SEG2D_EXACT)); \
+            undecided_seen[k] = undecided_seen[k] || ((WANTED) && seg2d_crossing_undecided(c, a_ray, SEG2D_EXACT)); \
         }                                                                           \
     }
 
@@ -131,7 +135,7 @@ void main()
     vec2 r[K];
     float rr[K];
     uint j_min[K]; // first local B index of a wanted pair (self queries: b > a)
-    bool parallel_seen[K];
+    bool undecided_seen[K];
 #if defined(SEG2D_MODE_COUNT)
     uint n[K];
 #else
@@ -140,8 +144,9 @@ void main()
 #endif
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEG2D_WORKGROUP_SIZE;
-        // Elements past the end are NaN: they meet nothing and see no d == 0
-        // (their results are never written, whatever a device makes of NaN).
+        // Elements past the end are NaN: they meet nothing (exact precision
+        // finds them undecided; their results are never written, whatever a
+        // device makes of NaN).
         vec4 a = vec4(uintBitsToFloat(0x7fc00000u));
         if (i < a_end) {
             a = seg_a[i];
@@ -152,7 +157,7 @@ void main()
         rr[k] = seg2d_dot(d, d);
         uint a_global = pc.a_first + i;
         j_min[k] = (self && a_global >= pc.b_first) ? a_global - pc.b_first + 1u : 0u;
-        parallel_seen[k] = false;
+        undecided_seen[k] = false;
 #if defined(SEG2D_MODE_COUNT)
         n[k] = 0u;
 #else
@@ -168,26 +173,27 @@ void main()
     SEG2D_FIRST_PASS(!self, true)
     SEG2D_FIRST_PASS(self, j >= j_min[k])
 
-    bool any_parallel = false;
+    bool any_undecided = false;
     [[unroll]] for (uint k = 0u; k < K; ++k) {
-        any_parallel = any_parallel || parallel_seen[k];
+        any_undecided = any_undecided || undecided_seen[k];
 #if defined(SEG2D_MODE_FILL)
         out_index[k] = out_start[k];
 #endif
     }
-    for (uint j = b_begin; any_parallel && j < b_end; ++j) {
+    for (uint j = b_begin; any_undecided && j < b_end; ++j) {
         vec4 b = seg_b[j];
         precise vec2 s = b.zw - b.xy;
         precise float ss = seg2d_dot(s, s);
         [[unroll]] for (uint k = 0u; k < K; ++k) {
             precise vec2 qp = b.xy - seg[k].xy;
-            bool wanted = parallel_seen[k] && j >= j_min[k];
+            bool wanted = undecided_seen[k] && j >= j_min[k];
             Seg2DCrossing c = seg2d_crossing(r[k], s, qp);
-            bool parallel_hit = wanted && c.d == 0.0f && seg2d_parallel_meet(seg[k].xy, r[k], rr[k], b.xy, b.zw, s, ss, qp, a_ray);
+            bool undecided_hit = wanted && seg2d_crossing_undecided(c, a_ray, SEG2D_EXACT) &&
+                                 seg2d_undecided_meets(seg[k].xy, seg[k].zw, r[k], rr[k], b.xy, b.zw, s, ss, qp, a_ray, SEG2D_EXACT);
 #if defined(SEG2D_MODE_COUNT)
-            n[k] += parallel_hit ? 1u : 0u;
+            n[k] += undecided_hit ? 1u : 0u;
 #else
-            if (parallel_hit || (wanted && seg2d_crossing_meets(c, a_ray))) {
+            if (undecided_hit || (wanted && seg2d_crossing_meets(c, a_ray, SEG2D_EXACT))) {
                 store_hit_index(out_index[k], pc.b_first + j);
             }
 #endif
@@ -226,7 +232,7 @@ void main()
         uint j = hits[index].b - pc.b_first;
         vec4 a = seg_a[i];
         vec4 b = seg_b[j];
-        Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
+        Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray, SEG2D_EXACT);
         h.a = pc.a_first + i;
         h.b = pc.b_first + j;
         hits[index] = h;
@@ -266,8 +272,8 @@ void main()
     for (uint j = 0u; j < b_end; ++j) {
         vec4 b = seg_b[j];
         uint b_global = pc.b_first + j;
-        if ((!self || b_global != a_global) && seg2d_meets(a.xy, a.zw, b.xy, b.zw, a_ray)) {
-            Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
+        if ((!self || b_global != a_global) && seg2d_meets(a.xy, a.zw, b.xy, b.zw, a_ray, SEG2D_EXACT)) {
+            Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray, SEG2D_EXACT);
             h.a = a_global;
             h.b = b_global;
             if (seg2d_is_closer(h, best)) {
@@ -290,7 +296,7 @@ void main()
     // loop-iteration cap of Mesa's llvmpipe (pair_tiling.hpp).
     for (uint j = 0u; in_range && j < b_end; ++j) {
         vec4 b = seg_b[j];
-        Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray);
+        Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray, SEG2D_EXACT);
         kinds[i * pc.out_base + ((pc.flags & PAIR_FLAG_GLOBAL_COLUMNS) != 0u ? pc.b_first : 0u) + j] = h.kind;
     }
 }

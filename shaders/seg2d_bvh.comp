@@ -91,7 +91,7 @@ bool wanted(uint b)
 Hit2DRecord record_of(uint slot)
 {
     vec4 b = seg_b[slot];
-    Hit2DRecord h = seg2d_intersect(g_p0, g_p1, b.xy, b.zw, g_ray);
+    Hit2DRecord h = seg2d_intersect(g_p0, g_p1, b.xy, b.zw, g_ray, SEG2D_EXACT);
     h.a = g_a;
     h.b = segment_index[slot];
     return h;
@@ -101,7 +101,7 @@ bool bvh_visit(uint slot)
 {
     uint b_index = segment_index[slot];
     vec4 b = seg_b[slot];
-    if (!wanted(b_index) || !seg2d_meets(g_p0, g_p1, b.xy, b.zw, g_ray)) {
+    if (!wanted(b_index) || !seg2d_meets(g_p0, g_p1, b.xy, b.zw, g_ray, SEG2D_EXACT)) {
         return false;
     }
 #if defined(SEG2D_BVH_MODE_CLOSEST)

@@ -135,10 +135,10 @@ void main()
     uint run_first = group_first_run[group];
     uint run_end = group_first_run[group + 1u];
 
-    // Pass 1, the pairs whose lines meet (d != 0), without branches in the
-    // test; a lane that saw a wanted d == 0 pair (parallel, collinear,
-    // points) is flagged for pass 2.
-    bool parallel_seen = false;
+    // Pass 1, the pairs that certainly meet (seg2d_crossing_meets), without
+    // branches in the test; a lane that saw a wanted undecided pair (d == 0,
+    // or within exact precision's filter bound) is flagged for pass 2.
+    bool undecided_seen = false;
     ListCursor c1 = list_begin(run_first, run_end);
     while (c1.run < run_end) {
         uint slot = c1.slot;
@@ -149,13 +149,13 @@ void main()
         precise vec2 s = b.zw - b.xy;
         precise vec2 qp = b.xy - a.xy;
         Seg2DCrossing c = seg2d_crossing(r, s, qp);
-        RECORD_PAIR(wanted && seg2d_crossing_meets(c, false));
-        parallel_seen = parallel_seen || (wanted && c.d == 0.0f);
+        RECORD_PAIR(wanted && seg2d_crossing_meets(c, false, SEG2D_EXACT));
+        undecided_seen = undecided_seen || (wanted && seg2d_crossing_undecided(c, false, SEG2D_EXACT));
     }
 
     // Pass 2, flagged lanes only (none on general-position input): count
-    // adds the d == 0 hits; mask stores the lane's whole list again, d == 0
-    // hits included, over what pass 1 stored. Together the two passes test
+    // adds the undecided pairs' hits; mask stores the lane's whole list
+    // again, those hits included, over what pass 1 stored. Together the two passes test
     // what seg2d_meets tests.
 #if defined(SEG2D_GROUPS_MODE_MASK)
     if (bit != 0u) {
@@ -166,7 +166,7 @@ void main()
     bit = 0u;
 #endif
     ListCursor c2 = list_begin(run_first, run_end);
-    while (parallel_seen && c2.run < run_end) {
+    while (undecided_seen && c2.run < run_end) {
         uint slot = c2.slot;
         list_next(c2, run_end);
         vec4 b = seg_b[slot];
@@ -176,18 +176,18 @@ void main()
         precise float ss = seg2d_dot(s, s);
         precise vec2 qp = b.xy - a.xy;
         Seg2DCrossing c = seg2d_crossing(r, s, qp);
-        bool parallel_hit =
-            wanted && c.d == 0.0f && seg2d_parallel_meet(a.xy, r, rr, b.xy, b.zw, s, ss, qp, false);
+        bool undecided_hit = wanted && seg2d_crossing_undecided(c, false, SEG2D_EXACT) &&
+                             seg2d_undecided_meets(a.xy, a.zw, r, rr, b.xy, b.zw, s, ss, qp, false, SEG2D_EXACT);
 #if defined(SEG2D_GROUPS_MODE_COUNT)
-        RECORD_PAIR(parallel_hit);
+        RECORD_PAIR(undecided_hit);
 #else
-        RECORD_PAIR(parallel_hit || (wanted && seg2d_crossing_meets(c, false)));
+        RECORD_PAIR(undecided_hit || (wanted && seg2d_crossing_meets(c, false, SEG2D_EXACT)));
 #endif
     }
 #if defined(SEG2D_GROUPS_MODE_COUNT)
     counts[p] = n;
 #else
-    if (parallel_seen && bit != 0u) {
+    if (undecided_seen && bit != 0u) {
         mask[next_word] = word;
     }
 #endif

@@ -176,11 +176,13 @@ struct Bvh2DView {
 
 // Which B elements pair with A element `a`: every one in an A x B query;
 // in a self query (A against itself) those after `a` for counts and hits
-// (pairs a < b, once) and every other one for closest (self_closest).
+// (pairs a < b, once) and every other one for closest (self_closest); and
+// how the pairs are decided (exact: QueryOptions::precision is exact).
 struct Seg2DPairFilter {
     uint32_t a = 0;
     bool self = false;
     bool self_closest = false;
+    bool exact = true;
     bool wanted(uint32_t b) const { return !self || (self_closest ? b != a : b > a); }
 };
 
@@ -202,12 +204,12 @@ struct Seg2DVisit {
     bool meets(uint slot) const
     {
         const Segment2D& s = bvh.segments[slot];
-        return shared::seg2d_meets(p0, p1, vec2(s.x0, s.y0), vec2(s.x1, s.y1), ray);
+        return shared::seg2d_meets(p0, p1, vec2(s.x0, s.y0), vec2(s.x1, s.y1), ray, filter.exact);
     }
     shared::Hit2DRecord record(uint slot, uint32_t b) const
     {
         const Segment2D& s = bvh.segments[slot];
-        shared::Hit2DRecord h = shared::seg2d_intersect(p0, p1, vec2(s.x0, s.y0), vec2(s.x1, s.y1), ray);
+        shared::Hit2DRecord h = shared::seg2d_intersect(p0, p1, vec2(s.x0, s.y0), vec2(s.x1, s.y1), ray, filter.exact);
         h.a = filter.a;
         h.b = b;
         return h;

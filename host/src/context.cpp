@@ -371,13 +371,20 @@ Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>()
     queue_info.queueFamilyIndex = m.queue_family;
     queue_info.queueCount = 1;
     queue_info.pQueuePriorities = &priority;
+    // shaderFloat64 where the device has it: the exact stage of 2D queries.
+    VkPhysicalDeviceFeatures supported{};
+    m.vk.vkGetPhysicalDeviceFeatures(m.physical_device, &supported);
+    VkPhysicalDeviceFeatures enabled{};
+    enabled.shaderFloat64 = supported.shaderFloat64;
     VkDeviceCreateInfo device_info{};
     device_info.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
     device_info.queueCreateInfoCount = 1;
     device_info.pQueueCreateInfos = &queue_info;
+    device_info.pEnabledFeatures = &enabled;
     VkDevice device = VK_NULL_HANDLE;
     VK_CHECK(m.vk.vkCreateDevice(m.physical_device, &device_info, nullptr, &device));
     m.device = device;
+    m.float64 = enabled.shaderFloat64 == VK_TRUE;
     m.vk.load_device(m.device);
     m.vk.vkGetDeviceQueue(m.device, m.queue_family, 0, &m.queue);
 
@@ -407,6 +414,7 @@ Context::Context(const BorrowedVulkan& b) : impl_(std::make_unique<Impl>())
     m.pipeline_cache = b.pipeline_cache;
     m.allocator = b.allocator;
     m.queue_mutex = b.queue_mutex;
+    m.float64 = b.shader_float64_enabled;
     m.vk.load_global(b.get_instance_proc_addr);
     m.vk.load_instance(m.instance, b.get_device_proc_addr);
     read_device_properties(m);
@@ -491,6 +499,8 @@ const DeviceInfo& Context::device() const { return impl_->info; }
 bool Context::owns_device() const { return impl_->owns_device; }
 bool Context::validation_enabled() const { return impl_->validation; }
 bool Context::device_lost() const { return impl_->lost.load(); }
+
+bool Context::has_float64() const { return impl_->float64; }
 
 void Context::Impl::check(VkResult result, const char* call, const char* file, int line)
 {

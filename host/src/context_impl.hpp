@@ -36,6 +36,9 @@ struct Context::Impl {
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memory_properties{};
     uint32_t subgroup_size = 1; // VkPhysicalDeviceSubgroupProperties (Vulkan 1.1): lanes that run in lockstep
+    // shaderFloat64 enabled on the device (exact 2D precision needs it): vkisect enables it where the
+    // device has it; a lent device says so in BorrowedVulkan::shader_float64_enabled.
+    bool float64 = false;
     DeviceInfo info;
     bool owns_device = true; // false: instance, device and queue are lent (BorrowedVulkan)
     VkPipelineCache pipeline_cache = VK_NULL_HANDLE;

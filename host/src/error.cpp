@@ -15,6 +15,7 @@ std::string_view to_string(ErrorCode code)
     case ErrorCode::invalid_input: return "invalid_input";
     case ErrorCode::out_of_memory: return "out_of_memory";
     case ErrorCode::device_lost: return "device_lost";
+    case ErrorCode::unsupported_feature: return "unsupported_feature";
     }
     return "unknown_error";
 }

@@ -7,6 +7,9 @@
 
 #include "pair_gpu.hpp"
 
+#include <vkisect/error.hpp>
+#include <vkisect/query_options.hpp>
+
 #include <bvh_refit_gather_spv.h>
 #include <bvh_refit_level_spv.h>
 #include <hit_scan_spv.h>
@@ -19,15 +22,25 @@
 #include <lbvh_sort_count_spv.h>
 #include <lbvh_sort_scan_spv.h>
 #include <lbvh_sort_scatter_spv.h>
+#include <seg2d_bvh_closest_float_spv.h>
 #include <seg2d_bvh_closest_spv.h>
+#include <seg2d_bvh_count_float_spv.h>
 #include <seg2d_bvh_count_spv.h>
+#include <seg2d_bvh_fill_float_spv.h>
 #include <seg2d_bvh_fill_spv.h>
+#include <seg2d_closest_float_spv.h>
 #include <seg2d_closest_spv.h>
-#include <seg2d_groups_count_spv.h>
-#include <seg2d_groups_mask_spv.h>
+#include <seg2d_count_float_spv.h>
 #include <seg2d_count_spv.h>
+#include <seg2d_fill_float_spv.h>
 #include <seg2d_fill_spv.h>
+#include <seg2d_finish_float_spv.h>
 #include <seg2d_finish_spv.h>
+#include <seg2d_groups_count_float_spv.h>
+#include <seg2d_groups_count_spv.h>
+#include <seg2d_groups_mask_float_spv.h>
+#include <seg2d_groups_mask_spv.h>
+#include <seg2d_pairs_float_spv.h>
 #include <seg2d_pairs_spv.h>
 #include <segtri_any_spv.h>
 #include <segtri_bvh_any_spv.h>
@@ -110,7 +123,74 @@ const PairKernel lbvh_leaves_kernel{27, lbvh_leaves_spv};
 const PairKernel lbvh_box_level_kernel{28, lbvh_box_level_spv};
 const PairKernel lbvh_fit_kernel{29, lbvh_fit_spv};
 
-const HitKernels seg2d_hit_kernels{seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel};
 const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, segtri_finish_kernel};
+
+// The 2D kernels in float precision (SEG2D_PRECISION_FLOAT): the same
+// sources without the exact stage.
+const PairKernel seg2d_count_float_kernel{32, seg2d_count_float_spv, 64 * seg2d_count_a_per_invocation, 0, true};
+const PairKernel seg2d_fill_float_kernel{33, seg2d_fill_float_spv, 64 * seg2d_a_per_invocation};
+const PairKernel seg2d_pairs_float_kernel{34, seg2d_pairs_float_spv};
+const PairKernel seg2d_finish_float_kernel{35, seg2d_finish_float_spv, 64, finish_groups};
+const PairKernel seg2d_closest_float_kernel{36, seg2d_closest_float_spv};
+const PairKernel seg2d_bvh_closest_float_kernel{37, seg2d_bvh_closest_float_spv};
+const PairKernel seg2d_bvh_count_float_kernel{38, seg2d_bvh_count_float_spv};
+const PairKernel seg2d_bvh_fill_float_kernel{39, seg2d_bvh_fill_float_spv};
+const PairKernel seg2d_groups_count_float_kernel{40, seg2d_groups_count_float_spv};
+const PairKernel seg2d_groups_mask_float_kernel{41, seg2d_groups_mask_float_spv};
+
+// Every 2D kernel of one precision (QueryOptions::precision).
+struct Seg2DKernels {
+    const PairKernel& count;
+    const PairKernel& fill;
+    const PairKernel& finish;
+    const PairKernel& pairs;
+    const PairKernel& closest;
+    const PairKernel& bvh_closest;
+    const PairKernel& bvh_count;
+    const PairKernel& bvh_fill;
+    const PairKernel& groups_count;
+    const PairKernel& groups_mask;
+    HitKernels hits;
+};
+
+const Seg2DKernels seg2d_exact_kernels{seg2d_count_kernel,
+                                       seg2d_fill_kernel,
+                                       seg2d_finish_kernel,
+                                       seg2d_pairs_kernel,
+                                       seg2d_closest_kernel,
+                                       seg2d_bvh_closest_kernel,
+                                       seg2d_bvh_count_kernel,
+                                       seg2d_bvh_fill_kernel,
+                                       seg2d_groups_count_kernel,
+                                       seg2d_groups_mask_kernel,
+                                       {seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel}};
+const Seg2DKernels seg2d_float_kernels{seg2d_count_float_kernel,
+                                       seg2d_fill_float_kernel,
+                                       seg2d_finish_float_kernel,
+                                       seg2d_pairs_float_kernel,
+                                       seg2d_closest_float_kernel,
+                                       seg2d_bvh_closest_float_kernel,
+                                       seg2d_bvh_count_float_kernel,
+                                       seg2d_bvh_fill_float_kernel,
+                                       seg2d_groups_count_float_kernel,
+                                       seg2d_groups_mask_float_kernel,
+                                       {seg2d_count_float_kernel, seg2d_fill_float_kernel, seg2d_finish_float_kernel}};
+
+// The 2D kernels of `precision` on a device with or without shaderFloat64
+// (enabled on its VkDevice): exact precision needs it, and is refused with
+// ErrorCode::unsupported_feature without it. `what` names the query.
+static inline const Seg2DKernels& seg2d_kernels(Precision precision, bool device_float64, const char* what)
+{
+    if (precision == Precision::float32) {
+        return seg2d_float_kernels;
+    }
+    if (!device_float64) {
+        throw Error(ErrorCode::unsupported_feature,
+                    std::string(what) +
+                        ": exact precision needs shaderFloat64, which this device lacks (or a lent device was "
+                        "created without); use Precision::float32 (vkisect --precision float) or the CPU backend");
+    }
+    return seg2d_exact_kernels;
+}
 
 } // namespace vkisect::detail

@@ -356,6 +356,12 @@ struct Recorder::Impl {
         }
     }
 
+    // The kernels of the query's precision (exact needs shaderFloat64).
+    const detail::Seg2DKernels& seg2d_kernels(const Seg2DBuffers& in, const char* call) const
+    {
+        return detail::seg2d_kernels(in.precision, ctx.float64, (std::string("Recorder::") + call).c_str());
+    }
+
     PairSources seg2d_sources(const Seg2DBuffers& in, const char* call)
     {
         check(call, "a", in.a, uint64_t(in.a_count.max) * sizeof(Segment2D));
@@ -400,7 +406,8 @@ void Recorder::segtri_any(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpa
 
 void Recorder::seg2d_count(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan counts)
 {
-    impl_->per_a(cb, detail::seg2d_count_kernel, impl_->seg2d_sources(in, "seg2d_count"), in.a_count.max,
+    const detail::Seg2DKernels& kernels = impl_->seg2d_kernels(in, "seg2d_count"); // before the buffers are checked
+    impl_->per_a(cb, kernels.count, impl_->seg2d_sources(in, "seg2d_count"), in.a_count.max,
                  in.self ? in.a_count.max : in.b_count.max, in.self, counts, sizeof(uint32_t), "seg2d_count");
 }
 
@@ -408,7 +415,8 @@ void Recorder::seg2d_closest(VkCommandBuffer cb, const Seg2DBuffers& in, BufferS
 {
     // A self query runs as A x A with the pairs (i, i) skipped by the
     // kernel (PAIR_FLAG_SELF in seg2d_closest): every j != i is tested.
-    impl_->per_a(cb, detail::seg2d_closest_kernel, impl_->seg2d_sources(in, "seg2d_closest"), in.a_count.max,
+    const detail::Seg2DKernels& kernels = impl_->seg2d_kernels(in, "seg2d_closest"); // before the buffers are checked
+    impl_->per_a(cb, kernels.closest, impl_->seg2d_sources(in, "seg2d_closest"), in.a_count.max,
                  in.self ? in.a_count.max : in.b_count.max, false, closest, sizeof(Hit2D), "seg2d_closest");
 }
 
@@ -424,7 +432,8 @@ void Recorder::seg2d_pairs(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpa
         throw Error(ErrorCode::invalid_input,
                     "Recorder::seg2d_pairs: self queries are not supported; pass the same buffer as a and b");
     }
-    impl_->pairs(cb, detail::seg2d_pairs_kernel, impl_->seg2d_sources(in, "seg2d_pairs"), in.a_count.max,
+    const detail::Seg2DKernels& kernels = impl_->seg2d_kernels(in, "seg2d_pairs"); // before the buffers are checked
+    impl_->pairs(cb, kernels.pairs, impl_->seg2d_sources(in, "seg2d_pairs"), in.a_count.max,
                  in.b_count.max, kinds, "seg2d_pairs");
 }
 
@@ -439,7 +448,8 @@ void Recorder::segtri_hits(VkCommandBuffer cb, const SegTriBuffers& in, BufferSp
 void Recorder::seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan hits, uint32_t capacity,
                           BufferSpan counter)
 {
-    impl_->hits(cb, detail::seg2d_hit_kernels, impl_->seg2d_sources(in, "seg2d_hits"),
+    const detail::Seg2DKernels& kernels = impl_->seg2d_kernels(in, "seg2d_hits"); // before the buffers are checked
+    impl_->hits(cb, kernels.hits, impl_->seg2d_sources(in, "seg2d_hits"),
                 in.a_count.max, in.self ? in.a_count.max : in.b_count.max, in.self, hits, capacity, sizeof(Hit2D),
                 counter, "seg2d_hits");
 }

@@ -31,10 +31,11 @@ inline bool use_broad_phase(std::string_view backend, const Seg2DQuery& query, c
 }
 
 // The pairs of A element i: as the query's hits and count take them, or
-// (closest) every B element but i itself in a self query.
-inline Seg2DPairFilter pair_filter(const Seg2DQuery& query, size_t i, bool closest)
+// (closest) every B element but i itself in a self query; decided in the
+// options' precision.
+inline Seg2DPairFilter pair_filter(const Seg2DQuery& query, const QueryOptions& options, size_t i, bool closest)
 {
-    return Seg2DPairFilter{static_cast<uint32_t>(i), query.self, closest};
+    return Seg2DPairFilter{static_cast<uint32_t>(i), query.self, closest, options.precision == Precision::exact};
 }
 
 // The BVH of the query's B side, and the host seconds its build took.

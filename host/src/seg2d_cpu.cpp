@@ -10,10 +10,10 @@
 namespace vkisect {
 namespace {
 
-shared::Hit2DRecord intersect(const Segment2D& a, const Segment2D& b, bool a_ray)
+shared::Hit2DRecord intersect(const Segment2D& a, const Segment2D& b, bool a_ray, const QueryOptions& options)
 {
     return shared::seg2d_intersect(shared::vec2(a.x0, a.y0), shared::vec2(a.x1, a.y1), shared::vec2(b.x0, b.y0),
-                                   shared::vec2(b.x1, b.y1), a_ray);
+                                   shared::vec2(b.x1, b.y1), a_ray, options.precision == Precision::exact);
 }
 
 class CpuSeg2D final : public Seg2DBackend {
@@ -31,14 +31,14 @@ public:
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
         if (broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t chunk, size_t i) {
-                detail::bvh2d_hits(view, query.a[i], query.a_rays, detail::pair_filter(query, i, false),
+                detail::bvh2d_hits(view, query.a[i], query.a_rays, detail::pair_filter(query, options, i, false),
                                    per_chunk[chunk]);
             })) {
             return detail::concatenate(per_chunk);
         }
         detail::for_each_row(query.a.size(), query.self ? query.a.size() : query.b.size(), query.self, threads_, options, chunk_rows, [&](size_t chunk, size_t i, size_t j_begin, size_t n_b) {
             for (size_t j = j_begin; j < n_b; ++j) {
-                shared::Hit2DRecord h = intersect(query.a[i], b[j], query.a_rays);
+                shared::Hit2DRecord h = intersect(query.a[i], b[j], query.a_rays, options);
                 if (shared::seg2d_is_hit(h.kind)) {
                     h.a = static_cast<uint32_t>(i);
                     h.b = static_cast<uint32_t>(j);
@@ -55,17 +55,20 @@ public:
         std::vector<uint32_t> counts(query.a.size(), 0);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
         if (broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t, size_t i) {
-                counts[i] = detail::bvh2d_count(view, query.a[i], query.a_rays, detail::pair_filter(query, i, false));
+                counts[i] = detail::bvh2d_count(view, query.a[i], query.a_rays,
+                                                detail::pair_filter(query, options, i, false));
             })) {
             return counts;
         }
         detail::for_each_row(query.a.size(), query.self ? query.a.size() : query.b.size(), query.self, threads_, options, 64, [&](size_t, size_t i, size_t j_begin, size_t n_b) {
             uint32_t n = 0;
+            const bool exact = options.precision == Precision::exact;
             for (size_t j = j_begin; j < n_b; ++j) {
                 const Segment2D& sa = query.a[i];
                 const Segment2D& sb = b[j];
                 n += shared::seg2d_meets(shared::vec2(sa.x0, sa.y0), shared::vec2(sa.x1, sa.y1),
-                                         shared::vec2(sb.x0, sb.y0), shared::vec2(sb.x1, sb.y1), query.a_rays)
+                                         shared::vec2(sb.x0, sb.y0), shared::vec2(sb.x1, sb.y1), query.a_rays,
+                                         exact)
                          ? 1u
                          : 0u;
             }
@@ -81,7 +84,7 @@ public:
         std::span<const Segment2D> b = query.self ? query.a : query.b;
         if (broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t chunk, size_t i) {
                 shared::Hit2DRecord best =
-                    detail::bvh2d_closest(view, query.a[i], query.a_rays, detail::pair_filter(query, i, true));
+                    detail::bvh2d_closest(view, query.a[i], query.a_rays, detail::pair_filter(query, options, i, true));
                 if (shared::seg2d_is_hit(best.kind)) {
                     per_chunk[chunk].push_back(detail::to_public(best));
                 }
@@ -91,12 +94,12 @@ public:
         rows(query, options, [&](size_t chunk, size_t i) {
             shared::Hit2DRecord best{};
             best.kind = shared::SEG2D_KIND_DISJOINT;
-            const detail::Seg2DPairFilter filter = detail::pair_filter(query, i, true);
+            const detail::Seg2DPairFilter filter = detail::pair_filter(query, options, i, true);
             for (size_t j = 0; j < b.size(); ++j) {
                 if (!filter.wanted(static_cast<uint32_t>(j))) {
                     continue;
                 }
-                shared::Hit2DRecord h = intersect(query.a[i], b[j], query.a_rays);
+                shared::Hit2DRecord h = intersect(query.a[i], b[j], query.a_rays, options);
                 h.a = static_cast<uint32_t>(i);
                 h.b = static_cast<uint32_t>(j);
                 if (shared::seg2d_is_closer(h, best)) {
@@ -120,7 +123,8 @@ public:
             // Row i starts at i * n_b (between) or at the pairs of rows < i (within).
             uint64_t row_start = query.self ? i * (2 * n - i - 1) / 2 : i * n_b;
             for (size_t j = j_begin; j < n_b; ++j) {
-                kinds[row_start + (j - j_begin)] = static_cast<Kind2D>(intersect(query.a[i], b[j], query.a_rays).kind);
+                kinds[row_start + (j - j_begin)] =
+                    static_cast<Kind2D>(intersect(query.a[i], b[j], query.a_rays, options).kind);
             }
         });
         return kinds;

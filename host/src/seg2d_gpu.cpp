@@ -24,10 +24,6 @@ namespace {
 using detail::PairKernel;
 using detail::PairTile;
 
-using detail::seg2d_count_kernel;
-using detail::seg2d_hit_kernels;
-using detail::seg2d_pairs_kernel;
-using detail::seg2d_closest_kernel;
 
 detail::PairInput pair_input(const Seg2DQuery& query)
 {
@@ -98,6 +94,7 @@ public:
     std::vector<Hit2D> hits(const Seg2DQuery& query, const QueryOptions& options) override
     {
         detail::validate(query);
+        const detail::Seg2DKernels& kernels = kernels_for(options, "seg2d hits");
         std::vector<Hit2D> out;
         if (detail::use_broad_phase(name(), query, options)) {
             detail::BroadPhaseBuild built = detail::build_broad_phase(query, 0);
@@ -108,12 +105,12 @@ public:
             }
             BroadPhase bp(gpu_ctx_, query, std::move(built));
             bp.device.hits(
-                bp.elements, detail::seg2d_bvh_count_kernel, detail::seg2d_bvh_fill_kernel,
+                bp.elements, kernels.bvh_count, kernels.bvh_fill,
                 sizeof(shared::Hit2DRecord),
                 [&](uint64_t i, bool on_device, const void* records, uint64_t n) {
                     if (!on_device) {
-                        detail::bvh2d_hits(bp.view, query.a[i], query.a_rays, detail::pair_filter(query, i, false),
-                                           out);
+                        detail::bvh2d_hits(bp.view, query.a[i], query.a_rays,
+                                           detail::pair_filter(query, options, i, false), out);
                         return;
                     }
                     const size_t first = out.size();
@@ -128,7 +125,7 @@ public:
             detail::report_build(options, bp.build_seconds);
             return out;
         }
-        if (gpu_.hits(pair_input(query), seg2d_hit_kernels, out, options)) {
+        if (gpu_.hits(pair_input(query), kernels.hits, out, options)) {
             std::sort(out.begin(), out.end(), [](const Hit2D& x, const Hit2D& y) {
                 return x.a != y.a ? x.a < y.a : x.b < y.b;
             });
@@ -139,6 +136,7 @@ public:
     std::vector<uint32_t> count(const Seg2DQuery& query, const QueryOptions& options) override
     {
         detail::validate(query);
+        const detail::Seg2DKernels& kernels = kernels_for(options, "seg2d count");
         std::vector<uint32_t> counts(query.a.size(), 0);
         if (detail::use_broad_phase(name(), query, options)) {
             detail::BroadPhaseBuild built = detail::build_broad_phase(query, 0);
@@ -149,7 +147,7 @@ public:
             }
             BroadPhase bp(gpu_ctx_, query, std::move(built));
             bp.device.per_element(
-                bp.elements, detail::seg2d_bvh_count_kernel, sizeof(uint32_t),
+                bp.elements, kernels.bvh_count, sizeof(uint32_t),
                 [&](uint64_t first, uint64_t n, const void* results) {
                     const auto* r = static_cast<const uint32_t*>(results);
                     for (uint64_t k = 0; k < n; ++k) {
@@ -157,25 +155,26 @@ public:
                         counts[i] = r[k] != shared::BVH_UNFINISHED
                                         ? r[k]
                                         : detail::bvh2d_count(bp.view, query.a[i], query.a_rays,
-                                                              detail::pair_filter(query, i, false));
+                                                              detail::pair_filter(query, options, i, false));
                     }
                 },
                 options);
             detail::report_build(options, bp.build_seconds);
             return counts;
         }
-        gpu_.per_a(pair_input(query), seg2d_count_kernel, sizeof(uint32_t), counts.data(), options);
+        gpu_.per_a(pair_input(query), kernels.count, sizeof(uint32_t), counts.data(), options);
         return counts;
     }
 
     std::vector<Hit2D> closest(const Seg2DQuery& query, const QueryOptions& options) override
     {
         detail::validate(query);
+        const detail::Seg2DKernels& kernels = kernels_for(options, "seg2d closest");
         std::vector<Hit2D> out;
         if (detail::use_broad_phase(name(), query, options)) {
             BroadPhase bp(gpu_ctx_, query, detail::build_broad_phase(query, 0));
             bp.device.per_element(
-                bp.elements, detail::seg2d_bvh_closest_kernel, sizeof(shared::Hit2DRecord),
+                bp.elements, kernels.bvh_closest, sizeof(shared::Hit2DRecord),
                 [&](uint64_t first, uint64_t n, const void* results) {
                     const auto* r = static_cast<const shared::Hit2DRecord*>(results);
                     for (uint64_t k = 0; k < n; ++k) {
@@ -183,7 +182,7 @@ public:
                         shared::Hit2DRecord h = r[k];
                         if (h.kind == shared::BVH_UNFINISHED) {
                             h = detail::bvh2d_closest(bp.view, query.a[i], query.a_rays,
-                                                      detail::pair_filter(query, i, true));
+                                                      detail::pair_filter(query, options, i, true));
                         }
                         if (shared::seg2d_is_hit(h.kind)) {
                             out.push_back(detail::to_public(h));
@@ -203,7 +202,7 @@ public:
             in.flags |= shared::PAIR_FLAG_SELF;
         }
         std::vector<Hit2D> best(query.a.size());
-        gpu_.per_a(in, seg2d_closest_kernel, sizeof(Hit2D), best.data(), options);
+        gpu_.per_a(in, kernels.closest, sizeof(Hit2D), best.data(), options);
         std::erase_if(best, [](const Hit2D& h) { return !is_hit(h.kind); });
         return best;
     }
@@ -211,6 +210,7 @@ public:
     std::vector<Kind2D> pairs(const Seg2DQuery& query, const QueryOptions& options) override
     {
         detail::validate(query);
+        const detail::Seg2DKernels& kernels = kernels_for(options, "seg2d pairs");
         std::vector<Kind2D> kinds(query.pair_count());
         const uint64_t n = query.a.size();
         const uint64_t n_b = query.self ? n : query.b.size();
@@ -231,11 +231,17 @@ public:
                 }
             }
         };
-        gpu_.pairs(pair_input(query), seg2d_pairs_kernel, on_tile, options);
+        gpu_.pairs(pair_input(query), kernels.pairs, on_tile, options);
         return kinds;
     }
 
 private:
+    // The kernels of the options' precision (exact needs shaderFloat64).
+    const detail::Seg2DKernels& kernels_for(const QueryOptions& options, const char* what) const
+    {
+        return detail::seg2d_kernels(options.precision, gpu_ctx_.float64, what);
+    }
+
     Context::Impl& gpu_ctx_;
     detail::PairGpu gpu_;
 };

@@ -365,8 +365,9 @@ std::vector<uint32_t> counts_by_a(Context::Impl& ctx, DeviceGroups& device, cons
                                   const Seg2DQuery& query, const QueryOptions& options)
 {
     GpuBuffer counts(ctx, std::max<uint64_t>(16, uint64_t(plan.device_end) * sizeof(uint32_t)));
-    device.run(seg2d_groups_count_kernel, 0, plan.device_end, counts.range(0, counts.size()), VkDescriptorBufferInfo{},
-               query_flags(query), options);
+    const PairKernel& kernel = seg2d_kernels(options.precision, ctx.float64, "seg2d count").groups_count;
+    device.run(kernel, 0, plan.device_end, counts.range(0, counts.size()), VkDescriptorBufferInfo{}, query_flags(query),
+               options);
     std::vector<uint32_t> by_a(query.a.size(), 0);
     const auto* c = counts.as<uint32_t>();
     for (uint32_t p = 0; p < plan.device_end; ++p) {
@@ -375,7 +376,7 @@ std::vector<uint32_t> counts_by_a(Context::Impl& ctx, DeviceGroups& device, cons
     const Bvh2DView view = view_of(b);
     for (size_t p = plan.device_end; p < plan.position_index.size(); ++p) {
         const uint32_t i = plan.position_index[p];
-        by_a[i] = bvh2d_count(view, query.a[i], false, pair_filter(query, i, false));
+        by_a[i] = bvh2d_count(view, query.a[i], false, pair_filter(query, options, i, false));
     }
     return by_a;
 }
@@ -451,7 +452,8 @@ PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b,
             mask = GpuBuffer();
             mask = GpuBuffer(ctx, std::max<uint64_t>(16, words * sizeof(uint32_t)));
         }
-        device.run(seg2d_groups_mask_kernel, begin, end, mask_first.range(0, mask_first.size()),
+        device.run(seg2d_kernels(options.precision, ctx.float64, "seg2d hits").groups_mask, begin, end,
+                   mask_first.range(0, mask_first.size()),
                    mask.range(0, std::max<uint64_t>(16, words * sizeof(uint32_t))), flags, options);
         chunk_masks.emplace_back(mask.as<uint32_t>(), mask.as<uint32_t>() + words);
         chunks.emplace_back(begin, end);
@@ -537,7 +539,7 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
         position_of[i] = p;
         if (p >= plan.device_end) {
             host_hits.clear();
-            bvh2d_hits(view, query.a[i], false, pair_filter(query, i, false), host_hits);
+            bvh2d_hits(view, query.a[i], false, pair_filter(query, options, i, false), host_hits);
             for (const Hit2D& h : host_hits) {
                 host_hit_b[p - plan.device_end].push_back(h.b);
             }
@@ -580,7 +582,7 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
         }
         const uint64_t run_hits = first[end] - first[begin];
         if (run_hits > capacity) {
-            bvh2d_hits(view, query.a[begin], false, pair_filter(query, begin, false), out);
+            bvh2d_hits(view, query.a[begin], false, pair_filter(query, options, begin, false), out);
         } else if (run_hits != 0) {
             if (records.handle() == VK_NULL_HANDLE || records.size() < run_hits * sizeof(shared::Hit2DRecord)) {
                 records = GpuBuffer();
@@ -610,7 +612,8 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
             bindings[bind_a_count] = a_total.range(0, sizeof(uint32_t));
             bindings[bind_b_count] = b_total.range(0, sizeof(uint32_t));
             bindings[bind_counter] = unused_counter.range(0, unused_counter.size());
-            submit_dispatch(ctx, arena, seg2d_finish_kernel, bindings, &pc, sizeof pc, finish_groups, options.stats);
+            submit_dispatch(ctx, arena, seg2d_kernels(options.precision, ctx.float64, "seg2d hits").finish, bindings,
+                            &pc, sizeof pc, finish_groups, options.stats);
             const auto* done = records.as<Hit2D>(); // the same layout (shared_types.hpp)
             out.insert(out.end(), done, done + run_hits);
         }

@@ -8,12 +8,18 @@
 
 #include <glm/glm.hpp>
 
+#include <cmath>
+
 namespace vkisect::shared {
 using glm::abs;
+using glm::clamp;
+using glm::dvec2;
+using glm::floatBitsToInt;
 using glm::max;
 using glm::min;
 using glm::vec2;
 using glm::vec3;
+using std::ldexp;
 namespace {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"

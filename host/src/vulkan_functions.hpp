@@ -15,6 +15,7 @@ namespace vkisect::detail {
 #define VKISECT_INSTANCE_FUNCTIONS(X)           \
     X(vkDestroyInstance)                        \
     X(vkEnumeratePhysicalDevices)               \
+    X(vkGetPhysicalDeviceFeatures)              \
     X(vkGetPhysicalDeviceProperties)            \
     X(vkGetPhysicalDeviceProperties2)           \
     X(vkGetPhysicalDeviceQueueFamilyProperties) \

@@ -18,11 +18,42 @@
 //   the input endpoint itself, bit for bit.
 // - A zero-length segment is a point; a ray with a zero direction is a point.
 // - Inputs must be finite (the host rejects NaN and Inf before dispatch).
+//
+// Precision. The functions that decide take `exact`:
+// - false (float precision): the seed's float32 decisions above.
+// - true (exact precision): every kind equals exact arithmetic on the input
+//   coordinates, for any finite float32 input. Every decision is the sign of
+//   one of five cross products of differences of the input points (with
+//   r = p1 - p0, s = q1 - q0, t = tn / d, u = un / d):
+//       d = cross(r, s),  tn = cross(q0 - p0, s),  tn - d = cross(q0 - p1, s),
+//       un = cross(q0 - p0, r),  un - d = cross(q1 - p0, r),
+//   (0 <= t <= 1 is tn, d - tn of d's sign), or, where d == 0, of
+//   comparisons of coordinates along the line. A filter first: d, tn and un
+//   in float32 with a static forward error bound (Seg2DCrossing.err), from
+//   which the float values decide most pairs (a certain crossing, or a
+//   certain miss); a pair within the bound is decided by the exact stage
+//   (seg2d_exact.glsl: double-precision expansions, shaderFloat64). The
+//   parameters are then 0 or 1 exactly where the kind puts the point at an
+//   end, and strictly inside (0, 1) otherwise.
+//   GPU kernels pass SEG2D_EXACT: compiled with -DSEG2D_PRECISION_FLOAT they
+//   hold no exact stage (and need no shaderFloat64); the C++ reference holds
+//   both.
 
 #ifndef VKISECT_SEG2D_GLSL
 #define VKISECT_SEG2D_GLSL
 
 #include "seg2d_types.glsl"
+
+#if defined(__cplusplus) || !defined(SEG2D_PRECISION_FLOAT)
+#define SEG2D_HAS_EXACT_STAGE
+#endif
+#if !defined(__cplusplus)
+#if defined(SEG2D_PRECISION_FLOAT)
+const bool SEG2D_EXACT = false;
+#else
+const bool SEG2D_EXACT = true;
+#endif
+#endif
 
 float seg2d_cross(vec2 v, vec2 w)
 {
@@ -57,6 +88,105 @@ bool seg2d_meet_inside(float d, float tn, float un, bool a_ray)
     return tn >= 0.0f && (a_ray || tn <= d) && un >= 0.0f && un <= d;
 }
 
+// The cross products of seed case 3 from the differences r = p1 - p0,
+// s = q1 - q0 and qp = q0 - p0, signs normalised so that d = |cross(r, s)|:
+// t = tn / d, u = un / d. err bounds the error of each of d, tn, un, of
+// d - tn and d - un, and of |tn| - d and |un| - d, against their values on
+// the exact differences (the filter of exact precision; float precision
+// never reads it).
+//
+// The bound. Each of d, tn, un is a 2 x 2 determinant of differences of input
+// coordinates, the shape of Shewchuk's orient2d, whose float error is at most
+// (3 + 16 eps) eps (|left product| + |right product|), eps = 2^-24 (round to
+// nearest). err = 8 eps (the sum over the three) covers the sum of two such
+// errors and the rounding of the difference taken from them. The absolute
+// term covers underflow, where a device may flush float32 subnormals (its
+// inputs too: each coordinate then moves by up to 2^-126, each difference by
+// 2^-125, so a determinant by 2^-124 times the magnitudes of its factors):
+// 2^-118 (1 + |r|_1 + |s|_1 + |qp|_1). An overflow makes err infinite or NaN,
+// and a decision against it fails, i.e. goes to the exact stage.
+struct Seg2DCrossing {
+    float d;
+    float tn;
+    float un;
+    float err;
+};
+
+const float SEG2D_FILTER_RELATIVE = 4.76837158e-7f; // 8 * 2^-24
+const float SEG2D_FILTER_ABSOLUTE = 3.00926554e-36f; // 2^-118
+
+Seg2DCrossing seg2d_crossing(vec2 r, vec2 s, vec2 qp)
+{
+    precise float d_left = r.x * s.y;
+    precise float d_right = r.y * s.x;
+    precise float d = d_left - d_right;
+    float sign_d = d < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
+    precise float t_left = qp.x * s.y;
+    precise float t_right = qp.y * s.x;
+    precise float tn = t_left - t_right;
+    precise float u_left = qp.x * r.y;
+    precise float u_right = qp.y * r.x;
+    precise float un = u_left - u_right;
+    float magnitude = (abs(d_left) + abs(d_right)) + (abs(t_left) + abs(t_right)) + (abs(u_left) + abs(u_right));
+    float lengths = (abs(r.x) + abs(r.y)) + (abs(s.x) + abs(s.y)) + (abs(qp.x) + abs(qp.y));
+    Seg2DCrossing c;
+    c.d = d * sign_d;
+    c.tn = tn * sign_d;
+    c.un = un * sign_d;
+    c.err = magnitude * SEG2D_FILTER_RELATIVE + (1.0f + lengths) * SEG2D_FILTER_ABSOLUTE;
+    return c;
+}
+
+// Exact precision's filter on a crossing (seed cases 3 and 4), with
+// c.d >= 0: certainly a crossing (the exact d, tn, d - tn, un, d - un all
+// positive: a cross, never a touch), or certainly no hit of any kind. Neither
+// (a pair within the bound, d == 0 included): the exact stage decides.
+float seg2d_crossing_margin(Seg2DCrossing c, bool a_ray)
+{
+    precise float t_margin = c.d - c.tn;
+    precise float u_margin = c.d - c.un;
+    float m = min(c.un, u_margin);
+    return min(m, a_ray ? c.tn : min(c.tn, t_margin));
+}
+
+bool seg2d_crossing_certainly_crosses(Seg2DCrossing c, bool a_ray)
+{
+    return c.d > c.err && seg2d_crossing_margin(c, a_ray) > c.err;
+}
+
+// A miss where d is certain and a margin certainly negative, or where
+// |un| > |d| (|tn| > |d| for a segment A): then |u| > 1 if d != 0, and if
+// d == 0 the lines are distinct parallels (un != 0) or A, a point, is off
+// B's line (tn != 0).
+bool seg2d_crossing_certainly_misses(Seg2DCrossing c, bool a_ray)
+{
+    float far = a_ray ? abs(c.un) : max(abs(c.tn), abs(c.un));
+    precise float near_bound = c.d + c.err;
+    return (c.d > c.err && seg2d_crossing_margin(c, a_ray) < -c.err) || far > near_bound;
+}
+
+// A pair's record with no hit: kind disjoint, every parameter 0.
+Hit2DRecord seg2d_no_hit()
+{
+    Hit2DRecord h;
+    h.a = 0u;
+    h.b = 0u;
+    h.kind = SEG2D_KIND_DISJOINT;
+    h.t = 0.0f;
+    h.u = 0.0f;
+    h.x = 0.0f;
+    h.y = 0.0f;
+    h.t_end = 0.0f;
+    h.u_end = 0.0f;
+    h.x_end = 0.0f;
+    h.y_end = 0.0f;
+    return h;
+}
+
+#if defined(SEG2D_HAS_EXACT_STAGE)
+#include "seg2d_exact.glsl"
+#endif
+
 // The record of a pair whose lines meet inside both (seed cases 3 and 4:
 // seg2d_meet_inside with d > 0), without branches: kind cross, or touch at an
 // endpoint, where the point is that endpoint's input coordinates.
@@ -82,21 +212,10 @@ Hit2DRecord seg2d_meeting_record(vec2 p0, vec2 p1, vec2 q0, vec2 q1, vec2 r, flo
     return h;
 }
 
-// Classifies A = [p0, p1] (when a_ray: the ray from p0 through p1, t >= 0)
-// against B = [q0, q1]. Fills kind, t, u, x, y and the *_end fields; a and b
-// are left 0 for the caller. For kinds below SEG2D_KIND_FIRST_HIT every
-// parameter is 0.
-Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
+// seg2d_intersect in float precision.
+Hit2DRecord seg2d_intersect_float(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
 {
-    Hit2DRecord h;
-    h.a = 0u;
-    h.b = 0u;
-    h.kind = SEG2D_KIND_DISJOINT;
-    h.t = 0.0f;
-    h.u = 0.0f;
-    h.x = 0.0f;
-    h.y = 0.0f;
-
+    Hit2DRecord h = seg2d_no_hit();
     precise vec2 r = p1 - p0;
     precise vec2 s = q1 - q0;
     precise vec2 qp = q0 - p0;
@@ -210,6 +329,54 @@ Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
     return h;
 }
 
+#if defined(SEG2D_HAS_EXACT_STAGE)
+// seg2d_intersect in exact precision: the filter decides a certain crossing,
+// and a certain miss where d is certainly not 0 (its kind is then disjoint);
+// the exact stage the rest.
+Hit2DRecord seg2d_intersect_filtered(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
+{
+    Hit2DRecord h = seg2d_no_hit();
+    precise vec2 r = p1 - p0;
+    precise vec2 s = q1 - q0;
+    precise vec2 qp = q0 - p0;
+    Seg2DCrossing c = seg2d_crossing(r, s, qp);
+    if (seg2d_crossing_certainly_crosses(c, a_ray)) {
+        h.kind = SEG2D_KIND_CROSS;
+        h.t = a_ray ? max(c.tn / c.d, 1.17549435e-38f) : clamp(c.tn / c.d, 1.17549435e-38f, 0.99999994f);
+        h.u = clamp(c.un / c.d, 1.17549435e-38f, 0.99999994f);
+        vec2 x = seg2d_point_at(p0, r, h.t);
+        h.x = x.x;
+        h.y = x.y;
+        h.t_end = h.t;
+        h.u_end = h.u;
+        h.x_end = h.x;
+        h.y_end = h.y;
+    } else if (!(c.d > c.err && seg2d_crossing_certainly_misses(c, a_ray))) {
+        h = seg2d_intersect_exact(p0, p1, q0, q1, a_ray);
+    }
+    return h;
+}
+#endif
+
+// Classifies A = [p0, p1] (when a_ray: the ray from p0 through p1, t >= 0)
+// against B = [q0, q1], in float or exact precision (the contract above).
+// Fills kind, t, u, x, y and the *_end fields; a and b are left 0 for the
+// caller. For kinds below SEG2D_KIND_FIRST_HIT every parameter is 0.
+Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray, bool exact)
+{
+    Hit2DRecord h;
+#if defined(SEG2D_HAS_EXACT_STAGE)
+    if (exact) {
+        h = seg2d_intersect_filtered(p0, p1, q0, q1, a_ray);
+    } else {
+        h = seg2d_intersect_float(p0, p1, q0, q1, a_ray);
+    }
+#else
+    h = seg2d_intersect_float(p0, p1, q0, q1, a_ray);
+#endif
+    return h;
+}
+
 bool seg2d_is_hit(uint kind)
 {
     return kind >= SEG2D_KIND_FIRST_HIT;
@@ -225,34 +392,23 @@ bool seg2d_is_closer(Hit2DRecord h, Hit2DRecord best)
            (!seg2d_is_hit(best.kind) || h.t < best.t || (h.t == best.t && h.b < best.b));
 }
 
-// The cross products of seed case 3 from the differences r = p1 - p0,
-// s = q1 - q0 and qp = q0 - p0, signs normalised so that d = |cross(r, s)|:
-// t = tn / d, u = un / d.
-struct Seg2DCrossing {
-    float d;
-    float tn;
-    float un;
-};
-
-Seg2DCrossing seg2d_crossing(vec2 r, vec2 s, vec2 qp)
+// The common case of seg2d_meets, branch-free: whether the pair certainly
+// meets, from its crossing alone. Float precision: the lines meet (d != 0)
+// inside both. Exact precision: certainly a cross (the filter). The pairs
+// this leaves undecided (seg2d_crossing_undecided) are decided by
+// seg2d_undecided_meets.
+bool seg2d_crossing_meets(Seg2DCrossing c, bool a_ray, bool exact)
 {
-    precise float d = seg2d_cross(r, s);
-    float sign_d = d < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
-    precise float tn = seg2d_cross(qp, s);
-    precise float un = seg2d_cross(qp, r);
-    Seg2DCrossing c;
-    c.d = d * sign_d;
-    c.tn = tn * sign_d;
-    c.un = un * sign_d;
-    return c;
+    return exact ? seg2d_crossing_certainly_crosses(c, a_ray) : c.d != 0.0f && seg2d_meet_inside(c.d, c.tn, c.un, a_ray);
 }
 
-// The common case of seg2d_meets, branch-free: whether the lines of A and B
-// (d != 0) meet inside both. False where d == 0; those pairs (parallel,
-// collinear, points) are decided by seg2d_parallel_meet.
-bool seg2d_crossing_meets(Seg2DCrossing c, bool a_ray)
+// Whether seg2d_crossing_meets leaves the pair undecided: float precision,
+// d == 0 (parallel, collinear, points); exact precision, the filter decides
+// neither a crossing nor a miss.
+bool seg2d_crossing_undecided(Seg2DCrossing c, bool a_ray, bool exact)
 {
-    return c.d != 0.0f && seg2d_meet_inside(c.d, c.tn, c.un, a_ray);
+    return exact ? !seg2d_crossing_certainly_crosses(c, a_ray) && !seg2d_crossing_certainly_misses(c, a_ray)
+                 : c.d == 0.0f;
 }
 
 // seg2d_is_hit(seg2d_intersect(...).kind) where d = cross(r, s) == 0
@@ -283,18 +439,42 @@ bool seg2d_parallel_meet(vec2 p0, vec2 r, float rr, vec2 q0, vec2 q1, vec2 s, fl
     return a_point ? (b_point ? points_meet : a_point_on_b) : (b_point ? b_point_on_a : collinear_meet);
 }
 
+// seg2d_is_hit(seg2d_intersect(...).kind) for a pair that
+// seg2d_crossing_meets leaves undecided (seg2d_crossing_undecided), from
+// r = p1 - p0, s = q1 - q0, qp = q0 - p0, rr = r.r and ss = s.s: float
+// precision, seg2d_parallel_meet; exact precision, the exact stage.
+bool seg2d_undecided_meets(vec2 p0, vec2 p1, vec2 r, float rr, vec2 q0, vec2 q1, vec2 s, float ss, vec2 qp,
+                           bool a_ray, bool exact)
+{
+    bool meets;
+#if defined(SEG2D_HAS_EXACT_STAGE)
+    if (exact) {
+        meets = seg2d_is_hit(seg2d_intersect_exact(p0, p1, q0, q1, a_ray).kind);
+    } else {
+        meets = seg2d_parallel_meet(p0, r, rr, q0, q1, s, ss, qp, a_ray);
+    }
+#else
+    meets = seg2d_parallel_meet(p0, r, rr, q0, q1, s, ss, qp, a_ray);
+#endif
+    return meets;
+}
+
 // seg2d_is_hit(seg2d_intersect(...).kind), for counting: the common case
-// (d != 0) decided without parameters or branches, the rest by
-// seg2d_parallel_meet.
-bool seg2d_meets(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
+// decided without parameters or branches (seg2d_crossing_meets), the rest by
+// seg2d_undecided_meets.
+bool seg2d_meets(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray, bool exact)
 {
     precise vec2 r = p1 - p0;
     precise vec2 s = q1 - q0;
     precise vec2 qp = q0 - p0;
-    if (seg2d_cross(r, s) == 0.0f) {
-        return seg2d_parallel_meet(p0, r, seg2d_dot(r, r), q0, q1, s, seg2d_dot(s, s), qp, a_ray);
+    Seg2DCrossing c = seg2d_crossing(r, s, qp);
+    bool meets;
+    if (seg2d_crossing_undecided(c, a_ray, exact)) {
+        meets = seg2d_undecided_meets(p0, p1, r, seg2d_dot(r, r), q0, q1, s, seg2d_dot(s, s), qp, a_ray, exact);
+    } else {
+        meets = seg2d_crossing_meets(c, a_ray, exact);
     }
-    return seg2d_crossing_meets(seg2d_crossing(r, s, qp), a_ray);
+    return meets;
 }
 
 #endif

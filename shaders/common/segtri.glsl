@@ -38,6 +38,11 @@
 #ifndef VKISECT_SEGTRI_GLSL
 #define VKISECT_SEGTRI_GLSL
 
+// The 3D decisions are float32 (exact 3D decisions are not built yet), so the
+// 3D kernels hold no 2D exact stage and need no shaderFloat64.
+#if !defined(__cplusplus) && !defined(SEG2D_PRECISION_FLOAT)
+#define SEG2D_PRECISION_FLOAT
+#endif
 #include "seg2d.glsl"
 #include "segtri_types.glsl"
 
@@ -275,7 +280,7 @@ SegTriSpan segtri_span_add(SegTriSpan span, float r, vec3 p)
 SegTriSpan segtri_span_add_edge(SegTriSpan span, vec3 p0, vec3 p1, vec3 qa, vec3 qb, uint k, bool ray)
 {
     Hit2DRecord e = seg2d_intersect(segtri_project(p0, k), segtri_project(p1, k), segtri_project(qa, k),
-                                    segtri_project(qb, k), ray);
+                                    segtri_project(qb, k), ray, false);
     if (seg2d_is_hit(e.kind)) {
         span = segtri_span_add(span, e.t, segtri_point_of(p0, p1, qa, qb, e.t, e.u));
         span = segtri_span_add(span, e.t_end, segtri_point_of(p0, p1, qa, qb, e.t_end, e.u_end));
@@ -359,7 +364,7 @@ Hit2DRecord segtri_segment_segment(vec3 p0, vec3 p1, vec3 qa, vec3 qb, bool ray)
         k = segtri_smallest_axis(dir);
     }
     Hit2DRecord h = seg2d_intersect(segtri_project(p0, k), segtri_project(p1, k), segtri_project(qa, k),
-                                    segtri_project(qb, k), ray);
+                                    segtri_project(qb, k), ray, false);
     if (!coplanar) {
         h.kind = SEG2D_KIND_DISJOINT;
     }

@@ -25,6 +25,7 @@ struct CommonOptions {
     bool validation = false;
     bool timing = false;
     std::string accel = "auto"; // seg2d, segtri: auto, on (a BVH), off (all pairs)
+    std::string precision = "exact"; // seg2d: exact, float (QueryOptions::precision)
 };
 
 inline const std::vector<std::string> seg2d_modes = {"hits", "closest", "count", "pairs"};
@@ -101,6 +102,12 @@ struct CliApp : CliValues {
                    "smaller b; A against itself: among every other row), count (hits per A row), pairs (kind of "
                    "every pair)");
         add_accel(*seg2d, seg2d_options, "B, or A against itself");
+        seg2d->add_option("--precision", seg2d_options.precision,
+                          "how kinds are decided: exact (equal to exact arithmetic on the input coordinates; the "
+                          "GPU backend needs shaderFloat64) or float (the float32 formulas alone, which misjudge "
+                          "touches and near-parallel pairs of non-integer input)")
+            ->check(CLI::IsMember({"exact", "float"}))
+            ->capture_default_str();
 
         segtri = app.add_subcommand("segtri", "3D segments (rows x0,y0,z0,x1,y1,z1) against a triangle mesh");
         segtri->add_option("SEGS", segments_path, "CSV of segments (or rays with --rays)")->required();

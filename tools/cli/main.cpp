@@ -1,7 +1,7 @@
 // vkisect: command-line front end.
 //
 //   vkisect seg2d A.csv [B.csv] [--rays] [--mode hits|closest|count|pairs] [--backend auto|gpu|cpu]
-//                 [--accel auto|on|off] [-o OUT.csv]
+//                 [--accel auto|on|off] [--precision exact|float] [-o OUT.csv]
 //   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend auto|gpu|cpu]
 //                  [--accel auto|on|off] [-o OUT.csv]
 //   vkisect demo [--3d] [--uniform N] [--mode ...] [--backend gpu|cpu|both] [-o OUT.csv]
@@ -228,10 +228,11 @@ struct Result {
 // seconds. With `stats`, the query fills it in.
 template <class QueryFn>
 double timed_query(std::string_view backend_name, QueryFn&& query, Accel accel = Accel::automatic,
-                   QueryStats* stats = nullptr)
+                   QueryStats* stats = nullptr, Precision precision = Precision::exact)
 {
     QueryOptions qo;
     qo.accel = accel;
+    qo.precision = precision;
     qo.stats = stats;
     qo.progress = terminal_progress(backend_name == "gpu" ? "vkisect gpu" : "vkisect cpu");
     auto t0 = std::chrono::steady_clock::now();
@@ -244,7 +245,13 @@ Accel accel_of(const std::string& option)
     return option == "on" ? Accel::bvh : (option == "off" ? Accel::all_pairs : Accel::automatic);
 }
 
-Result run_query(Seg2DBackend& backend, const Seg2DQuery& q, const std::string& mode, Accel accel = Accel::automatic)
+Precision precision_of(const std::string& option)
+{
+    return option == "float" ? Precision::float32 : Precision::exact;
+}
+
+Result run_query(Seg2DBackend& backend, const Seg2DQuery& q, const std::string& mode, Accel accel = Accel::automatic,
+                 Precision precision = Precision::exact)
 {
     Result r;
     r.seconds = timed_query(
@@ -260,7 +267,7 @@ Result run_query(Seg2DBackend& backend, const Seg2DQuery& q, const std::string& 
                 r.kinds = backend.pairs(q, qo);
             }
         },
-        accel, &r.stats);
+        accel, &r.stats, precision);
     return r;
 }
 
@@ -375,7 +382,7 @@ int cmd_seg2d(const std::string& a_path, const std::string& b_path, const Common
     check_pair_limit(q.pair_count(), options.mode);
     const CommonOptions o = with_backend(options, false, q.pair_count());
     Backends backends(o);
-    Result r = run_query(backends.seg2d(o.backend), q, o.mode, accel_of(o.accel));
+    Result r = run_query(backends.seg2d(o.backend), q, o.mode, accel_of(o.accel), precision_of(o.precision));
     if (o.timing) {
         std::fprintf(stderr, "vkisect: read: %zu + %zu segments in %.3f s\n", a.size(), b.size(), read_seconds);
         if (r.stats.build_seconds > 0) {

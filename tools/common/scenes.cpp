@@ -212,6 +212,94 @@ std::vector<Segment2D> adversarial_integer_segments(size_t n, uint64_t seed)
     return out;
 }
 
+std::vector<Segment2D> adversarial_float_segments(size_t n, uint64_t seed)
+{
+    Rng rng(seed);
+    std::vector<Segment2D> out;
+    out.reserve(n);
+    auto push = [&](float x0, float y0, float x1, float y1) {
+        if (out.size() < n) {
+            out.push_back({x0, y0, x1, y1});
+        }
+    };
+    // The line y = 0.5 x + 0.25 at x = m / 1024: every such point is exact.
+    auto on_line = [](int m) {
+        const float x = static_cast<float>(m) / 1024.0f;
+        return std::pair<float, float>{x, 0.5f * x + 0.25f};
+    };
+    const std::vector<Segment2D> lattice = adversarial_integer_segments(n, seed + 1);
+    size_t next_lattice = 0;
+    while (out.size() < n) {
+        switch (integer(rng, 0, 5)) {
+        case 0:
+        case 1: { // the integer set, mapped: near touches by a few ulps
+            for (int k = 0; k < 8 && next_lattice < lattice.size(); ++k, ++next_lattice) {
+                const Segment2D& s = lattice[next_lattice];
+                auto map = [](float v) { return 0.1f * v + 0.37f; };
+                push(map(s.x0), map(s.y0), map(s.x1), map(s.y1));
+            }
+            break;
+        }
+        case 2: { // a fan of near-parallel segments from one shared point
+            const float cx = uniform(rng, -2.0f, 2.0f);
+            const float cy = uniform(rng, -2.0f, 2.0f);
+            const float angle = uniform(rng, 0.0f, 6.2831853f);
+            const int spokes = integer(rng, 3, 7);
+            for (int k = 0; k < spokes; ++k) {
+                const double a = angle + k * std::ldexp(1.0, -20);
+                const float length = uniform(rng, 0.5f, 3.0f);
+                push(cx, cy, static_cast<float>(cx + length * std::cos(a)),
+                     static_cast<float>(cy + length * std::sin(a)));
+            }
+            // and one through the shared point from the other side
+            const float back = uniform(rng, 0.5f, 2.0f);
+            push(static_cast<float>(cx - back * std::cos(angle)), static_cast<float>(cy - back * std::sin(angle)), cx,
+                 cy);
+            break;
+        }
+        case 3: { // an exactly collinear chain: overlaps, end-to-end touches, gaps
+            int m = integer(rng, -2048, 2048);
+            const int members = integer(rng, 2, 5);
+            for (int k = 0; k < members; ++k) {
+                const int m0 = m + integer(rng, -300, 300);
+                const int m1 = m0 + integer(rng, -400, 400);
+                auto [x0, y0] = on_line(m0);
+                auto [x1, y1] = on_line(m1);
+                push(x0, y0, x1, y1);
+                m = m1; // the next one may start where this one ends
+            }
+            break;
+        }
+        case 4: { // points on the line, one ulp off it, and crossing segments through them
+            auto [x, y] = on_line(integer(rng, -2048, 2048));
+            switch (integer(rng, 0, 3)) {
+            case 0: push(x, y, x, y); break;
+            case 1: {
+                const float off = std::nextafter(y, integer(rng, 0, 1) ? 10.0f : -10.0f);
+                push(x, off, x, off);
+                break;
+            }
+            case 2: push(x, y, x + uniform(rng, -1.0f, 1.0f), y - uniform(rng, 0.2f, 1.0f)); break;
+            default: {
+                const float off = std::nextafter(y, 10.0f);
+                push(x, off, x + uniform(rng, -1.0f, 1.0f), off + uniform(rng, 0.2f, 1.0f));
+                break;
+            }
+            }
+            break;
+        }
+        default: { // a tiny segment (length about 1e-6) at a point of the line
+            auto [x, y] = on_line(integer(rng, -2048, 2048));
+            const float dx = uniform(rng, -1e-6f, 1e-6f);
+            const float dy = uniform(rng, -1e-6f, 1e-6f);
+            push(x - dx, y - dy, x + dx, y + dy);
+            break;
+        }
+        }
+    }
+    return out;
+}
+
 std::vector<Segment2D> default_scene()
 {
     std::vector<Segment2D> scene = uniform_segments(6000, 1);

@@ -31,6 +31,15 @@ std::vector<Segment2D> offset_segments(size_t n, uint64_t seed);
 // random lattice segments. Every cross product of two differences of such
 // coordinates is exact in float32.
 std::vector<Segment2D> adversarial_integer_segments(size_t n, uint64_t seed);
+// Float32 coordinates that are not integers, built so that float32 cross
+// products misjudge: the integer set above mapped by x -> 0.1 x + 0.37 (so
+// that its T-junctions, collinear families and points on segments become
+// near misses or near hits by a few ulps, with shared endpoints kept), fans
+// of near-parallel segments from one shared point (angles 2^-20 apart),
+// exactly collinear chains and points on y = 0.5 x + 0.25 at x = m / 1024,
+// points one ulp off those lines, and tiny segments near them. Decided by
+// exact arithmetic only.
+std::vector<Segment2D> adversarial_float_segments(size_t n, uint64_t seed);
 
 // The CLI's built-in default scene: a mix of the above.
 std::vector<Segment2D> default_scene();

@@ -119,10 +119,17 @@ public:
         queue_info.queueFamilyIndex = family_;
         queue_info.queueCount = 1;
         queue_info.pQueuePriorities = &priority;
+        // shaderFloat64 where the device has it: vkisect's exact 2D precision needs it.
+        VkPhysicalDeviceFeatures supported{};
+        vkGetPhysicalDeviceFeatures(physical_, &supported);
+        VkPhysicalDeviceFeatures enabled{};
+        enabled.shaderFloat64 = supported.shaderFloat64;
+        float64_ = enabled.shaderFloat64 == VK_TRUE;
         VkDeviceCreateInfo device_info{};
         device_info.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
         device_info.queueCreateInfoCount = 1;
         device_info.pQueueCreateInfos = &queue_info;
+        device_info.pEnabledFeatures = &enabled;
         check(vkCreateDevice(physical_, &device_info, nullptr, &device_), "vkCreateDevice");
         vkGetDeviceQueue(device_, family_, 0, &queue_);
         VkCommandPoolCreateInfo pool_info{};
@@ -183,6 +190,7 @@ public:
         b.get_instance_proc_addr = loader;
         b.pipeline_cache = cache_;      // vkisect's pipelines join the engine's cache
         b.queue_mutex = &queue_mutex_;  // the engine's submits from other threads take it too
+        b.shader_float64_enabled = float64_;
         return b;
     }
 
@@ -282,6 +290,7 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     VkPipelineCache cache_ = VK_NULL_HANDLE;
     std::mutex queue_mutex_;
+    bool float64_ = false; // shaderFloat64 enabled on device_
     mutable std::mutex message_mutex_;
     std::vector<std::string> messages_;
     std::deque<Buffer> buffers_; // stable references

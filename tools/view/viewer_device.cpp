@@ -119,8 +119,12 @@ ViewerDevice::ViewerDevice(const VulkanInstance& instance, VkSurfaceKHR surface,
     queue_info.queueFamilyIndex = family_;
     queue_info.queueCount = 1;
     queue_info.pQueuePriorities = &priority;
+    VkPhysicalDeviceFeatures supported{};
+    vkGetPhysicalDeviceFeatures(physical_, &supported);
     VkPhysicalDeviceFeatures enabled{};
     enabled.largePoints = VK_TRUE;
+    enabled.shaderFloat64 = supported.shaderFloat64; // vkisect's exact 2D precision
+    float64_ = enabled.shaderFloat64 == VK_TRUE;
     const char* swapchain_extension = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
     VkDeviceCreateInfo device_info{};
     device_info.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
@@ -159,6 +163,7 @@ vkisect::BorrowedVulkan ViewerDevice::lend()
     b.get_instance_proc_addr = vkGetInstanceProcAddr;
     b.pipeline_cache = cache_;
     b.queue_mutex = &queue_mutex_;
+    b.shader_float64_enabled = float64_;
     return b;
 }
 

@@ -71,6 +71,7 @@ private:
     VkPipelineCache cache_ = VK_NULL_HANDLE;
     VkFormat depth_format_ = VK_FORMAT_UNDEFINED;
     std::mutex queue_mutex_;
+    bool float64_ = false; // shaderFloat64 enabled on device_
 };
 
 } // namespace vkisect::view

@@ -93,6 +93,10 @@ struct BorrowedVulkan {
     const VkAllocationCallbacks* allocator = nullptr;
     // Optional: locked around each vkQueueSubmit vkisect makes on `queue`.
     std::mutex* queue_mutex = nullptr;
+    // Whether `device` was created with VkPhysicalDeviceFeatures::shaderFloat64
+    // enabled: 2D queries in exact precision (the default, query_options.hpp)
+    // need it, and are refused with ErrorCode::unsupported_feature without it.
+    bool shader_float64_enabled = false;
 };
 
 // The Vulkan instance, device and compute queue that queries run on: either
@@ -150,6 +154,9 @@ public:
     // Whether a Vulkan call on this context reported VK_ERROR_DEVICE_LOST (or
     // a fence wait failed twice); every query then throws Error(device_lost).
     bool device_lost() const;
+    // Whether the device has shaderFloat64 enabled, which 2D queries in exact
+    // precision need on the GPU backend (query_options.hpp).
+    bool has_float64() const;
     // Every validation message (warnings and errors) reported so far.
     std::vector<std::string> validation_messages() const;
 

@@ -21,6 +21,7 @@ enum class ErrorCode {
                           // the context stays usable
     device_lost,          // a Vulkan call returned VK_ERROR_DEVICE_LOST, or an earlier one did: the context
                           // refuses every later query with this code (Context::device_lost); make a new one
+    unsupported_feature,  // the query needs a device feature the context lacks (exact 2D precision: shaderFloat64)
 };
 
 std::string_view to_string(ErrorCode code);

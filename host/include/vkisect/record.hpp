@@ -93,6 +93,9 @@ struct Seg2DBuffers {
     ElementCount b_count;
     bool self = false;
     bool a_rays = false;
+    // How kinds are decided (query_options.hpp): exact needs the context's
+    // shaderFloat64 (ErrorCode::unsupported_feature when recording without it).
+    Precision precision = Precision::exact;
 };
 
 class SegTriScene;

@@ -1,0 +1,267 @@
+// Exact precision of the 2D queries (shaders/common/seg2d.glsl's contract)
+// against an exact oracle independent of vkisect's formulas (CGAL's exact
+// kernel, exact_oracle_2d.hpp), on float32 sets built to defeat float32
+// decisions (tools/common/scenes.hpp's adversarial_float_segments): every
+// kind right, parameters 0 or 1 exactly where the kind puts the point at an
+// end and strictly inside otherwise; float precision misjudges these sets
+// (they are adversarial). Then the GPU against the CPU in both precisions,
+// all pairs and through the broad phase, element by element.
+#include "exact_oracle_2d.hpp"
+#include "example_engine.hpp"
+#include "gpu_fixture.hpp"
+#include "scenes.hpp"
+#include "seg2d_sets.hpp"
+#include "test_support.hpp"
+
+#include <vkisect/vkisect.hpp>
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+
+namespace vkisect::test {
+namespace {
+
+std::vector<Set> adversarial_float_sets()
+{
+    std::vector<Set> sets;
+    sets.push_back({"adversarial float", tools::adversarial_float_segments(1200, 21), {}, false});
+    sets.push_back({"adversarial float A x B", tools::adversarial_float_segments(500, 22),
+                    tools::adversarial_float_segments(900, 23), false});
+    sets.push_back({"adversarial float rays x segments", tools::adversarial_float_segments(400, 24),
+                    tools::adversarial_float_segments(900, 25), true});
+    return sets;
+}
+
+QueryOptions with_precision(Precision precision, Accel accel = Accel::automatic)
+{
+    QueryOptions options;
+    options.precision = precision;
+    options.accel = accel;
+    return options;
+}
+
+// Calls f(i, j, a_i, b_j) for every pair of the query, in pairs() order.
+template <class Fn> void for_each_pair(const Set& set, Fn&& f)
+{
+    const std::vector<Segment2D>& b = set.b.empty() ? set.a : set.b;
+    for (size_t i = 0; i < set.a.size(); ++i) {
+        for (size_t j = set.b.empty() ? i + 1 : 0; j < b.size(); ++j) {
+            f(i, j, set.a[i], b[j]);
+        }
+    }
+}
+
+struct OracleKinds {
+    std::vector<OracleAnswer> answers; // pairs() order
+    size_t meeting = 0;
+};
+
+OracleKinds oracle_of(const Set& set)
+{
+    OracleKinds o;
+    for_each_pair(set, [&](size_t, size_t, const Segment2D& a, const Segment2D& b) {
+        o.answers.push_back(exact_oracle_2d(a, b, set.rays));
+        o.meeting += is_hit(o.answers.back().kind) ? 1 : 0;
+    });
+    return o;
+}
+
+// Pairs whose kind differs from the oracle's (the first few reported when `report`).
+size_t wrong_kinds(const Set& set, const OracleKinds& oracle, std::span<const Kind2D> kinds, bool report)
+{
+    EXPECT_EQ(kinds.size(), oracle.answers.size());
+    size_t wrong = 0;
+    size_t k = 0;
+    for_each_pair(set, [&](size_t i, size_t j, const Segment2D&, const Segment2D&) {
+        if (k < kinds.size() && kinds[k] != oracle.answers[k].kind) {
+            if (report && wrong < 10) {
+                ADD_FAILURE() << set.name << ": pair (" << i << ", " << j << ") is " << to_string(kinds[k])
+                              << ", exactly " << to_string(oracle.answers[k].kind);
+            }
+            ++wrong;
+        }
+        ++k;
+    });
+    return wrong;
+}
+
+TEST(Seg2DExact, KindsEqualTheExactOracleWhereFloatPrecisionMisjudges)
+{
+    auto cpu = make_cpu_seg2d();
+    for (const Set& set : adversarial_float_sets()) {
+        const Seg2DQuery q = query_of(set);
+        const OracleKinds oracle = oracle_of(set);
+        const std::vector<Kind2D> exact = cpu->pairs(q, with_precision(Precision::exact));
+        EXPECT_EQ(wrong_kinds(set, oracle, exact, true), 0u) << set.name;
+        // The set is adversarial: float32 decisions get some pairs wrong.
+        const std::vector<Kind2D> plain = cpu->pairs(q, with_precision(Precision::float32));
+        const size_t float_wrong = wrong_kinds(set, oracle, plain, false);
+        EXPECT_GT(float_wrong, 0u) << set.name << ": float precision gets every pair right; the set is too easy";
+        EXPECT_GT(oracle.meeting, set.a.size()) << set.name << ": too few pairs meet";
+        std::printf("%s: %zu pairs, %zu meet; wrong kinds: exact 0, float %zu\n", set.name, oracle.answers.size(),
+                    oracle.meeting, float_wrong);
+    }
+}
+
+// Every hit in exact precision: the oracle's kind, and parameters that agree
+// with it; the hits are exactly the oracle's meeting pairs, with either
+// broad phase.
+TEST(Seg2DExact, HitsAgreeWithTheirKinds)
+{
+    auto cpu = make_cpu_seg2d();
+    for (const Set& set : adversarial_float_sets()) {
+        const Seg2DQuery q = query_of(set);
+        const std::vector<Segment2D>& b_side = set.b.empty() ? set.a : set.b;
+        for (Accel accel : {Accel::all_pairs, Accel::bvh}) {
+            const std::vector<Hit2D> hits = cpu->hits(q, with_precision(Precision::exact, accel));
+            size_t meeting = 0;
+            size_t reported = 0;
+            for (const Hit2D& h : hits) {
+                const OracleAnswer o = exact_oracle_2d(set.a[h.a], b_side[h.b], set.rays);
+                meeting += 1;
+                std::string why;
+                if (h.kind != o.kind) {
+                    why = "kind " + std::string(to_string(h.kind)) + ", exactly " + std::string(to_string(o.kind));
+                } else if (h.kind == Kind2D::cross || h.kind == Kind2D::touch) {
+                    const bool t_ok = o.at_p0   ? h.t == 0.0f
+                                      : o.at_p1 ? h.t == 1.0f
+                                                : h.t > 0.0f && (set.rays || h.t < 1.0f);
+                    const bool u_ok = o.at_q0 ? h.u == 0.0f : o.at_q1 ? h.u == 1.0f : h.u > 0.0f && h.u < 1.0f;
+                    // A touch is at an input endpoint: its point is that endpoint, bit for bit.
+                    const bool point_ok =
+                        h.kind != Kind2D::touch || (o.point && *o.point == decltype(o.point)::value_type(h.x, h.y));
+                    if (!t_ok || !u_ok || !point_ok) {
+                        why = "parameters or point disagree with the exact " + std::string(to_string(o.kind)) +
+                              (o.at_p0 ? " at p0" : "") + (o.at_p1 ? " at p1" : "") + (o.at_q0 ? " at q0" : "") +
+                              (o.at_q1 ? " at q1" : "");
+                    }
+                }
+                if (!why.empty() && reported++ < 10) {
+                    ADD_FAILURE() << set.name << ": " << describe(h) << ": " << why;
+                }
+            }
+            EXPECT_EQ(reported, 0u) << set.name;
+            EXPECT_EQ(meeting, oracle_of(set).meeting) << set.name << ": hits of the query against the oracle's";
+        }
+    }
+}
+
+// The broad phase and all pairs, the CPU backend: the same records in exact
+// precision. (In float precision they may differ on these sets: float32 may
+// judge a pair to meet whose boxes are apart, say by one ulp, and only all
+// pairs tests it.)
+TEST(Seg2DExact, BroadPhaseEqualsAllPairs)
+{
+    auto cpu = make_cpu_seg2d();
+    for (const Set& set : adversarial_float_sets()) {
+        const Seg2DQuery q = query_of(set);
+        const QueryOptions all = with_precision(Precision::exact, Accel::all_pairs);
+        const QueryOptions bvh = with_precision(Precision::exact, Accel::bvh);
+        expect_same_hits(cpu->hits(q, bvh), cpu->hits(q, all), set.a, set.name);
+        expect_same_elements<uint32_t>(cpu->count(q, bvh), cpu->count(q, all), set.name);
+        expect_same_hits(cpu->closest(q, bvh), cpu->closest(q, all), set.a, set.name);
+    }
+}
+
+class Seg2DExactGpu : public GpuTest {};
+
+// Every (a, b) of `inner` is a pair of `outer`, with the same kind.
+void expect_pairs_within(const std::vector<Hit2D>& inner, const std::vector<Hit2D>& outer, const std::string& label)
+{
+    std::map<std::pair<uint32_t, uint32_t>, Kind2D> kinds;
+    for (const Hit2D& h : outer) {
+        kinds[{h.a, h.b}] = h.kind;
+    }
+    size_t missing = 0;
+    for (const Hit2D& h : inner) {
+        auto it = kinds.find({h.a, h.b});
+        if ((it == kinds.end() || it->second != h.kind) && missing++ < 10) {
+            ADD_FAILURE() << label << ": " << describe(h) << " not in the outer set";
+        }
+    }
+    EXPECT_LE(inner.size(), outer.size()) << label;
+}
+
+// Every query mode, all pairs and through the broad phase (by groups for
+// hits and counts of segments), in both precisions, against the CPU backend
+// in the same precision; also on the earlier test sets (their integer
+// lattice, where both precisions agree, and random float input).
+TEST_F(Seg2DExactGpu, EqualsTheCpuInBothPrecisions)
+{
+    ASSERT_TRUE(context().has_float64()) << "lavapipe has shaderFloat64; exact precision needs it";
+    auto gpu = make_gpu_seg2d(context());
+    auto cpu = make_cpu_seg2d();
+    std::vector<Set> sets = adversarial_float_sets();
+    for (Set& s : float_and_integer_sets()) {
+        sets.push_back(std::move(s));
+    }
+    for (const Set& set : sets) {
+        const Seg2DQuery q = query_of(set);
+        for (Precision p : {Precision::exact, Precision::float32}) {
+            const std::string label = std::string(set.name) + (p == Precision::exact ? ", exact" : ", float");
+            const QueryOptions all = with_precision(p, Accel::all_pairs);
+            expect_same_elements<Kind2D>(gpu->pairs(q, all), cpu->pairs(q, all), label.c_str());
+            for (Accel accel : {Accel::all_pairs, Accel::bvh}) {
+                const QueryOptions o = with_precision(p, accel);
+                const std::string l = label + (accel == Accel::bvh ? ", broad phase" : ", all pairs");
+                if (p == Precision::float32 && accel == Accel::bvh &&
+                    std::string(set.name).starts_with("adversarial")) {
+                    // Float32's false hits between boxes apart are found only
+                    // where the broad phase tests the pair: the GPU's groups
+                    // (padded boxes) test more pairs than the CPU's BVH, all
+                    // pairs every pair. Each is then within the next.
+                    expect_pairs_within(cpu->hits(q, o), gpu->hits(q, o), l + ": CPU broad phase within GPU's");
+                    expect_pairs_within(gpu->hits(q, o), cpu->hits(q, with_precision(p, Accel::all_pairs)),
+                                        l + ": GPU broad phase within all pairs");
+                    continue;
+                }
+                expect_same_hits(gpu->hits(q, o), cpu->hits(q, o), set.a, l.c_str());
+                expect_same_elements<uint32_t>(gpu->count(q, o), cpu->count(q, o), l.c_str());
+                expect_same_hits(gpu->closest(q, o), cpu->closest(q, o), set.a, l.c_str());
+            }
+        }
+    }
+}
+
+// A lent device whose engine did not enable shaderFloat64 (it says so in
+// BorrowedVulkan): exact precision is refused with a clear error, on the
+// host API and the Recorder alike; float precision answers.
+TEST(Seg2DExactLent, ExactPrecisionWithoutFloat64IsRefused)
+{
+    example::Engine engine(true);
+    BorrowedVulkan lent = engine.lend();
+    lent.shader_float64_enabled = false;
+    Context context(lent);
+    EXPECT_FALSE(context.has_float64());
+    const std::vector<Segment2D> a = tools::adversarial_float_segments(300, 30);
+    const Seg2DQuery q = Seg2DQuery::within(a);
+    auto gpu = make_gpu_seg2d(context);
+    for (Accel accel : {Accel::all_pairs, Accel::bvh}) {
+        try {
+            gpu->hits(q, with_precision(Precision::exact, accel));
+            ADD_FAILURE() << "exact precision ran without shaderFloat64";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ErrorCode::unsupported_feature);
+            EXPECT_NE(std::string(e.what()).find("seg2d hits: exact precision needs shaderFloat64"), std::string::npos)
+                << e.what();
+        }
+    }
+    auto cpu = make_cpu_seg2d();
+    expect_same_hits(gpu->hits(q, with_precision(Precision::float32)), cpu->hits(q, with_precision(Precision::float32)),
+                     a, "float precision on the lent device");
+    Recorder recorder(context);
+    Seg2DBuffers in; // refused before its buffers are looked at
+    try {
+        recorder.seg2d_count(VK_NULL_HANDLE, in, BufferSpan{});
+        ADD_FAILURE() << "the Recorder recorded exact precision without shaderFloat64";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::unsupported_feature) << e.what();
+    }
+    std::vector<std::string> messages = engine.messages();
+    EXPECT_TRUE(messages.empty()) << messages.front();
+}
+
+} // namespace
+} // namespace vkisect::test
