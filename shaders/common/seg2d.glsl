@@ -330,9 +330,11 @@ Hit2DRecord seg2d_intersect_float(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray
 }
 
 #if defined(SEG2D_HAS_EXACT_STAGE)
-// seg2d_intersect in exact precision: the filter decides a certain crossing,
-// and a certain miss where d is certainly not 0 (its kind is then disjoint);
-// the exact stage the rest.
+// seg2d_intersect in exact precision: the filter decides a certain crossing
+// and a certain miss; the exact stage the rest. A certain miss is disjoint
+// where d is certainly not 0, and where A or B is a point (off the other's
+// line); otherwise parallel if d is exactly 0 (then un or tn is not 0: the
+// lines are distinct), which one exact sign decides.
 Hit2DRecord seg2d_intersect_filtered(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
 {
     Hit2DRecord h = seg2d_no_hit();
@@ -351,7 +353,12 @@ Hit2DRecord seg2d_intersect_filtered(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_
         h.u_end = h.u;
         h.x_end = h.x;
         h.y_end = h.y;
-    } else if (!(c.d > c.err && seg2d_crossing_certainly_misses(c, a_ray))) {
+    } else if (seg2d_crossing_certainly_misses(c, a_ray)) {
+        bool point = seg2d_exact_point(p0) == seg2d_exact_point(p1) || seg2d_exact_point(q0) == seg2d_exact_point(q1);
+        if (!(c.d > c.err) && !point && seg2d_exact_sign(seg2d_exact_cross(p0, p1, q0, q1)) == 0) {
+            h.kind = SEG2D_KIND_PARALLEL;
+        }
+    } else {
         h = seg2d_intersect_exact(p0, p1, q0, q1, a_ray);
     }
     return h;

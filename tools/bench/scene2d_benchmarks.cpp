@@ -177,6 +177,28 @@ public:
                 add(row);
             }
         }
+        // Exact precision's cost: the float-precision queries beside the
+        // exact ones above (their hits may differ from the exact reference
+        // where float32 misjudges a pair).
+        {
+            QueryOptions o;
+            o.precision = Precision::float32;
+            std::vector<Hit2D> hits;
+            bool differs = false; // not a failure: float precision is not exact
+            Scene2DBenchRow cpu_row = row_of(name, "cpu, float precision");
+            cpu_row.query_seconds = seconds_of([&] { hits = cpu_->hits(query, o); });
+            cpu_row.results = hits.size();
+            cpu_row.agreement = compare_hits(hits, reference, differs);
+            add(cpu_row);
+            QueryStats stats;
+            o.stats = &stats;
+            Scene2DBenchRow row = row_of(name, "gpu, float precision");
+            row.query_seconds = seconds_of([&] { hits = gpu_->hits(query, o); });
+            row.device_seconds = stats.device_timed ? stats.device_seconds : -1;
+            row.results = hits.size();
+            row.agreement = compare_hits(hits, reference, differs);
+            add(row);
+        }
         const std::vector<SegmentPair> want = pairs_of(reference);
         reference = {};
 
@@ -259,6 +281,14 @@ public:
             row.results = closest.size();
             row.agreement = compare_closest(closest, reference, row.failed);
             add(row);
+            o.precision = Precision::float32;
+            bool differs = false; // not a failure: float precision is not exact
+            Scene2DBenchRow float_row = row_of(name, "gpu, float precision");
+            float_row.query_seconds = seconds_of([&] { closest = gpu_->closest(query, o); });
+            float_row.device_seconds = stats.device_timed ? stats.device_seconds : -1;
+            float_row.results = closest.size();
+            float_row.agreement = compare_closest(closest, reference, differs);
+            add(float_row);
         }
         if (cgal) {
             Scene2DBenchRow row = row_of(name, "cgal aabb");
