@@ -54,7 +54,7 @@ template <class Fn> void for_each_pair(const Set& set, Fn&& f)
 }
 
 struct OracleKinds {
-    std::vector<OracleAnswer> answers; // pairs() order
+    std::vector<tools::OracleAnswer> answers; // pairs() order
     size_t meeting = 0;
 };
 
@@ -62,7 +62,7 @@ OracleKinds oracle_of(const Set& set)
 {
     OracleKinds o;
     for_each_pair(set, [&](size_t, size_t, const Segment2D& a, const Segment2D& b) {
-        o.answers.push_back(exact_oracle_2d(a, b, set.rays));
+        o.answers.push_back(tools::exact_oracle_2d(a, b, set.rays));
         o.meeting += is_hit(o.answers.back().kind) ? 1 : 0;
     });
     return o;
@@ -119,7 +119,7 @@ TEST(Seg2DExact, HitsAgreeWithTheirKinds)
             size_t meeting = 0;
             size_t reported = 0;
             for (const Hit2D& h : hits) {
-                const OracleAnswer o = exact_oracle_2d(set.a[h.a], b_side[h.b], set.rays);
+                const tools::OracleAnswer o = tools::exact_oracle_2d(set.a[h.a], b_side[h.b], set.rays);
                 meeting += 1;
                 std::string why;
                 if (h.kind != o.kind) {

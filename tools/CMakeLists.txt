@@ -14,6 +14,14 @@ target_link_libraries(vkisect_cli PRIVATE vkisect_tools_common CLI11::CLI11 vkis
 add_executable(vkisect_accuracy accuracy/main.cpp)
 set_target_properties(vkisect_accuracy PROPERTIES OUTPUT_NAME vkisect-accuracy RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(vkisect_accuracy PRIVATE vkisect_tools_common CLI11::CLI11 vkisect_build_flags)
+# Its 2D oracle (--2d) is CGAL's exact kernel (libcgal-dev, which
+# tools/setup.sh installs); without CGAL, --2d reports that it was left out.
+find_package(CGAL CONFIG QUIET)
+if(CGAL_FOUND)
+  target_sources(vkisect_accuracy PRIVATE accuracy/accuracy_2d.cpp)
+  target_compile_definitions(vkisect_accuracy PRIVATE VKISECT_ACCURACY_2D)
+  target_link_libraries(vkisect_accuracy PRIVATE CGAL::CGAL)
+endif()
 
 foreach(example hello_seg2d hello_segtri first_query engine)
   add_executable(${example} examples/${example}.cpp)

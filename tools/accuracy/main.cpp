@@ -3,6 +3,7 @@
 // disagrees with the exact integer oracle (tools/common/exact_segtri.hpp).
 //
 //   vkisect-accuracy [--backend gpu|cpu|both] [--cells N] [--segments N] [--seed S] [--device NAME] [--validation]
+//   vkisect-accuracy --2d [--backend gpu|cpu|both] [--seed S] [--device NAME] [--validation]
 //
 // A. The adversarial lattice scene, as segments and as rays: the pairs whose
 //    float kind or feature differs from the exact one, by category, and the
@@ -10,10 +11,13 @@
 // B. The closed lattice cube and segments aimed exactly at its vertices and
 //    edge points: the segments that find no triangle (leaks), the pairs that
 //    differ from the oracle, by target class.
+// --2d instead: the 2D kinds of both precisions against CGAL's exact kernel
+//    (accuracy_2d.cpp; exit status 1 if exact precision gets a pair wrong).
 //
 // Prints a plain text report on stdout, progress on stderr. Exit status 0 on
 // success, 1 on an error (or if the oracle finds an aimed segment that meets
 // no triangle), CLI11's non-zero code on bad usage.
+#include "accuracy_2d.hpp"
 #include "command_line.hpp"
 #include "exact_segtri.hpp"
 #include "scenes3d.hpp"
@@ -45,6 +49,7 @@ struct Options {
     uint64_t seed = 1;
     std::string device;
     bool validation = false;
+    bool two_d = false;
 };
 
 // Memory per pair: 8 bytes for the oracle's answer, 8 per backend (kind and feature).
@@ -549,8 +554,38 @@ int closed_mesh(Backends& backends, const Options& o)
     return 0;
 }
 
+int run_2d(const Options& o, const std::string& command)
+{
+    std::printf("vkisect-accuracy: 2D segment x segment kinds, exact and float precision, against an exact kernel\n");
+    std::printf("command: %s\n", command.c_str());
+    std::unique_ptr<Context> context;
+    if (o.backend != "cpu") {
+        ContextOptions options;
+        if (!o.device.empty()) {
+            options.device_name = o.device;
+        }
+        if (o.validation) {
+            options.validation = true;
+        }
+        context = std::make_unique<Context>(options);
+        std::printf("gpu: %s [%s]\n", context->device().name.c_str(), to_string(context->device().type));
+    }
+    if (o.backend != "gpu") {
+        std::printf("cpu: C++ reference, %u threads\n", std::max(1u, std::thread::hardware_concurrency()));
+    }
+#if defined(VKISECT_ACCURACY_2D)
+    return vkisect::tools::accuracy::run_2d(context.get(), o.backend != "gpu", o.seed);
+#else
+    std::fprintf(stderr, "vkisect-accuracy: --2d needs CGAL (Debian: libcgal-dev), which this build did not find\n");
+    return 1;
+#endif
+}
+
 int run(const Options& o, const std::string& command)
 {
+    if (o.two_d) {
+        return run_2d(o, command);
+    }
     std::printf("vkisect-accuracy: float segment x triangle (parametric plane coordinates) against the exact oracle\n");
     std::printf("command: %s\n", command.c_str());
     std::printf("options: --backend %s --cells %d --segments %zu --seed %llu%s%s%s\n", o.backend.c_str(), o.cells,
@@ -591,6 +626,7 @@ int main(int argc, char** argv)
     app.add_option("--device", o.device,
                    "Vulkan device name substring (default: $VKISECT_DEVICE, then the best GPU, then lavapipe)");
     app.add_flag("--validation", o.validation, "enable VK_LAYER_KHRONOS_validation (also VKISECT_VALIDATION=1)");
+    app.add_flag("--2d", o.two_d, "instead: the 2D kinds of both precisions against CGAL's exact kernel");
 
     if (std::optional<int> status = vkisect::tools::parse_command_line(app, argc, argv)) {
         return *status;

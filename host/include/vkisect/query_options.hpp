@@ -35,7 +35,8 @@ struct QueryStats {
 // How a query finds its candidate pairs (the broad phase): SegTriBackend's
 // hits, closest, any and count; Seg2DBackend's hits, count and closest;
 // pairs() always tests every pair. The results are the same with each,
-// record for record.
+// record for record (2D in float precision: where float32 judges two
+// segments to meet whose boxes are apart, only all pairs reports them).
 enum class Accel : uint32_t {
     automatic = 0, // a BVH where it is measured to be faster (vkisect::bvh_pays_off, scene.hpp;
                    // vkisect::seg2d_broad_phase_pays_off, seg2d.hpp)

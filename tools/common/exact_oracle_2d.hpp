@@ -1,4 +1,4 @@
-// An exact 2D oracle, independent of vkisect's formulas: CGAL's exact
+// An exact 2D oracle (header-only, needs CGAL), independent of vkisect's formulas: CGAL's exact
 // kernel (Epeck: exact predicates and constructions) intersects the pair as
 // given, in float32 coordinates read exactly, and its result is mapped to
 // vkisect's kinds (shaders/common/seg2d_types.glsl):
@@ -18,7 +18,7 @@
 
 #include <optional>
 
-namespace vkisect::test {
+namespace vkisect::tools {
 
 struct OracleAnswer {
     Kind2D kind = Kind2D::disjoint;
@@ -81,4 +81,4 @@ inline OracleAnswer exact_oracle_2d(const Segment2D& a, const Segment2D& b, bool
     return answer;
 }
 
-} // namespace vkisect::test
+} // namespace vkisect::tools
