@@ -112,6 +112,9 @@ set_tests_properties(hello_segtri PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
 # ACCURACY.md); it fails if the oracle finds an aimed segment missing the mesh.
 add_test(NAME accuracy_smoke COMMAND vkisect_accuracy --cells 3 --segments 500)
 set_tests_properties(accuracy_smoke PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}")
+# --2d exits 1 if exact precision gets any pair wrong against CGAL's exact kernel.
+add_test(NAME accuracy_2d COMMAND vkisect_accuracy --2d)
+set_tests_properties(accuracy_2d PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}")
 
 # vkisect as a consumer gets it (tests/consumer): from this build installed
 # into a fresh prefix with find_package(vkisect), and via add_subdirectory of
@@ -198,6 +201,7 @@ vkisect_exit_test(usage_cli_seg2d_extra_argument vkisect_cli 2 "not expected: c.
 vkisect_exit_test(usage_cli_seg2d_bad_mode vkisect_cli 2 "--mode: any not in" seg2d a.csv --mode any)
 vkisect_exit_test(usage_cli_seg2d_bad_accel vkisect_cli 2 "--accel: sometimes not in" seg2d a.csv --accel sometimes)
 vkisect_exit_test(usage_cli_seg2d_bad_backend vkisect_cli 2 "--backend: both not in" seg2d a.csv --backend both)
+vkisect_exit_test(usage_cli_seg2d_bad_precision vkisect_cli 2 "--precision: half not in" seg2d a.csv --precision half)
 vkisect_exit_test(usage_cli_seg2d_unknown_option vkisect_cli 2 "not expected: --bogus" seg2d a.csv --bogus)
 vkisect_exit_test(usage_cli_segtri_no_file vkisect_cli 2 "SEGS is required" segtri)
 vkisect_exit_test(usage_cli_segtri_no_mesh vkisect_cli 2 "MESH is required" segtri segs.csv)
@@ -228,6 +232,7 @@ vkisect_exit_test(usage_bench_bad_filter vkisect_bench 2 "--filter '\\(' is not 
 vkisect_exit_test(usage_accuracy_unknown_argument vkisect_accuracy 2 "not expected: frob" frob)
 vkisect_exit_test(usage_accuracy_unknown_option vkisect_accuracy 2 "not expected: --bogus" --bogus)
 vkisect_exit_test(usage_accuracy_bad_backend vkisect_accuracy 2 "--backend: bogus not in" --backend bogus)
+vkisect_exit_test(usage_accuracy_2d_bad_backend vkisect_accuracy 2 "--backend: bogus not in" --2d --backend bogus)
 vkisect_exit_test(usage_accuracy_bad_cells vkisect_accuracy 2 "--cells: Value 0 not in range" --cells 0)
 
 if(TARGET vkisect_view)

@@ -132,6 +132,32 @@ TEST_F(Cli, Seg2DAccelChoicesWriteTheSameOutput)
     }
 }
 
+// --precision: exact is the default, the same output on both backends; float
+// precision answers differently on float input built to defeat it.
+TEST_F(Cli, Seg2DPrecisionExactByDefaultFloatOnRequest)
+{
+    std::ostringstream csv;
+    csv.precision(9); // float32 round trip
+    for (const vkisect::Segment2D& x : vkisect::tools::adversarial_float_segments(800, 40)) {
+        csv << x.x0 << ',' << x.y0 << ',' << x.x1 << ',' << x.y1 << '\n';
+    }
+    const std::string segs = file("adversarial.csv", csv.str());
+    for (const char* mode : {"hits", "count"}) {
+        SCOPED_TRACE(mode);
+        const Outcome exact = run("seg2d " + segs + " --mode " + mode + " --backend cpu --precision exact");
+        ASSERT_EQ(exact.status, 0) << exact.err;
+        for (const char* backend : {"gpu", "cpu"}) {
+            const Outcome by_default = run("seg2d " + segs + " --mode " + mode + " --backend " + backend);
+            EXPECT_EQ(by_default.status, 0) << by_default.err;
+            EXPECT_TRUE(by_default.out == exact.out) << backend << ": the default is not exact precision";
+            const Outcome plain = run("seg2d " + segs + " --mode " + mode + " --backend " + backend +
+                                      " --precision float");
+            EXPECT_EQ(plain.status, 0) << plain.err;
+            EXPECT_FALSE(plain.out == exact.out) << backend << ": float precision answered exactly on this set";
+        }
+    }
+}
+
 // --backend auto (the default of seg2d and segtri): --timing names the
 // backend it chose and why; the output is that backend's, byte for byte;
 // on a CPU device (lavapipe) small queries go to the CPU backend, and a

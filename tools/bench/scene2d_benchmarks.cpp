@@ -132,11 +132,14 @@ public:
     {
         const std::vector<Segment2D> few = tools::fixed_length_segments(2000, 9, 0.05f);
         const std::vector<Segment2D> rays = tools::uniform_rays(200, 10);
-        for (Accel accel : {Accel::bvh, Accel::all_pairs}) {
-            QueryOptions o;
-            o.accel = accel;
-            gpu_->hits(Seg2DQuery::within(few), o);
-            gpu_->closest(Seg2DQuery::between(rays, few, true), o);
+        for (Precision precision : {Precision::exact, Precision::float32}) {
+            for (Accel accel : {Accel::bvh, Accel::all_pairs}) {
+                QueryOptions o;
+                o.accel = accel;
+                o.precision = precision;
+                gpu_->hits(Seg2DQuery::within(few), o);
+                gpu_->closest(Seg2DQuery::between(rays, few, true), o);
+            }
         }
     }
 
@@ -190,6 +193,9 @@ public:
             cpu_row.results = hits.size();
             cpu_row.agreement = compare_hits(hits, reference, differs);
             add(cpu_row);
+            // A second query, as the exact "gpu" row is (the first of a
+            // size pays for allocations the second reuses).
+            hits = gpu_->hits(query, o);
             QueryStats stats;
             o.stats = &stats;
             Scene2DBenchRow row = row_of(name, "gpu, float precision");
