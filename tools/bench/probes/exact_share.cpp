@@ -32,9 +32,9 @@ namespace shared = vkisect::shared;
 
 struct Share {
     uint64_t pairs = 0;
-    uint64_t undecided = 0;    // by the count and hits kernels' first pass
-    uint64_t exact_stage = 0;  // by seg2d_intersect's filter
-    uint64_t one_sign = 0;     // seg2d_intersect's misses that need d's exact sign only
+    uint64_t undecided = 0;   // by the count and hits kernels' first pass
+    uint64_t exact_stage = 0; // by seg2d_intersect's filter
+    uint64_t one_sign = 0;    // seg2d_intersect's misses that need d's exact sign only
 };
 
 void test_pair(const Segment2D& a, const Segment2D& b, bool ray, Share& share)
@@ -45,7 +45,8 @@ void test_pair(const Segment2D& a, const Segment2D& b, bool ray, Share& share)
     share.undecided += shared::seg2d_crossing_undecided(c, ray, true) ? 1 : 0;
     // seg2d_intersect_filtered: the whole exact stage, or (a certain miss
     // of uncertain d between two segments of positive length) one exact sign.
-    const bool decided = shared::seg2d_crossing_certainly_crosses(c, ray) || shared::seg2d_crossing_certainly_misses(c, ray);
+    const bool decided =
+        shared::seg2d_crossing_certainly_crosses(c, ray) || shared::seg2d_crossing_certainly_misses(c, ray);
     const bool point = (a.x0 == a.x1 && a.y0 == a.y1) || (b.x0 == b.x1 && b.y0 == b.y1);
     share.exact_stage += decided ? 0 : 1;
     share.one_sign += decided && !(c.d > c.err) && !point ? 1 : 0;
