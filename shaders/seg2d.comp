@@ -144,9 +144,9 @@ void main()
 #endif
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEG2D_WORKGROUP_SIZE;
-        // Elements past the end are NaN: they meet nothing (exact precision
-        // finds them undecided; their results are never written, whatever a
-        // device makes of NaN).
+        // Elements past the end are NaN: no pair of theirs certainly meets,
+        // pass 2 skips them, and their results are never written, whatever a
+        // device makes of NaN.
         vec4 a = vec4(uintBitsToFloat(0x7fc00000u));
         if (i < a_end) {
             a = seg_a[i];
@@ -175,6 +175,9 @@ void main()
 
     bool any_undecided = false;
     [[unroll]] for (uint k = 0u; k < K; ++k) {
+        // Not the elements past the end (NaN: exact precision finds their
+        // every pair undecided, and pass 2 would test them for nothing).
+        undecided_seen[k] = undecided_seen[k] && first + k * SEG2D_WORKGROUP_SIZE < a_end;
         any_undecided = any_undecided || undecided_seen[k];
 #if defined(SEG2D_MODE_FILL)
         out_index[k] = out_start[k];

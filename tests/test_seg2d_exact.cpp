@@ -17,7 +17,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <map>
+#include <set>
 #include <string>
 
 namespace vkisect::test {
@@ -143,8 +146,64 @@ TEST(Seg2DExact, HitsAgreeWithTheirKinds)
                 }
             }
             EXPECT_EQ(reported, 0u) << set.name;
+            std::set<std::pair<uint32_t, uint32_t>> distinct;
+            for (const Hit2D& h : hits) {
+                distinct.insert({h.a, h.b});
+            }
+            EXPECT_EQ(distinct.size(), hits.size()) << set.name << ": a pair reported twice";
             EXPECT_EQ(meeting, oracle_of(set).meeting) << set.name << ": hits of the query against the oracle's";
         }
+    }
+}
+
+// The adversarial sets scaled by powers of two from 2^-140 (subnormal
+// coordinates: the filter's absolute term, the exact stage's subnormal
+// rebuild) to 2^120 (products that overflow float32: the exact stage), and
+// A and B 2^120 apart in scale: exact precision still equals the oracle,
+// and the GPU (lavapipe, which may flush subnormals) gives the CPU's kinds.
+std::vector<Set> extreme_scale_sets()
+{
+    auto scaled = [](std::vector<Segment2D> set, int exponent) {
+        for (Segment2D& s : set) {
+            s = {std::ldexp(s.x0, exponent), std::ldexp(s.y0, exponent), std::ldexp(s.x1, exponent),
+                 std::ldexp(s.y1, exponent)};
+        }
+        return set;
+    };
+    std::vector<Set> sets;
+    for (int exponent : {-140, -130, -100, 60, 100, 120}) {
+        static std::vector<std::string> names;
+        names.push_back("adversarial float x 2^" + std::to_string(exponent));
+        sets.push_back(
+            {names.back().c_str(), scaled(tools::adversarial_float_segments(300, 50 + exponent), exponent), {}, false});
+    }
+    // Three scales in one query: 1, 2^-40 and 2^40.
+    static std::vector<Segment2D> mixed;
+    for (int exponent : {0, -40, 40}) {
+        for (const Segment2D& s : scaled(tools::adversarial_float_segments(150, 60 + exponent), exponent)) {
+            mixed.push_back(s);
+        }
+    }
+    sets.push_back({"scales 1, 2^-40 and 2^40", mixed, {}, false});
+    sets.push_back({"rays 2^-120 x 2^-120", scaled(tools::adversarial_float_segments(200, 62), -120),
+                    scaled(tools::adversarial_float_segments(300, 63), -120), true});
+    return sets;
+}
+
+TEST(Seg2DExact, ExtremeScalesEqualTheExactOracle)
+{
+    auto cpu = make_cpu_seg2d();
+    for (const Set& set : extreme_scale_sets()) {
+        const OracleKinds oracle = oracle_of(set);
+        const Seg2DQuery q = query_of(set);
+        EXPECT_EQ(wrong_kinds(set, oracle, cpu->pairs(q, with_precision(Precision::exact)), true), 0u) << set.name;
+        EXPECT_GT(oracle.meeting, 0u) << set.name;
+        // The broad phase (box walks and slab tests at these scales) finds them all.
+        const QueryOptions all = with_precision(Precision::exact, Accel::all_pairs);
+        const QueryOptions bvh = with_precision(Precision::exact, Accel::bvh);
+        expect_same_hits(cpu->hits(q, bvh), cpu->hits(q, all), set.a, set.name);
+        expect_same_elements<uint32_t>(cpu->count(q, bvh), cpu->count(q, all), set.name);
+        expect_same_hits(cpu->closest(q, bvh), cpu->closest(q, all), set.a, set.name);
     }
 }
 
@@ -190,7 +249,9 @@ void expect_pairs_within(const std::vector<Hit2D>& inner, const std::vector<Hit2
 // lattice, where both precisions agree, and random float input).
 TEST_F(Seg2DExactGpu, EqualsTheCpuInBothPrecisions)
 {
-    ASSERT_TRUE(context().has_float64()) << "lavapipe has shaderFloat64; exact precision needs it";
+    if (!context().has_float64()) {
+        GTEST_SKIP() << context().device().name << " lacks shaderFloat64 (lavapipe, which CI runs, has it)";
+    }
     auto gpu = make_gpu_seg2d(context());
     auto cpu = make_cpu_seg2d();
     std::vector<Set> sets = adversarial_float_sets();
@@ -222,6 +283,33 @@ TEST_F(Seg2DExactGpu, EqualsTheCpuInBothPrecisions)
                 expect_same_hits(gpu->closest(q, o), cpu->closest(q, o), set.a, l.c_str());
             }
         }
+    }
+}
+
+TEST_F(Seg2DExactGpu, ExtremeScalesGiveTheCpuKinds)
+{
+    if (!context().has_float64()) {
+        GTEST_SKIP() << context().device().name << " lacks shaderFloat64 (lavapipe, which CI runs, has it)";
+    }
+    auto gpu = make_gpu_seg2d(context());
+    auto cpu = make_cpu_seg2d();
+    for (const Set& set : extreme_scale_sets()) {
+        const Seg2DQuery q = query_of(set);
+        const QueryOptions o = with_precision(Precision::exact, Accel::all_pairs);
+        expect_same_elements<Kind2D>(gpu->pairs(q, o), cpu->pairs(q, o), set.name);
+        // Hits and closest: the same pairs and kinds (parameters may differ
+        // where the device flushes subnormals).
+        for (Accel accel : {Accel::all_pairs, Accel::bvh})
+            for (bool closest : {false, true}) {
+                const QueryOptions h = with_precision(Precision::exact, accel);
+                std::vector<Hit2D> got = closest ? gpu->closest(q, h) : gpu->hits(q, h);
+                std::vector<Hit2D> want = closest ? cpu->closest(q, h) : cpu->hits(q, h);
+                ASSERT_EQ(got.size(), want.size()) << set.name;
+                for (size_t k = 0; k < got.size(); ++k) {
+                    EXPECT_TRUE(got[k].a == want[k].a && got[k].b == want[k].b && got[k].kind == want[k].kind)
+                        << set.name << ": " << describe(got[k]) << " against " << describe(want[k]);
+                }
+            }
     }
 }
 

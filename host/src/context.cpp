@@ -95,6 +95,9 @@ std::vector<Candidate> enumerate(detail::VulkanFunctions& vk, VkInstance instanc
         c.info.api_version = props.apiVersion;
         c.info.driver_version = props.driverVersion;
         c.info.usable = compute_family != UINT32_MAX && props.apiVersion >= VK_API_VERSION_1_1;
+        VkPhysicalDeviceFeatures features{};
+        vk.vkGetPhysicalDeviceFeatures(handle, &features);
+        c.info.shader_float64 = features.shaderFloat64 == VK_TRUE;
         candidates.push_back(std::move(c));
     }
 
@@ -385,6 +388,7 @@ Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>()
     VK_CHECK(m.vk.vkCreateDevice(m.physical_device, &device_info, nullptr, &device));
     m.device = device;
     m.float64 = enabled.shaderFloat64 == VK_TRUE;
+    m.info.shader_float64 = m.float64;
     m.vk.load_device(m.device);
     m.vk.vkGetDeviceQueue(m.device, m.queue_family, 0, &m.queue);
 
@@ -414,7 +418,6 @@ Context::Context(const BorrowedVulkan& b) : impl_(std::make_unique<Impl>())
     m.pipeline_cache = b.pipeline_cache;
     m.allocator = b.allocator;
     m.queue_mutex = b.queue_mutex;
-    m.float64 = b.shader_float64_enabled;
     m.vk.load_global(b.get_instance_proc_addr);
     m.vk.load_instance(m.instance, b.get_device_proc_addr);
     read_device_properties(m);
@@ -442,6 +445,11 @@ Context::Context(const BorrowedVulkan& b) : impl_(std::make_unique<Impl>())
     m.info.driver_version = m.properties.driverVersion;
     m.info.usable = true;
     m.info.chosen = true;
+    // The engine's word, where the device has the feature at all.
+    VkPhysicalDeviceFeatures features{};
+    m.vk.vkGetPhysicalDeviceFeatures(m.physical_device, &features);
+    m.info.shader_float64 = features.shaderFloat64 == VK_TRUE;
+    m.float64 = b.shader_float64_enabled && m.info.shader_float64;
     m.vk.load_device(m.device);
     create_own_objects(m);
 }

@@ -23,11 +23,15 @@
 
 // One axis of the slab test: the parameter interval of the segment's line
 // inside [lo, hi] on this axis. A zero direction component: everything if
-// the coordinate lies in the slab, an empty interval otherwise.
+// the coordinate lies in the slab, an empty interval otherwise. A component
+// below 2^-126 in magnitude, whose inverse may overflow (and 0 * inf is
+// NaN): everything if the slab lies on the side the segment moves to (or
+// holds its origin), empty otherwise, which keeps every box the exact
+// segment may enter.
 vec2 bvh_axis_interval(float lo, float hi, float p, float d, float inv)
 {
-    if (d == 0.0f) {
-        bool in_slab = lo <= p && p <= hi;
+    if (abs(d) < 1.17549435e-38f) {
+        bool in_slab = (d > 0.0f || lo <= p) && (d < 0.0f || p <= hi);
         return in_slab ? vec2(-BVH_FAR, BVH_FAR) : vec2(BVH_FAR, -BVH_FAR);
     }
     float t0 = (lo - p) * inv;

@@ -127,13 +127,17 @@ Seg2DCrossing seg2d_crossing(vec2 r, vec2 s, vec2 qp)
     precise float u_left = qp.x * r.y;
     precise float u_right = qp.y * r.x;
     precise float un = u_left - u_right;
-    float magnitude = (abs(d_left) + abs(d_right)) + (abs(t_left) + abs(t_right)) + (abs(u_left) + abs(u_right));
-    float lengths = (abs(r.x) + abs(r.y)) + (abs(s.x) + abs(s.y)) + (abs(qp.x) + abs(qp.y));
+    // precise: the count and hits kernels decide a pair twice (their two
+    // passes), and both must see the same bound.
+    precise float magnitude =
+        (abs(d_left) + abs(d_right)) + (abs(t_left) + abs(t_right)) + (abs(u_left) + abs(u_right));
+    precise float lengths = (abs(r.x) + abs(r.y)) + (abs(s.x) + abs(s.y)) + (abs(qp.x) + abs(qp.y));
+    precise float err = magnitude * SEG2D_FILTER_RELATIVE + (1.0f + lengths) * SEG2D_FILTER_ABSOLUTE;
     Seg2DCrossing c;
     c.d = d * sign_d;
     c.tn = tn * sign_d;
     c.un = un * sign_d;
-    c.err = magnitude * SEG2D_FILTER_RELATIVE + (1.0f + lengths) * SEG2D_FILTER_ABSOLUTE;
+    c.err = err;
     return c;
 }
 

@@ -142,13 +142,30 @@ double seg2d_exact_key(dvec2 X, dvec2 A0, dvec2 A1)
     return increasing ? c : -c;
 }
 
-// n / d rounded to float, strictly inside (0, 1) (a ray: (0, inf)): the
+// n / d rounded to float, strictly inside (0, 1) (a ray: (0, FLT_MAX]): the
 // parameter of a point that the exact signs put strictly between the ends.
 float seg2d_exact_open_ratio(double n, double d, bool unbounded)
 {
-    float q = float(n / d);
-    q = max(q, 1.17549435e-38f);
-    return unbounded ? q : min(q, 0.99999994f);
+    double q = n / d;
+    q = max(q, 1.17549435e-38);
+    q = min(q, unbounded ? 3.4028234663852886e38 : 0.99999994039535522);
+    return float(q);
+}
+
+double seg2d_exact_dot(dvec2 v, dvec2 w)
+{
+    return v.x * w.x + v.y * w.y;
+}
+
+// The parameter of point X on the line of A0 -> A1 (A0 != A1), X on it:
+// exactly 0 at A0 and 1 at A1, strictly inside otherwise (unbounded: a ray
+// from A0, any positive value). In double from the exact points (no float
+// overflow or underflow).
+float seg2d_exact_parameter(dvec2 X, dvec2 A0, dvec2 A1, bool unbounded)
+{
+    dvec2 a = A1 - A0;
+    float t = seg2d_exact_open_ratio(seg2d_exact_dot(X - A0, a), seg2d_exact_dot(a, a), unbounded);
+    return X == A0 ? 0.0f : (X == A1 ? 1.0f : t);
 }
 
 // seg2d_intersect with every decision exact (seed cases in the same order).
@@ -162,9 +179,6 @@ float seg2d_exact_open_ratio(double n, double d, bool unbounded)
 Hit2DRecord seg2d_intersect_exact(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
 {
     Hit2DRecord h = seg2d_no_hit();
-    precise vec2 r = p1 - p0;
-    precise vec2 s = q1 - q0;
-    precise vec2 qp = q0 - p0;
     double d = seg2d_exact_cross(p0, p1, q0, q1);
     double tn = seg2d_exact_cross(p0, q0, q0, q1);
     int sd = seg2d_exact_sign(d);
@@ -191,7 +205,9 @@ Hit2DRecord seg2d_intersect_exact(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray
             h.kind = (a_end || at_q0 || at_q1) ? SEG2D_KIND_TOUCH : SEG2D_KIND_CROSS;
             h.t = at_p0 ? 0.0f : (at_p1 ? 1.0f : seg2d_exact_open_ratio(tn, d, a_ray));
             h.u = at_q0 ? 0.0f : (at_q1 ? 1.0f : seg2d_exact_open_ratio(un, d, false));
-            vec2 x = seg2d_point_at(p0, r, h.t);
+            // The point from B's side: u is in (0, 1) where a ray's t may be huge.
+            precise vec2 s = q1 - q0;
+            vec2 x = seg2d_point_at(q0, s, h.u);
             x = at_p0 ? p0 : (at_p1 ? p1 : x);
             x = at_q0 ? q0 : (at_q1 ? q1 : x);
             h.x = x.x;
@@ -213,8 +229,7 @@ Hit2DRecord seg2d_intersect_exact(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray
                 h.kind = SEG2D_KIND_DISJOINT;
             } else if (seg2d_exact_key(Q0, Q0, Q1) <= k && k <= seg2d_exact_key(Q1, Q0, Q1)) {
                 h.kind = SEG2D_KIND_TOUCH;
-                precise float f = -seg2d_dot(qp, s);
-                h.u = P0 == Q0 ? 0.0f : (P0 == Q1 ? 1.0f : seg2d_exact_open_ratio(f, seg2d_dot(s, s), false));
+                h.u = seg2d_exact_parameter(P0, Q0, Q1, false);
                 h.x = p0.x;
                 h.y = p0.y;
             } else {
@@ -227,8 +242,7 @@ Hit2DRecord seg2d_intersect_exact(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray
                 h.kind = SEG2D_KIND_DISJOINT;
             } else if (seg2d_exact_key(P0, P0, P1) <= k && (a_ray || k <= seg2d_exact_key(P1, P0, P1))) {
                 h.kind = SEG2D_KIND_TOUCH;
-                precise float e = seg2d_dot(qp, r);
-                h.t = Q0 == P0 ? 0.0f : (Q0 == P1 ? 1.0f : seg2d_exact_open_ratio(e, seg2d_dot(r, r), a_ray));
+                h.t = seg2d_exact_parameter(Q0, P0, P1, a_ray);
                 h.x = q0.x;
                 h.y = q0.y;
             } else {
@@ -255,37 +269,30 @@ Hit2DRecord seg2d_intersect_exact(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray
                 h.kind = SEG2D_KIND_COLLINEAR;
             } else {
                 h.kind = start == end ? SEG2D_KIND_TOUCH : SEG2D_KIND_OVERLAP;
-                // The parameters as seg2d_intersect computes them, inside
-                // [0, 1] (a ray's t: [0, inf)); 0 and 1 exactly at coincident
-                // endpoints (their differences are 0 or r, s themselves).
-                precise float rr = seg2d_dot(r, r);
-                precise float ss = seg2d_dot(s, s);
-                precise vec2 q1p = q1 - p0;
-                precise float e0 = seg2d_dot(qp, r);
-                precise float e1 = seg2d_dot(q1p, r);
-                float t_cap = a_ray ? 3.40282347e38f : 1.0f;
+                // Each end of the shared part is an input endpoint: its
+                // parameters on both segments (seg2d_exact_parameter).
                 if (start_is_p0) {
-                    precise vec2 pq = p0 - q0;
                     h.t = 0.0f;
-                    h.u = clamp(seg2d_ratio(seg2d_dot(pq, s), ss), 0.0f, 1.0f);
+                    h.u = seg2d_exact_parameter(P0, Q0, Q1, false);
                     h.x = p0.x;
                     h.y = p0.y;
                 } else {
                     vec2 q = b_reversed ? q1 : q0;
-                    h.t = clamp(seg2d_ratio(b_reversed ? e1 : e0, rr), 0.0f, t_cap);
+                    dvec2 Q = b_reversed ? Q1 : Q0;
+                    h.t = seg2d_exact_parameter(Q, P0, P1, a_ray);
                     h.u = b_reversed ? 1.0f : 0.0f;
                     h.x = q.x;
                     h.y = q.y;
                 }
                 if (end_is_p1) {
-                    precise vec2 pq = p1 - q0;
                     h.t_end = 1.0f;
-                    h.u_end = clamp(seg2d_ratio(seg2d_dot(pq, s), ss), 0.0f, 1.0f);
+                    h.u_end = seg2d_exact_parameter(P1, Q0, Q1, false);
                     h.x_end = p1.x;
                     h.y_end = p1.y;
                 } else {
                     vec2 q = b_reversed ? q0 : q1;
-                    h.t_end = clamp(seg2d_ratio(b_reversed ? e0 : e1, rr), 0.0f, t_cap);
+                    dvec2 Q = b_reversed ? Q0 : Q1;
+                    h.t_end = seg2d_exact_parameter(Q, P0, P1, a_ray);
                     h.u_end = b_reversed ? 0.0f : 1.0f;
                     h.x_end = q.x;
                     h.y_end = q.y;

@@ -163,7 +163,8 @@ private:
 // size measured (up to 1e10 pairs, all pairs and scenes) and for 2D
 // queries below 2e9 pairs, beyond which the GPU backend's kernels win
 // (BENCHMARKS.md, "Backend choice"). Any other device: gpu. No usable
-// device: cpu. A device named with --device or VKISECT_DEVICE, or
+// device: cpu, and for 2D in exact precision a device without
+// shaderFloat64. A device named with --device or VKISECT_DEVICE, or
 // --validation: gpu.
 constexpr uint64_t cpu_device_gpu_from_pairs_2d = 2000000000ull;
 
@@ -193,6 +194,9 @@ BackendChoice choose_backend(const CommonOptions& o, bool three_d, uint64_t pair
     const auto chosen = std::find_if(devices.begin(), devices.end(), [](const DeviceInfo& d) { return d.chosen; });
     if (chosen == devices.end()) {
         return {"cpu", "auto: no usable Vulkan device"};
+    }
+    if (!three_d && o.precision == "exact" && !chosen->shader_float64) {
+        return {"cpu", "auto: " + chosen->name + " lacks shaderFloat64, which exact 2D precision needs on the GPU"};
     }
     if (chosen->type != VK_PHYSICAL_DEVICE_TYPE_CPU) {
         return {"gpu", "auto: " + chosen->name + " is a " + to_string(chosen->type) + " device"};

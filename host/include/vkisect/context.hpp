@@ -49,6 +49,7 @@ struct DeviceInfo {
     uint32_t api_version = 0;
     uint32_t driver_version = 0;
     bool usable = false;  // Vulkan 1.1 and a compute queue
+    bool shader_float64 = false; // VkPhysicalDeviceFeatures::shaderFloat64 (exact 2D precision on the GPU backend)
     bool chosen = false;  // what a Context with the same options would pick
 };
 
