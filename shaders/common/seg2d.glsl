@@ -347,16 +347,13 @@ Hit2DRecord seg2d_intersect_filtered(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_
     precise vec2 qp = q0 - p0;
     Seg2DCrossing c = seg2d_crossing(r, s, qp);
     if (seg2d_crossing_certainly_crosses(c, a_ray)) {
-        h.kind = SEG2D_KIND_CROSS;
-        h.t = a_ray ? max(c.tn / c.d, 1.17549435e-38f) : clamp(c.tn / c.d, 1.17549435e-38f, 0.99999994f);
-        h.u = clamp(c.un / c.d, 1.17549435e-38f, 0.99999994f);
-        vec2 x = seg2d_point_at(p0, r, h.t);
-        h.x = x.x;
-        h.y = x.y;
+        // A cross (no numerator is 0 or d): the float record, its t and u
+        // kept strictly inside where the quotient rounds to an end.
+        h = seg2d_meeting_record(p0, p1, q0, q1, r, c.d, c.tn, c.un, a_ray);
+        h.t = a_ray ? max(h.t, 1.17549435e-38f) : clamp(h.t, 1.17549435e-38f, 0.99999994f);
+        h.u = clamp(h.u, 1.17549435e-38f, 0.99999994f);
         h.t_end = h.t;
         h.u_end = h.u;
-        h.x_end = h.x;
-        h.y_end = h.y;
     } else if (seg2d_crossing_certainly_misses(c, a_ray)) {
         bool point = seg2d_exact_point(p0) == seg2d_exact_point(p1) || seg2d_exact_point(q0) == seg2d_exact_point(q1);
         if (!(c.d > c.err) && !point && seg2d_exact_sign(seg2d_exact_cross(p0, p1, q0, q1)) == 0) {
