@@ -323,6 +323,16 @@ TEST_F(Cli, InfoListsTheChosenDevice)
     Outcome r = run("info");
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("<- chosen"), std::string::npos) << r.out;
+    // Whether the chosen device can run exact 2D precision, as the library reports it.
+    for (const vkisect::DeviceInfo& d : vkisect::Context::list_devices()) {
+        if (d.chosen) {
+            const std::string line = d.name + " [";
+            const size_t at = r.out.find(line);
+            ASSERT_NE(at, std::string::npos) << r.out;
+            const std::string row = r.out.substr(at, r.out.find('\n', at) - at);
+            EXPECT_EQ(row.find(", shaderFloat64") != std::string::npos, d.shader_float64) << row;
+        }
+    }
 }
 
 TEST_F(Cli, DemoRunsBothBackendsAndTheyAgree)

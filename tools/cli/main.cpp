@@ -605,8 +605,9 @@ int cmd_info(const std::string& device)
     std::printf("Vulkan devices (%zu):\n", devices.size());
     for (size_t i = 0; i < devices.size(); ++i) {
         const DeviceInfo& d = devices[i];
-        std::printf("  %zu: %s [%s] Vulkan %s%s%s\n", i, d.name.c_str(), to_string(d.type),
+        std::printf("  %zu: %s [%s] Vulkan %s%s%s%s\n", i, d.name.c_str(), to_string(d.type),
                     tools::vulkan_version_string(d.api_version).c_str(),
+                    d.shader_float64 ? ", shaderFloat64" : ", no shaderFloat64 (2D exact precision: CPU backend only)",
                     d.usable ? "" : " (unusable: needs Vulkan 1.1 and a compute queue)", d.chosen ? "  <- chosen" : "");
     }
     bool any = std::any_of(devices.begin(), devices.end(), [](const DeviceInfo& d) { return d.chosen; });
