@@ -260,19 +260,25 @@ std::string quoted_command(int argc, char** argv)
 
 // ---- Backends ----
 
+// The Vulkan context of --device and --validation.
+std::unique_ptr<Context> make_context(const Options& o)
+{
+    ContextOptions c;
+    if (!o.device.empty()) {
+        c.device_name = o.device;
+    }
+    if (o.validation) {
+        c.validation = true;
+    }
+    return std::make_unique<Context>(c);
+}
+
 class Backends {
 public:
     explicit Backends(const Options& o)
     {
         if (o.backend != "cpu") {
-            ContextOptions c;
-            if (!o.device.empty()) {
-                c.device_name = o.device;
-            }
-            if (o.validation) {
-                c.validation = true;
-            }
-            context_ = std::make_unique<Context>(c);
+            context_ = make_context(o);
             names_.push_back("gpu");
             backends_.push_back(make_gpu_segtri(*context_));
         }
@@ -560,14 +566,7 @@ int run_2d(const Options& o, const std::string& command)
     std::printf("command: %s\n", command.c_str());
     std::unique_ptr<Context> context;
     if (o.backend != "cpu") {
-        ContextOptions options;
-        if (!o.device.empty()) {
-            options.device_name = o.device;
-        }
-        if (o.validation) {
-            options.validation = true;
-        }
-        context = std::make_unique<Context>(options);
+        context = make_context(o);
         std::printf("gpu: %s [%s]\n", context->device().name.c_str(), to_string(context->device().type));
     }
     if (o.backend != "gpu") {
