@@ -63,9 +63,8 @@ target_compile_definitions(vkisect PRIVATE
 # One SPIR-V variant per mode of a kernel family's source (seg2d, segtri):
 # <family>_<mode>_spv, compiled with <FAMILY>_MODE_<mode> and the family's
 # per-invocation count (the count kernel's own for COUNT).
-# VKISECT_PRECISION_VARIANTS (a variable the caller sets): with it, each 2D
-# mode also gets <family>_<mode>_float_spv, compiled with SEG2D_PRECISION_FLOAT
-# (float32 decisions, no exact stage, no shaderFloat64).
+# Each mode also gets <family>_<mode>_float_spv, compiled with
+# SEG2D_PRECISION_FLOAT (float32 decisions, no exact stage, no shaderFloat64).
 function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
   string(TOUPPER ${family} prefix)
   foreach(mode IN LISTS ARGN)
@@ -76,19 +75,15 @@ function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
     endif()
     vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_spv
                          DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k})
-    if(VKISECT_PRECISION_VARIANTS)
-      vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_float_spv
-                           DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k} SEG2D_PRECISION_FLOAT)
-    endif()
+    vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_float_spv
+                         DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k} SEG2D_PRECISION_FLOAT)
   endforeach()
 endfunction()
 
-# The 2D kernels in two precisions: exact (the default; the exact stage needs
+# The pair kernels in two precisions: exact (the default; the exact stage needs
 # shaderFloat64) and float (*_float_spv).
-set(VKISECT_PRECISION_VARIANTS ON)
 vkisect_embed_kernel_family(seg2d ${VKISECT_SEG2D_COUNT_A_PER_INVOCATION} ${VKISECT_SEG2D_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST)
-set(VKISECT_PRECISION_VARIANTS OFF)
 vkisect_embed_kernel_family(segtri ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION} ${VKISECT_SEGTRI_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST ANY)
 
@@ -98,6 +93,8 @@ foreach(mode IN ITEMS CLOSEST ANY COUNT FILL)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_spv
                        DEFINES SEGTRI_BVH_MODE_${mode})
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_float_spv
+                       DEFINES SEGTRI_BVH_MODE_${mode} SEG2D_PRECISION_FLOAT)
 endforeach()
 # The 2D broad phase: A through the BVH of B.
 foreach(mode IN ITEMS CLOSEST COUNT FILL)

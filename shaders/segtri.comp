@@ -70,13 +70,14 @@ vec3 tri_vertex(uint j, uint k)
 // (pair_b_row_range), fill's and closest's all of them. Loops over k have a
 // constant trip count and are unrolled.
 //
-// Two passes over the triangles, each one loop iteration per triangle (the
-// host keeps two passes below llvmpipe's loop-iteration cap,
-// pair_tiling.hpp):
-//  1. every pair, branch-free: segtri_crosses_inside and, for closest, its r
-//     (fill stores each hit's triangle index in triangle order); a flag per
-//     segment that met a pair segtri_needs_full_test;
-//  2. only invocations with a flag (none on general-position input): those
+// Passes over the triangles, one loop iteration per triangle (the host
+// keeps 1 + K of them below llvmpipe's loop-iteration cap: pair_tiling.hpp,
+// PairKernel::b_iterations):
+//  1. every pair, branch-free: segtri_first_pass (certainly a hit, with its
+//     r for closest; fill stores each hit's triangle index in triangle
+//     order), and a flag per segment that met a pair it left undecided
+//     (degenerate or coplanar; in exact precision, within the filter's bound);
+//  2. each flagged segment in turn (none on general-position input): those
 //     pairs, with segtri_intersect (fill stores a flagged segment's whole
 //     list again, those hits included, over what pass 1 stored).
 // Branches inside the pass would cost every pair: llvmpipe evaluates both
@@ -173,11 +174,13 @@ void main()
 #endif
     for (uint j = b_begin; !all_found && j < b_end; ++j) {
         vec3 v0 = tri_vertex(j, 0u);
-        SegTriFrame f = segtri_frame(v0, tri_vertex(j, 1u), tri_vertex(j, 2u));
+        vec3 v1 = tri_vertex(j, 1u);
+        vec3 v2 = tri_vertex(j, 2u);
+        SegTriFrame f = segtri_frame(v0, v1, v2);
         [[unroll]] for (uint k = 0u; k < K; ++k) {
-            SegTriCrossing c = segtri_crossing(f, v0, p0[k], p1[k], dir[k]);
-            bool hit = segtri_crosses_inside(f, v0, c, ray);
-            special_seen[k] = special_seen[k] || segtri_needs_full_test(f, c);
+            SegTriFiltered q = segtri_first_pass(f, v0, v1, v2, p0[k], p1[k], dir[k], ray, SEGTRI_EXACT);
+            bool hit = q.hit;
+            special_seen[k] = special_seen[k] || q.undecided;
 #if defined(SEGTRI_MODE_COUNT)
             n[k] += hit ? 1u : 0u;
 #elif defined(SEGTRI_MODE_FILL)
@@ -186,9 +189,9 @@ void main()
             }
 #elif defined(SEGTRI_MODE_CLOSEST)
             // Strictly closer: at equal r the earlier (smaller) index stays.
-            bool closer = hit && (best[k] == NO_TRIANGLE || c.r < best_r[k]);
+            bool closer = hit && (best[k] == NO_TRIANGLE || q.r < best_r[k]);
             best[k] = closer ? j : best[k];
-            best_r[k] = closer ? c.r : best_r[k];
+            best_r[k] = closer ? q.r : best_r[k];
 #elif defined(SEGTRI_MODE_ANY)
             found[k] = found[k] || hit;
 #endif
@@ -201,44 +204,86 @@ void main()
 #endif
     }
 
-    bool any_special = false;
+    // Pass 2: the flagged segments one at a time, in a loop that is not
+    // unrolled, so that segtri_intersect (and its exact stage) is written
+    // out once: up to K passes over the triangles, one iteration per
+    // triangle (PairKernel::b_iterations). A segment's results move between
+    // the pass's arrays and scalars with unrolled selects: indexing the
+    // arrays with a variable would move them from registers to memory.
+    uint flagged = 0u;
     [[unroll]] for (uint k = 0u; k < K; ++k) {
 #if defined(SEGTRI_MODE_ANY)
         special_seen[k] = special_seen[k] && !found[k];
-#elif defined(SEGTRI_MODE_FILL)
-        out_index[k] = out_start[k];
 #endif
-        any_special = any_special || special_seen[k];
+        // (Segments past the end are NaN, which exact precision's filter leaves undecided.)
+        bool in_range = first + k * SEGTRI_WORKGROUP_SIZE < a_end;
+        flagged |= (special_seen[k] && in_range) ? (1u << k) : 0u;
     }
-    for (uint j = b_begin; any_special && j < b_end; ++j) {
-        vec3 v0 = tri_vertex(j, 0u);
-        vec3 v1 = tri_vertex(j, 1u);
-        vec3 v2 = tri_vertex(j, 2u);
-        SegTriFrame f = segtri_frame(v0, v1, v2);
-        [[unroll]] for (uint k = 0u; k < K; ++k) {
-            SegTriCrossing c = segtri_crossing(f, v0, p0[k], p1[k], dir[k]);
-#if defined(SEGTRI_MODE_FILL)
-            bool hit = special_seen[k] && segtri_crosses_inside(f, v0, c, ray);
-#endif
-            if (special_seen[k] && segtri_needs_full_test(f, c)) {
-                SegTriRecord h = segtri_intersect(p0[k], p1[k], v0, v1, v2, ray);
+    [[dont_unroll]] for (uint k = 0u; flagged != 0u && k < K; ++k) {
+        if ((flagged & (1u << k)) == 0u) {
+            continue;
+        }
+        uint i = first + k * SEGTRI_WORKGROUP_SIZE;
+        vec3 q0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
+        vec3 q1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
+        precise vec3 d = q1 - q0;
 #if defined(SEGTRI_MODE_COUNT)
-                n[k] += segtri_is_hit(h.kind) ? 1u : 0u;
+        uint n_k = 0u;
+        [[unroll]] for (uint m = 0u; m < K; ++m) {
+            n_k = m == k ? n[m] : n_k;
+        }
 #elif defined(SEGTRI_MODE_FILL)
-                hit = segtri_is_hit(h.kind);
+        // The segment's whole list again, over what pass 1 stored.
+        uint out_k = 0u;
+        [[unroll]] for (uint m = 0u; m < K; ++m) {
+            out_k = m == k ? out_start[m] : out_k;
+        }
 #elif defined(SEGTRI_MODE_CLOSEST)
-                if (segtri_is_hit(h.kind) && (best[k] == NO_TRIANGLE || h.r < best_r[k] || (h.r == best_r[k] && j < best[k]))) {
-                    best[k] = j;
-                    best_r[k] = h.r;
-                }
+        uint best_k = NO_TRIANGLE;
+        float best_r_k = 0.0f;
+        [[unroll]] for (uint m = 0u; m < K; ++m) {
+            best_k = m == k ? best[m] : best_k;
+            best_r_k = m == k ? best_r[m] : best_r_k;
+        }
 #elif defined(SEGTRI_MODE_ANY)
-                found[k] = found[k] || segtri_is_hit(h.kind);
+        bool found_k = false;
 #endif
+        for (uint j = b_begin; j < b_end; ++j) {
+            vec3 v0 = tri_vertex(j, 0u);
+            vec3 v1 = tri_vertex(j, 1u);
+            vec3 v2 = tri_vertex(j, 2u);
+            SegTriFrame f = segtri_frame(v0, v1, v2);
+            SegTriFiltered q = segtri_first_pass(f, v0, v1, v2, q0, q1, d, ray, SEGTRI_EXACT);
+            bool hit = q.hit;
+            float r = q.r;
+            if (q.undecided) {
+                SegTriRecord h = segtri_intersect(q0, q1, v0, v1, v2, ray, SEGTRI_EXACT);
+                hit = segtri_is_hit(h.kind);
+                r = h.r;
             }
-#if defined(SEGTRI_MODE_FILL)
+#if defined(SEGTRI_MODE_COUNT)
+            n_k += (q.undecided && hit) ? 1u : 0u; // pass 1 counted the others
+#elif defined(SEGTRI_MODE_FILL)
             if (hit) {
-                store_hit_index(out_index[k], pc.b_first + j);
+                store_hit_index(out_k, pc.b_first + j);
             }
+#elif defined(SEGTRI_MODE_CLOSEST)
+            if (q.undecided && hit && (best_k == NO_TRIANGLE || r < best_r_k || (r == best_r_k && j < best_k))) {
+                best_k = j;
+                best_r_k = r;
+            }
+#elif defined(SEGTRI_MODE_ANY)
+            found_k = found_k || hit;
+#endif
+        }
+        [[unroll]] for (uint m = 0u; m < K; ++m) {
+#if defined(SEGTRI_MODE_COUNT)
+            n[m] = m == k ? n_k : n[m];
+#elif defined(SEGTRI_MODE_CLOSEST)
+            best[m] = m == k ? best_k : best[m];
+            best_r[m] = m == k ? best_r_k : best_r[m];
+#elif defined(SEGTRI_MODE_ANY)
+            found[m] = m == k ? found_k : found[m];
 #endif
         }
     }
@@ -287,7 +332,7 @@ void main()
             if (j != NO_TRIANGLE) {
                 vec3 q0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
                 vec3 q1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
-                SegTriRecord mine = segtri_intersect(q0, q1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
+                SegTriRecord mine = segtri_intersect(q0, q1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray, SEGTRI_EXACT);
                 mine.seg = pc.a_first + i;
                 mine.tri = pc.b_first + j;
                 // Earlier tiles hold smaller triangle indices: they keep ties.
@@ -311,7 +356,7 @@ void main()
         uint j = hits[index].tri - pc.b_first;
         vec3 p0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
         vec3 p1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
-        SegTriRecord h = segtri_intersect(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
+        SegTriRecord h = segtri_intersect(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray, SEGTRI_EXACT);
         h.seg = pc.a_first + i;
         h.tri = pc.b_first + j;
         hits[index] = h;
@@ -332,7 +377,7 @@ void main()
     // loop-iteration cap of Mesa's llvmpipe (pair_tiling.hpp).
     uint b_end = pair_b_end();
     for (uint j = 0u; j < b_end; ++j) {
-        SegTriRecord h = segtri_intersect(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray);
+        SegTriRecord h = segtri_intersect(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray, SEGTRI_EXACT);
         kinds[i * pc.out_base + ((pc.flags & PAIR_FLAG_GLOBAL_COLUMNS) != 0u ? pc.b_first : 0u) + j] = h.kind;
     }
 }

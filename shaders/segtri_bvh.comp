@@ -85,28 +85,28 @@ float bvh_end()
 }
 
 // Whether the segment hits the triangle in `slot`, and its r: as the
-// all-pairs kernels decide (shaders/segtri.comp), the branch-free test
-// (segtri_crosses_inside) where it decides and segtri_intersect for the
-// pairs it does not (segtri_needs_full_test), whose kinds agree.
+// all-pairs kernels decide (shaders/segtri.comp), the branch-free first pass
+// (segtri_first_pass) where it decides and segtri_intersect for the pairs it
+// leaves undecided, whose kinds agree.
 bool hits_slot(uint slot, out float r)
 {
     vec3 v0 = tri_vertex(slot, 0u);
     vec3 v1 = tri_vertex(slot, 1u);
     vec3 v2 = tri_vertex(slot, 2u);
     SegTriFrame f = segtri_frame(v0, v1, v2);
-    SegTriCrossing c = segtri_crossing(f, v0, g_p0, g_p1, g_d);
-    r = c.r;
-    if (segtri_needs_full_test(f, c)) {
-        SegTriRecord h = segtri_intersect(g_p0, g_p1, v0, v1, v2, g_ray);
+    SegTriFiltered q = segtri_first_pass(f, v0, v1, v2, g_p0, g_p1, g_d, g_ray, SEGTRI_EXACT);
+    r = q.r;
+    if (q.undecided) {
+        SegTriRecord h = segtri_intersect(g_p0, g_p1, v0, v1, v2, g_ray, SEGTRI_EXACT);
         r = h.r;
         return segtri_is_hit(h.kind);
     }
-    return segtri_crosses_inside(f, v0, c, g_ray);
+    return q.hit;
 }
 
 SegTriRecord record_of(uint slot)
 {
-    SegTriRecord h = segtri_intersect(g_p0, g_p1, tri_vertex(slot, 0u), tri_vertex(slot, 1u), tri_vertex(slot, 2u), g_ray);
+    SegTriRecord h = segtri_intersect(g_p0, g_p1, tri_vertex(slot, 0u), tri_vertex(slot, 1u), tri_vertex(slot, 2u), g_ray, SEGTRI_EXACT);
     h.seg = g_seg;
     h.tri = triangle_index[slot];
     return h;

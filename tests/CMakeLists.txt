@@ -34,6 +34,9 @@ vkisect_test(test_seg2d_exact)
 target_link_libraries(test_seg2d_exact PRIVATE CGAL::CGAL)
 target_include_directories(test_seg2d_exact PRIVATE ${PROJECT_SOURCE_DIR}/tools/examples)
 vkisect_test(test_segtri_cpu)
+# Exact 3D precision against the exact classifier on CGAL's rationals.
+vkisect_test(test_segtri_exact)
+target_link_libraries(test_segtri_exact PRIVATE CGAL::CGAL)
 vkisect_test(test_segtri_gpu)
 vkisect_test(test_segtri_bvh)
 vkisect_test(test_seg2d_broad_phase)
@@ -182,7 +185,7 @@ vkisect_exit_test(bench_bad_lavapipe_bits vkisect_bench 2 "--lavapipe-bits: 300 
 # The GPU suites again with lavapipe compiling for 512-bit vectors: the
 # kernels' code differs with the width (a shader cache of its own, since
 # Mesa 22.3's does not tell widths apart).
-foreach(suite test_seg2d_gpu test_seg2d_exact test_seg2d_broad_phase test_segtri_gpu test_segtri_bvh test_record)
+foreach(suite test_seg2d_gpu test_seg2d_exact test_seg2d_broad_phase test_segtri_gpu test_segtri_exact test_segtri_bvh test_record)
   add_test(NAME ${suite}_lavapipe_512 COMMAND ${suite})
   set_tests_properties(${suite}_lavapipe_512 PROPERTIES ENVIRONMENT
     "${VKISECT_TEST_ENV};VKISECT_DEVICE=llvmpipe;LP_NATIVE_VECTOR_WIDTH=512;MESA_SHADER_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesa-cache-512-bits")

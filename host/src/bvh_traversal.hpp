@@ -53,22 +53,23 @@ struct SegmentVisit {
     const BvhView& bvh;
     vec3 p0, p1;
     bool ray;
+    bool exact; // exact precision (query_options.hpp)
     uint32_t seg;
 
     shared::SegTriRecord test(uint slot) const
     {
         const Triangle3D& t = bvh.triangles[slot];
         shared::SegTriRecord h = shared::segtri_intersect(p0, p1, vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1),
-                                                          vec3(t.x2, t.y2, t.z2), ray);
+                                                          vec3(t.x2, t.y2, t.z2), ray, exact);
         h.seg = seg;
         h.tri = bvh.triangle_index[slot];
         return h;
     }
 };
 
-inline SegmentVisit segment_visit(const BvhView& bvh, const Segment3D& s, bool ray, uint32_t seg)
+inline SegmentVisit segment_visit(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg)
 {
-    return SegmentVisit{bvh, vec3(s.x0, s.y0, s.z0), vec3(s.x1, s.y1, s.z1), ray, seg};
+    return SegmentVisit{bvh, vec3(s.x0, s.y0, s.z0), vec3(s.x1, s.y1, s.z1), ray, exact, seg};
 }
 
 template <class Visitor>
@@ -81,7 +82,7 @@ void traverse(const BvhView& bvh, const SegmentVisit& v, Visitor& visitor)
 } // namespace bvh_cpu
 
 // Segment `seg`'s closest hit (kind disjoint if none), as SegTriBackend::closest.
-inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, bool ray, uint32_t seg)
+inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg)
 {
     struct Closest {
         const bvh_cpu::SegmentVisit& v;
@@ -96,14 +97,14 @@ inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, 
         }
         float end() const { return shared::segtri_is_hit(best.kind) ? best.r : shared::BVH_FAR; }
     };
-    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, seg);
+    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, seg);
     Closest c{v};
     bvh_cpu::traverse(bvh, v, c);
     return c.best;
 }
 
 // Whether the segment hits any triangle.
-inline bool bvh_any(const BvhView& bvh, const Segment3D& s, bool ray)
+inline bool bvh_any(const BvhView& bvh, const Segment3D& s, bool ray, bool exact)
 {
     struct Any {
         const bvh_cpu::SegmentVisit& v;
@@ -115,14 +116,14 @@ inline bool bvh_any(const BvhView& bvh, const Segment3D& s, bool ray)
         }
         float end() const { return shared::BVH_FAR; }
     };
-    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, 0);
+    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, 0);
     Any a{v};
     bvh_cpu::traverse(bvh, v, a);
     return a.found;
 }
 
 // Appends every hit of segment `seg` to `out`, in triangle order.
-inline void bvh_hits(const BvhView& bvh, const Segment3D& s, bool ray, uint32_t seg, std::vector<SegTriHit>& out)
+inline void bvh_hits(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg, std::vector<SegTriHit>& out)
 {
     struct Hits {
         const bvh_cpu::SegmentVisit& v;
@@ -138,14 +139,14 @@ inline void bvh_hits(const BvhView& bvh, const Segment3D& s, bool ray, uint32_t 
         float end() const { return shared::BVH_FAR; }
     };
     const size_t first = out.size();
-    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, seg);
+    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, seg);
     Hits h{v, out};
     bvh_cpu::traverse(bvh, v, h);
     std::sort(out.begin() + first, out.end(), [](const SegTriHit& a, const SegTriHit& b) { return a.tri < b.tri; });
 }
 
 // The segment's number of hits.
-inline uint32_t bvh_count(const BvhView& bvh, const Segment3D& s, bool ray)
+inline uint32_t bvh_count(const BvhView& bvh, const Segment3D& s, bool ray, bool exact)
 {
     struct Count {
         const bvh_cpu::SegmentVisit& v;
@@ -157,7 +158,7 @@ inline uint32_t bvh_count(const BvhView& bvh, const Segment3D& s, bool ray)
         }
         float end() const { return shared::BVH_FAR; }
     };
-    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, 0);
+    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, 0);
     Count c{v};
     bvh_cpu::traverse(bvh, v, c);
     return c.n;

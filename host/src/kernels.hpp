@@ -43,6 +43,16 @@
 #include <seg2d_pairs_float_spv.h>
 #include <seg2d_pairs_spv.h>
 #include <segtri_any_spv.h>
+#include <segtri_count_float_spv.h>
+#include <segtri_fill_float_spv.h>
+#include <segtri_pairs_float_spv.h>
+#include <segtri_closest_float_spv.h>
+#include <segtri_any_float_spv.h>
+#include <segtri_finish_float_spv.h>
+#include <segtri_bvh_closest_float_spv.h>
+#include <segtri_bvh_any_float_spv.h>
+#include <segtri_bvh_count_float_spv.h>
+#include <segtri_bvh_fill_float_spv.h>
 #include <segtri_bvh_any_spv.h>
 #include <segtri_bvh_closest_spv.h>
 #include <segtri_bvh_count_spv.h>
@@ -79,14 +89,22 @@ static_assert(below_mesa_22_3_miscompile(segtri_a_per_invocation), "see the Mesa
 // through the stored hits (shaders/common/hit_finish.glsl).
 inline constexpr uint32_t finish_groups = 1024;
 
+// The 3D pass kernels' loop iterations per triangle (shaders/segtri.comp):
+// pass 1, then pass 2 for each of an invocation's K segments.
+constexpr uint32_t segtri_b_iterations(uint32_t k) { return 1 + k; }
+
 const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation, 0, true};
 const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
 const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
-const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_count_a_per_invocation, 0, true};
-const PairKernel segtri_fill_kernel{4, segtri_fill_spv, 64 * segtri_a_per_invocation};
+const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_count_a_per_invocation, 0, true,
+                                     segtri_b_iterations(segtri_count_a_per_invocation)};
+const PairKernel segtri_fill_kernel{4, segtri_fill_spv, 64 * segtri_a_per_invocation, 0, false,
+                                    segtri_b_iterations(segtri_a_per_invocation)};
 const PairKernel segtri_pairs_kernel{5, segtri_pairs_spv};
-const PairKernel segtri_closest_kernel{6, segtri_closest_spv, 64 * segtri_a_per_invocation};
-const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_invocation, 0, true};
+const PairKernel segtri_closest_kernel{6, segtri_closest_spv, 64 * segtri_a_per_invocation, 0, false,
+                                       segtri_b_iterations(segtri_a_per_invocation)};
+const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_invocation, 0, true,
+                                   segtri_b_iterations(segtri_a_per_invocation)};
 const PairKernel hit_scan_kernel{8, hit_scan_spv, 64, 1};
 const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_groups};
 const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
@@ -176,21 +194,80 @@ const Seg2DKernels seg2d_float_kernels{seg2d_count_float_kernel,
                                        seg2d_groups_mask_float_kernel,
                                        {seg2d_count_float_kernel, seg2d_fill_float_kernel, seg2d_finish_float_kernel}};
 
-// The 2D kernels of `precision` on a device with or without shaderFloat64
-// (enabled on its VkDevice): exact precision needs it, and is refused with
-// ErrorCode::unsupported_feature without it. `what` names the query.
-static inline const Seg2DKernels& seg2d_kernels(Precision precision, bool device_float64, const char* what)
+// Exact precision needs shaderFloat64 (enabled on the VkDevice): without it
+// a query is refused with ErrorCode::unsupported_feature. `what` names it.
+static inline void require_exact_support(Precision precision, bool device_float64, const char* what)
 {
-    if (precision == Precision::float32) {
-        return seg2d_float_kernels;
-    }
-    if (!device_float64) {
+    if (precision == Precision::exact && !device_float64) {
         throw Error(ErrorCode::unsupported_feature,
                     std::string(what) +
                         ": exact precision needs shaderFloat64, which this device lacks (or a lent device was "
                         "created without); use Precision::float32 (vkisect --precision float) or the CPU backend");
     }
-    return seg2d_exact_kernels;
+}
+
+// The 2D kernels of `precision` on a device with or without shaderFloat64
+// (require_exact_support).
+static inline const Seg2DKernels& seg2d_kernels(Precision precision, bool device_float64, const char* what)
+{
+    require_exact_support(precision, device_float64, what);
+    return precision == Precision::float32 ? seg2d_float_kernels : seg2d_exact_kernels;
+}
+
+// The 3D kernels in float precision (SEG2D_PRECISION_FLOAT).
+const PairKernel segtri_count_float_kernel{42, segtri_count_float_spv, 64 * segtri_count_a_per_invocation, 0, true,
+                                           segtri_b_iterations(segtri_count_a_per_invocation)};
+const PairKernel segtri_fill_float_kernel{43, segtri_fill_float_spv, 64 * segtri_a_per_invocation, 0, false,
+                                          segtri_b_iterations(segtri_a_per_invocation)};
+const PairKernel segtri_pairs_float_kernel{44, segtri_pairs_float_spv};
+const PairKernel segtri_closest_float_kernel{45, segtri_closest_float_spv, 64 * segtri_a_per_invocation, 0, false,
+                                             segtri_b_iterations(segtri_a_per_invocation)};
+const PairKernel segtri_any_float_kernel{46, segtri_any_float_spv, 64 * segtri_a_per_invocation, 0, true,
+                                         segtri_b_iterations(segtri_a_per_invocation)};
+const PairKernel segtri_finish_float_kernel{47, segtri_finish_float_spv, 64, finish_groups};
+const PairKernel segtri_bvh_closest_float_kernel{48, segtri_bvh_closest_float_spv};
+const PairKernel segtri_bvh_any_float_kernel{49, segtri_bvh_any_float_spv};
+const PairKernel segtri_bvh_count_float_kernel{50, segtri_bvh_count_float_spv};
+const PairKernel segtri_bvh_fill_float_kernel{51, segtri_bvh_fill_float_spv};
+
+// Every 3D kernel of one precision.
+struct SegTriKernels {
+    const PairKernel& count;
+    const PairKernel& pairs;
+    const PairKernel& closest;
+    const PairKernel& any;
+    const PairKernel& bvh_closest;
+    const PairKernel& bvh_any;
+    const PairKernel& bvh_count;
+    const PairKernel& bvh_fill;
+    HitKernels hits;
+};
+
+const SegTriKernels segtri_exact_kernels{segtri_count_kernel,
+                                         segtri_pairs_kernel,
+                                         segtri_closest_kernel,
+                                         segtri_any_kernel,
+                                         segtri_bvh_closest_kernel,
+                                         segtri_bvh_any_kernel,
+                                         segtri_bvh_count_kernel,
+                                         segtri_bvh_fill_kernel,
+                                         segtri_hit_kernels};
+const SegTriKernels segtri_float_kernels{segtri_count_float_kernel,
+                                         segtri_pairs_float_kernel,
+                                         segtri_closest_float_kernel,
+                                         segtri_any_float_kernel,
+                                         segtri_bvh_closest_float_kernel,
+                                         segtri_bvh_any_float_kernel,
+                                         segtri_bvh_count_float_kernel,
+                                         segtri_bvh_fill_float_kernel,
+                                         {segtri_count_float_kernel, segtri_fill_float_kernel,
+                                          segtri_finish_float_kernel}};
+
+// The 3D kernels of `precision` (require_exact_support).
+static inline const SegTriKernels& segtri_kernels(Precision precision, bool device_float64, const char* what)
+{
+    require_exact_support(precision, device_float64, what);
+    return precision == Precision::float32 ? segtri_float_kernels : segtri_exact_kernels;
 }
 
 } // namespace vkisect::detail

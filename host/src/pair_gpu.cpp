@@ -314,7 +314,7 @@ bool PairGpu::run(const PairInput& input, const PairShape& shape, const QueryOpt
 void PairGpu::per_a(const PairInput& input, const PairKernel& kernel, uint64_t record_bytes, void* out,
                     const QueryOptions& options)
 {
-    const PairShape shape{input.a_bytes, input.b_bytes, record_bytes, 0, false};
+    const PairShape shape{input.a_bytes, input.b_bytes, record_bytes, 0, false, kernel.b_iterations};
     run(input, shape, options, [&](Run& r, const PairTile& tile) {
         ctx_.submit_and_wait(
             [&](VkCommandBuffer cb) {
@@ -334,7 +334,8 @@ bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t r
                    const std::function<void(const void* records, uint64_t count)>& on_records,
                    const QueryOptions& options)
 {
-    const PairShape shape{input.a_bytes, input.b_bytes, count_bytes, record_bytes, false};
+    const PairShape shape{input.a_bytes, input.b_bytes, count_bytes, record_bytes, false,
+                          std::max(kernels.count.b_iterations, kernels.fill.b_iterations)};
     return run(input, shape, options, [&](Run& r, const PairTile& tile) {
         ctx_.submit_and_wait(
             [&](VkCommandBuffer cb) {
@@ -399,7 +400,7 @@ void PairGpu::pairs(const PairInput& input, const PairKernel& kernel,
                     const std::function<void(const PairTile& tile, const uint32_t* kinds)>& on_tile,
                     const QueryOptions& options)
 {
-    const PairShape shape{input.a_bytes, input.b_bytes, count_bytes, 0, true};
+    const PairShape shape{input.a_bytes, input.b_bytes, count_bytes, 0, true, kernel.b_iterations};
     run(input, shape, options, [&](Run& r, const PairTile& tile) {
         PairSources src = r.src;
         src.out = whole(r.output, 0, tile.a_count * tile.b_count * sizeof(uint32_t));

@@ -39,6 +39,10 @@ struct PairKernel {
     // shaders/common/pair_kernel.glsl) and then adds its per-A results
     // atomically: the count kernels and segtri any.
     bool spreads_b = false;
+    // Loop iterations of one invocation per B element of a tile, at most
+    // (llvmpipe's cap, pair_tiling.hpp): two passes, or the 3D kernels' pass
+    // 1 and up to K segments' pass 2.
+    uint32_t b_iterations = 2;
 };
 
 // The kernels of a hits query: per-A counts, then (after the offsets) the

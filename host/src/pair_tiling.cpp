@@ -28,7 +28,7 @@ PairTiling plan_pair_tiles(uint64_t n_a, uint64_t n_b, bool self, const PairShap
     if (shape.dense_pairs) {
         b_limit = std::min(b_limit, binding / 4 / alignment_elements);
     }
-    b_limit = align_down(std::min(b_limit, limits.max_b_per_dispatch));
+    b_limit = align_down(std::min(b_limit, limits.max_b_per_dispatch * 2 / std::max<uint64_t>(shape.b_iterations, 2)));
     uint64_t a_limit = std::min({binding / shape.a_bytes, binding / shape.per_a_bytes,
                                  limits.max_workgroups_x * limits.workgroup_size});
     if (b_limit == 0 || align_down(a_limit) == 0) {

@@ -18,9 +18,10 @@ struct TilingLimits {
 // Mesa's llvmpipe (lavapipe) ends every loop of an invocation silently after
 // 65535 iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS in gallivm, "shared
 // between every loop in a shader"; measured here on Mesa 22.3.6: a B range
-// of 70000 counted only the first 63551). The kernels run at most two
-// passes of one iteration per B element, and no loop inside a pair test, so
-// B ranges are capped below half of it on every device.
+// of 70000 counted only the first 63551). The kernels run passes of one
+// iteration per B element (two, or PairShape::b_iterations), and no loop
+// inside a pair test, so B ranges are capped so that they stay below it on
+// every device.
 constexpr uint64_t default_max_b_per_dispatch = 24576;
 
 // The buffers one query binds, in bytes per element.
@@ -30,6 +31,10 @@ struct PairShape {
     uint64_t per_a_bytes; // the per-A output of a tile (counts 4, closest records 64)
     uint64_t hit_bytes;   // hits queries: one hit record; 0 for other queries
     bool dense_pairs;     // pairs queries: one 4-byte kind per pair of a tile
+    // Loop iterations of an invocation per B element (the kernels': two
+    // passes, or more, PairKernel::b_iterations): B ranges are capped at
+    // max_b_per_dispatch * 2 / b_iterations.
+    uint64_t b_iterations = 2;
 };
 
 // One dispatch: A elements [a_begin, a_begin + a_count) against B elements

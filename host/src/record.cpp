@@ -73,7 +73,8 @@ struct Recorder::Impl {
         src.per_a = {out.buffer, out.offset, out.range};
         src.per_a_bytes = record_bytes;
         std::lock_guard lock(ctx.query_mutex);
-        detail::PairTiling p = plan(n_a, n_b, self, {src.a_bytes, src.b_bytes, record_bytes, 0, false});
+        detail::PairTiling p =
+            plan(n_a, n_b, self, {src.a_bytes, src.b_bytes, record_bytes, 0, false, kernel.b_iterations});
         if (p.tiles.empty() && n_a > 0) {
             // No B element: every A element still gets its result (0, or no hit).
             p = plan(n_a, 1, false, {src.a_bytes, src.b_bytes, record_bytes, 0, false});
@@ -98,7 +99,8 @@ struct Recorder::Impl {
         src.out = {hits_span.buffer, hits_span.offset, std::max<uint64_t>(uint64_t(capacity) * record_bytes, 4)};
         src.counter = {counter.buffer, counter.offset, sizeof(HitCounter)};
         std::lock_guard lock(ctx.query_mutex);
-        detail::PairTiling p = plan(n_a, n_b, self, {src.a_bytes, src.b_bytes, 4, record_bytes, false});
+        detail::PairTiling p = plan(n_a, n_b, self, {src.a_bytes, src.b_bytes, 4, record_bytes, false,
+                                                    std::max(kernels.count.b_iterations, kernels.fill.b_iterations)});
         scratch.emplace_back(ctx, std::max<uint64_t>(p.a_tile, 1) * sizeof(uint32_t));
         src.per_a = {scratch.back().handle(), 0, scratch.back().size()};
         src.per_a_bytes = sizeof(uint32_t);
@@ -140,7 +142,7 @@ struct Recorder::Impl {
                                                       " bytes); record count or hits instead");
         }
         std::lock_guard lock(ctx.query_mutex);
-        detail::PairTiling p = plan(n_a, n_b, false, {src.a_bytes, src.b_bytes, 4, 0, false});
+        detail::PairTiling p = plan(n_a, n_b, false, {src.a_bytes, src.b_bytes, 4, 0, false, kernel.b_iterations});
         for (const PairTile& tile : p.tiles) {
             // Rows a_begin.. of the matrix: a_begin is a multiple of 64, so
             // the offset is a multiple of 256 bytes.
@@ -226,6 +228,7 @@ struct Recorder::Impl {
                     uint32_t capacity, const BufferSpan& counter)
     {
         const char* call = "scene_hits";
+        const detail::SegTriKernels& kernels = segtri_kernels(in.precision, call); // before the buffers are checked
         detail::GpuSceneView v = detail::gpu_scene_view(scene, ctx, call);
         const uint64_t n = in.segment_count.max;
         check(call, "segments", in.segments, n * sizeof(Segment3D));
@@ -240,7 +243,7 @@ struct Recorder::Impl {
         *scratch.back().as<uint32_t>() = static_cast<uint32_t>(n + 1);
         const PairSpan scan_total{scratch.back().handle(), 0, sizeof(uint32_t)};
         detail::record_zero_fill(ctx, cb, offsets.buffer, 0, offsets.range);
-        record_scene_kernel(cb, v, in, count, detail::segtri_bvh_count_kernel, offsets, sizeof(uint32_t), {}, 0);
+        record_scene_kernel(cb, v, in, count, kernels.bvh_count, offsets, sizeof(uint32_t), {}, 0);
         // The scan: chunks of 2^19 counts (shaders/hit_scan.comp), each
         // continuing the running total in the counter.
         const uint64_t chunk = uint64_t(1) << 19;
@@ -257,7 +260,7 @@ struct Recorder::Impl {
             b[6] = {counter.buffer, counter.offset, sizeof(HitCounter)};
             detail::record_dispatch(ctx, cb, arena, detail::hit_scan_kernel, b, &pc, sizeof pc, 1);
         }
-        record_scene_kernel(cb, v, in, count, detail::segtri_bvh_fill_kernel, offsets, sizeof(uint32_t),
+        record_scene_kernel(cb, v, in, count, kernels.bvh_fill, offsets, sizeof(uint32_t),
                             {hits_span.buffer, hits_span.offset, std::max<uint64_t>(uint64_t(capacity) * sizeof(SegTriHit), 4)},
                             capacity);
     }
@@ -357,6 +360,11 @@ struct Recorder::Impl {
     }
 
     // The kernels of the query's precision (exact needs shaderFloat64).
+    const detail::SegTriKernels& segtri_kernels(Precision precision, const char* call) const
+    {
+        return detail::segtri_kernels(precision, ctx.float64, (std::string("Recorder::") + call).c_str());
+    }
+
     const detail::Seg2DKernels& seg2d_kernels(const Seg2DBuffers& in, const char* call) const
     {
         return detail::seg2d_kernels(in.precision, ctx.float64, (std::string("Recorder::") + call).c_str());
@@ -388,19 +396,22 @@ Recorder::~Recorder() = default;
 
 void Recorder::segtri_count(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan counts)
 {
-    impl_->per_a(cb, detail::segtri_count_kernel, impl_->segtri_sources(in, "segtri_count"), in.segment_count.max,
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_count"); // before the buffers are checked
+    impl_->per_a(cb, kernels.count, impl_->segtri_sources(in, "segtri_count"), in.segment_count.max,
                  in.triangle_count.max, false, counts, sizeof(uint32_t), "segtri_count");
 }
 
 void Recorder::segtri_closest(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan closest)
 {
-    impl_->per_a(cb, detail::segtri_closest_kernel, impl_->segtri_sources(in, "segtri_closest"), in.segment_count.max,
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_closest"); // before the buffers are checked
+    impl_->per_a(cb, kernels.closest, impl_->segtri_sources(in, "segtri_closest"), in.segment_count.max,
                  in.triangle_count.max, false, closest, sizeof(SegTriHit), "segtri_closest");
 }
 
 void Recorder::segtri_any(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan any)
 {
-    impl_->per_a(cb, detail::segtri_any_kernel, impl_->segtri_sources(in, "segtri_any"), in.segment_count.max,
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_any"); // before the buffers are checked
+    impl_->per_a(cb, kernels.any, impl_->segtri_sources(in, "segtri_any"), in.segment_count.max,
                  in.triangle_count.max, false, any, sizeof(uint32_t), "segtri_any");
 }
 
@@ -422,7 +433,8 @@ void Recorder::seg2d_closest(VkCommandBuffer cb, const Seg2DBuffers& in, BufferS
 
 void Recorder::segtri_pairs(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan kinds)
 {
-    impl_->pairs(cb, detail::segtri_pairs_kernel, impl_->segtri_sources(in, "segtri_pairs"), in.segment_count.max,
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_pairs"); // before the buffers are checked
+    impl_->pairs(cb, kernels.pairs, impl_->segtri_sources(in, "segtri_pairs"), in.segment_count.max,
                  in.triangle_count.max, kinds, "segtri_pairs");
 }
 
@@ -440,7 +452,8 @@ void Recorder::seg2d_pairs(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpa
 void Recorder::segtri_hits(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan hits, uint32_t capacity,
                            BufferSpan counter)
 {
-    impl_->hits(cb, detail::segtri_hit_kernels, impl_->segtri_sources(in, "segtri_hits"),
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_hits"); // before the buffers are checked
+    impl_->hits(cb, kernels.hits, impl_->segtri_sources(in, "segtri_hits"),
                 in.segment_count.max, in.triangle_count.max, false, hits, capacity, sizeof(SegTriHit), counter,
                 "segtri_hits");
 }
@@ -472,17 +485,20 @@ void Recorder::scene_build(VkCommandBuffer cb, SegTriScene& scene, const Indexed
 
 void Recorder::scene_closest(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan closest)
 {
-    impl_->scene_query(cb, scene, in, detail::segtri_bvh_closest_kernel, closest, sizeof(SegTriHit), "scene_closest");
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_closest"); // before the buffers are checked
+    impl_->scene_query(cb, scene, in, kernels.bvh_closest, closest, sizeof(SegTriHit), "scene_closest");
 }
 
 void Recorder::scene_any(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan any)
 {
-    impl_->scene_query(cb, scene, in, detail::segtri_bvh_any_kernel, any, sizeof(uint32_t), "scene_any");
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_any"); // before the buffers are checked
+    impl_->scene_query(cb, scene, in, kernels.bvh_any, any, sizeof(uint32_t), "scene_any");
 }
 
 void Recorder::scene_count(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan counts)
 {
-    impl_->scene_query(cb, scene, in, detail::segtri_bvh_count_kernel, counts, sizeof(uint32_t), "scene_count");
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_count"); // before the buffers are checked
+    impl_->scene_query(cb, scene, in, kernels.bvh_count, counts, sizeof(uint32_t), "scene_count");
 }
 
 void Recorder::reset()

@@ -9,11 +9,12 @@
 namespace vkisect {
 namespace {
 
-shared::SegTriRecord intersect(const Segment3D& s, const Triangle3D& t, bool ray)
+shared::SegTriRecord intersect(const Segment3D& s, const Triangle3D& t, bool ray, const QueryOptions& options)
 {
     using shared::vec3;
     return shared::segtri_intersect(vec3(s.x0, s.y0, s.z0), vec3(s.x1, s.y1, s.z1), vec3(t.x0, t.y0, t.z0),
-                                    vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2), ray);
+                                    vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2), ray,
+                                    options.precision == Precision::exact);
 }
 
 constexpr size_t chunk_rows = 16;
@@ -33,7 +34,7 @@ public:
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i, size_t n_b) {
             for (size_t j = 0; j < n_b; ++j) {
-                shared::SegTriRecord h = intersect(q.segments[i], q.triangles[j], q.rays);
+                shared::SegTriRecord h = intersect(q.segments[i], q.triangles[j], q.rays, options);
                 if (shared::segtri_is_hit(h.kind)) {
                     h.seg = static_cast<uint32_t>(i);
                     h.tri = static_cast<uint32_t>(j);
@@ -54,7 +55,7 @@ public:
         rows(q, options, [&](size_t chunk, size_t i, size_t n_b) {
             shared::SegTriRecord best = shared::segtri_no_hit(shared::SEGTRI_KIND_DISJOINT);
             for (size_t j = 0; j < n_b; ++j) {
-                shared::SegTriRecord h = intersect(q.segments[i], q.triangles[j], q.rays);
+                shared::SegTriRecord h = intersect(q.segments[i], q.triangles[j], q.rays, options);
                 if (shared::segtri_is_closer(h, best)) {
                     h.seg = static_cast<uint32_t>(i);
                     h.tri = static_cast<uint32_t>(j);
@@ -77,7 +78,7 @@ public:
         std::vector<uint32_t> found(q.segments.size(), 0);
         rows(q, options, [&](size_t, size_t i, size_t n_b) {
             for (size_t j = 0; j < n_b && found[i] == 0; ++j) {
-                found[i] = shared::segtri_is_hit(intersect(q.segments[i], q.triangles[j], q.rays).kind) ? 1u : 0u;
+                found[i] = shared::segtri_is_hit(intersect(q.segments[i], q.triangles[j], q.rays, options).kind) ? 1u : 0u;
             }
         });
         return found;
@@ -93,7 +94,7 @@ public:
         rows(q, options, [&](size_t, size_t i, size_t n_b) {
             uint32_t n = 0;
             for (size_t j = 0; j < n_b; ++j) {
-                n += shared::segtri_is_hit(intersect(q.segments[i], q.triangles[j], q.rays).kind) ? 1u : 0u;
+                n += shared::segtri_is_hit(intersect(q.segments[i], q.triangles[j], q.rays, options).kind) ? 1u : 0u;
             }
             counts[i] = n;
         });
@@ -106,7 +107,7 @@ public:
         std::vector<SegTriKind> kinds(q.pair_count());
         rows(q, options, [&](size_t, size_t i, size_t n_b) {
             for (size_t j = 0; j < n_b; ++j) {
-                kinds[i * n_b + j] = static_cast<SegTriKind>(intersect(q.segments[i], q.triangles[j], q.rays).kind);
+                kinds[i * n_b + j] = static_cast<SegTriKind>(intersect(q.segments[i], q.triangles[j], q.rays, options).kind);
             }
         });
         return kinds;

@@ -18,11 +18,6 @@ namespace {
 using detail::PairKernel;
 using detail::PairTile;
 
-using detail::segtri_count_kernel;
-using detail::segtri_hit_kernels;
-using detail::segtri_pairs_kernel;
-using detail::segtri_closest_kernel;
-using detail::segtri_any_kernel;
 
 detail::PairInput pair_input(const SegTriQuery& q)
 {
@@ -50,7 +45,7 @@ public:
             return make_gpu_scene(context_, q.triangles)->hits({q.segments, q.rays}, options);
         }
         std::vector<SegTriHit> out;
-        if (gpu_.hits(pair_input(q), segtri_hit_kernels, out, options)) {
+        if (gpu_.hits(pair_input(q), kernels_for(options, "segtri hits").hits, out, options)) {
             std::sort(out.begin(), out.end(), [](const SegTriHit& x, const SegTriHit& y) {
                 return x.seg != y.seg ? x.seg < y.seg : x.tri < y.tri;
             });
@@ -65,7 +60,7 @@ public:
             return make_gpu_scene(context_, q.triangles)->closest({q.segments, q.rays}, options);
         }
         std::vector<SegTriHit> best(q.segments.size());
-        gpu_.per_a(pair_input(q), segtri_closest_kernel, sizeof(SegTriHit), best.data(), options);
+        gpu_.per_a(pair_input(q), kernels_for(options, "segtri closest").closest, sizeof(SegTriHit), best.data(), options);
         std::erase_if(best, [](const SegTriHit& h) { return !is_hit(h.kind); });
         return best;
     }
@@ -77,7 +72,7 @@ public:
             return make_gpu_scene(context_, q.triangles)->any({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> found(q.segments.size(), 0);
-        gpu_.per_a(pair_input(q), segtri_any_kernel, sizeof(uint32_t), found.data(), options);
+        gpu_.per_a(pair_input(q), kernels_for(options, "segtri any").any, sizeof(uint32_t), found.data(), options);
         return found;
     }
 
@@ -88,7 +83,7 @@ public:
             return make_gpu_scene(context_, q.triangles)->count({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> counts(q.segments.size(), 0);
-        gpu_.per_a(pair_input(q), segtri_count_kernel, sizeof(uint32_t), counts.data(), options);
+        gpu_.per_a(pair_input(q), kernels_for(options, "segtri count").count, sizeof(uint32_t), counts.data(), options);
         return counts;
     }
 
@@ -98,7 +93,7 @@ public:
         std::vector<SegTriKind> kinds(q.pair_count());
         const uint64_t n_b = q.triangles.size();
         gpu_.pairs(
-            pair_input(q), segtri_pairs_kernel,
+            pair_input(q), kernels_for(options, "segtri pairs").pairs,
             [&](const PairTile& tile, const uint32_t* tile_kinds) {
                 for (uint64_t i = 0; i < tile.a_count; ++i) {
                     std::memcpy(&kinds[(tile.a_begin + i) * n_b + tile.b_begin], tile_kinds + i * tile.b_count,
@@ -110,6 +105,12 @@ public:
     }
 
 private:
+    // The kernels of the options' precision (exact needs shaderFloat64).
+    const detail::SegTriKernels& kernels_for(const QueryOptions& options, const char* what) const
+    {
+        return detail::segtri_kernels(options.precision, context_.impl().float64, what);
+    }
+
     Context& context_;
     detail::PairGpu gpu_;
 };

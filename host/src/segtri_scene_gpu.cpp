@@ -95,14 +95,14 @@ public:
         detail::validate_segments(q);
         std::vector<SegTriHit> out;
         device_.per_element(
-            elements_of(q), detail::segtri_bvh_closest_kernel, sizeof(shared::SegTriRecord),
+            elements_of(q), kernels_for(options, "scene closest").bvh_closest, sizeof(shared::SegTriRecord),
             [&](uint64_t first, uint64_t n, const void* results) {
                 const auto* records = static_cast<const shared::SegTriRecord*>(results);
                 for (uint64_t k = 0; k < n; ++k) {
                     shared::SegTriRecord h = records[k];
                     if (h.kind == shared::BVH_UNFINISHED) {
                         const uint32_t seg = static_cast<uint32_t>(first + k);
-                        h = detail::bvh_closest(view_, q.segments[seg], q.rays, seg);
+                        h = detail::bvh_closest(view_, q.segments[seg], q.rays, options.precision == Precision::exact, seg);
                     }
                     if (shared::segtri_is_hit(h.kind)) {
                         out.push_back(detail::to_public(h));
@@ -115,14 +115,14 @@ public:
 
     std::vector<uint32_t> any(const SceneQuery& q, const QueryOptions& options) override
     {
-        return flags(q, options, detail::segtri_bvh_any_kernel,
-                     [&](uint64_t seg) { return detail::bvh_any(view_, q.segments[seg], q.rays) ? 1u : 0u; });
+        return flags(q, options, kernels_for(options, "scene any").bvh_any,
+                     [&](uint64_t seg) { return detail::bvh_any(view_, q.segments[seg], q.rays, options.precision == Precision::exact) ? 1u : 0u; });
     }
 
     std::vector<uint32_t> count(const SceneQuery& q, const QueryOptions& options) override
     {
-        return flags(q, options, detail::segtri_bvh_count_kernel,
-                     [&](uint64_t seg) { return detail::bvh_count(view_, q.segments[seg], q.rays); });
+        return flags(q, options, kernels_for(options, "scene count").bvh_count,
+                     [&](uint64_t seg) { return detail::bvh_count(view_, q.segments[seg], q.rays, options.precision == Precision::exact); });
     }
 
     // Counts, then the fill kernel (BvhDeviceQueries::hits); segments left
@@ -133,11 +133,11 @@ public:
         detail::validate_segments(q);
         std::vector<SegTriHit> out;
         device_.hits(
-            elements_of(q), detail::segtri_bvh_count_kernel, detail::segtri_bvh_fill_kernel,
+            elements_of(q), kernels_for(options, "scene hits").bvh_count, kernels_for(options, "scene hits").bvh_fill,
             sizeof(shared::SegTriRecord),
             [&](uint64_t i, bool on_device, const void* records, uint64_t n) {
                 if (!on_device) {
-                    detail::bvh_hits(view_, q.segments[i], q.rays, static_cast<uint32_t>(i), out);
+                    detail::bvh_hits(view_, q.segments[i], q.rays, options.precision == Precision::exact, static_cast<uint32_t>(i), out);
                     return;
                 }
                 const size_t first = out.size();
@@ -164,6 +164,12 @@ public:
     }
 
 private:
+    // The kernels of the options' precision (exact needs shaderFloat64).
+    const detail::SegTriKernels& kernels_for(const QueryOptions& options, const char* what) const
+    {
+        return detail::segtri_kernels(options.precision, ctx_.float64, what);
+    }
+
     struct TimedBuild {
         detail::SceneTimer timer; // started before the build
         detail::BvhData bvh;

@@ -14,12 +14,15 @@ namespace vkisect::shared {
 using glm::abs;
 using glm::clamp;
 using glm::dvec2;
+using glm::dvec3;
 using glm::floatBitsToInt;
 using glm::max;
 using glm::min;
 using glm::vec2;
 using glm::vec3;
+using std::floor;
 using std::ldexp;
+using std::trunc;
 namespace {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"

@@ -38,13 +38,14 @@
 #ifndef VKISECT_SEGTRI_GLSL
 #define VKISECT_SEGTRI_GLSL
 
-// The 3D decisions are float32 (exact 3D decisions are not built yet), so the
-// 3D kernels hold no 2D exact stage and need no shaderFloat64.
-#if !defined(__cplusplus) && !defined(SEG2D_PRECISION_FLOAT)
-#define SEG2D_PRECISION_FLOAT
-#endif
 #include "seg2d.glsl"
 #include "segtri_types.glsl"
+#if defined(SEG2D_HAS_EXACT_STAGE)
+#include "segtri_exact.glsl"
+#endif
+#if !defined(__cplusplus)
+const bool SEGTRI_EXACT = SEG2D_EXACT;
+#endif
 
 // Written out: built-in dot and cross may be evaluated with fused operations.
 float segtri_dot(vec3 a, vec3 b)
@@ -92,11 +93,29 @@ struct SegTriFrame {
     vec3 u;
     vec3 v;
     vec3 n;
+    vec3 n_abs; // the permanent of n, for exact precision's filter (segtri_abs_cross)
+    float size; // |u|_1 + |v|_1, for the filter's underflow term
     float uu;
     float uv;
     float vv;
     float D;
 };
+
+// (|a.y b.z| + |a.z b.y|, ...): bounds |a x b| componentwise, and the error
+// of a determinant with a x b in it (segtri_filter_bound).
+vec3 segtri_abs_cross(vec3 a, vec3 b)
+{
+    precise float cx = abs(a.y * b.z) + abs(a.z * b.y);
+    precise float cy = abs(a.z * b.x) + abs(a.x * b.z);
+    precise float cz = abs(a.x * b.y) + abs(a.y * b.x);
+    return vec3(cx, cy, cz);
+}
+
+float segtri_l1(vec3 a)
+{
+    precise float l = abs(a.x) + abs(a.y) + abs(a.z);
+    return l;
+}
 
 SegTriFrame segtri_frame(vec3 v0, vec3 v1, vec3 v2)
 {
@@ -110,6 +129,9 @@ SegTriFrame segtri_frame(vec3 v0, vec3 v1, vec3 v2)
     f.u = u;
     f.v = v;
     f.n = segtri_cross(u, v);
+    f.n_abs = segtri_abs_cross(u, v);
+    precise float size = segtri_l1(u) + segtri_l1(v);
+    f.size = size;
     f.uu = uu;
     f.uv = uv;
     f.vv = vv;
@@ -195,6 +217,32 @@ SegTriLocation segtri_locate(SegTriFrame f, vec3 v0, vec3 p)
     return loc;
 }
 
+// segtri_locate's s and t for a point p of the plane, for reporting: the
+// seed's, or where D rounds to 0 (a triangle that exact precision keeps,
+// however thin) the barycentric coordinates of p's projection along axis k
+// (where the exact normal is not 0), computed in double.
+SegTriLocation segtri_locate_reported(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p, uint k)
+{
+    SegTriLocation loc = segtri_locate(f, v0, p);
+#if defined(SEG2D_HAS_EXACT_STAGE)
+    if (f.D == 0.0f) {
+        dvec2 a = seg2d_exact_point(segtri_project(v0, k));
+        dvec2 b = seg2d_exact_point(segtri_project(v1, k));
+        dvec2 c = seg2d_exact_point(segtri_project(v2, k));
+        dvec2 x = seg2d_exact_point(segtri_project(p, k));
+        dvec2 ab = b - a;
+        dvec2 ac = c - a;
+        dvec2 ax = x - a;
+        double area = ab.x * ac.y - ab.y * ac.x;
+        double s_area = ax.x * ac.y - ax.y * ac.x;
+        double t_area = ab.x * ax.y - ab.y * ax.x;
+        loc.s = area == 0.0 ? 0.0f : float(s_area / area);
+        loc.t = area == 0.0 ? 0.0f : float(t_area / area);
+    }
+#endif
+    return loc;
+}
+
 SegTriRecord segtri_no_hit(uint kind)
 {
     SegTriRecord h;
@@ -277,10 +325,10 @@ SegTriSpan segtri_span_add(SegTriSpan span, float r, vec3 p)
 }
 
 // Adds the hit of the projected segment with the projected edge (qa, qb).
-SegTriSpan segtri_span_add_edge(SegTriSpan span, vec3 p0, vec3 p1, vec3 qa, vec3 qb, uint k, bool ray)
+SegTriSpan segtri_span_add_edge(SegTriSpan span, vec3 p0, vec3 p1, vec3 qa, vec3 qb, uint k, bool ray, bool exact)
 {
     Hit2DRecord e = seg2d_intersect(segtri_project(p0, k), segtri_project(p1, k), segtri_project(qa, k),
-                                    segtri_project(qb, k), ray, false);
+                                    segtri_project(qb, k), ray, exact);
     if (seg2d_is_hit(e.kind)) {
         span = segtri_span_add(span, e.t, segtri_point_of(p0, p1, qa, qb, e.t, e.u));
         span = segtri_span_add(span, e.t_end, segtri_point_of(p0, p1, qa, qb, e.t_end, e.u_end));
@@ -288,29 +336,42 @@ SegTriSpan segtri_span_add_edge(SegTriSpan span, vec3 p0, vec3 p1, vec3 qa, vec3
     return span;
 }
 
-// Whether 2D point p lies in the closed 2D triangle (a, b, c) of non-zero area.
-bool segtri_in_triangle_2d(vec2 p, vec2 a, vec2 b, vec2 c)
+// The sign of cross(b - a, c - a) (orient2d): in float32 (exact where its
+// products are), or exactly (seg2d_exact.glsl).
+int segtri_orient2d_sign(vec2 a, vec2 b, vec2 c, bool exact)
 {
-    precise vec2 ab = b - a;
-    precise vec2 bc = c - b;
-    precise vec2 ca = a - c;
-    precise vec2 ap = p - a;
-    precise vec2 bp = p - b;
-    precise vec2 cp = p - c;
-    float o0 = seg2d_cross(ab, ap);
-    float o1 = seg2d_cross(bc, bp);
-    float o2 = seg2d_cross(ca, cp);
-    return (o0 >= 0.0f && o1 >= 0.0f && o2 >= 0.0f) || (o0 <= 0.0f && o1 <= 0.0f && o2 <= 0.0f);
+    int sign;
+#if defined(SEG2D_HAS_EXACT_STAGE)
+    if (exact) {
+        sign = seg2d_exact_sign(seg2d_exact_cross(a, b, a, c));
+    } else
+#endif
+    {
+        precise vec2 ab = b - a;
+        precise vec2 ac = c - a;
+        float o = seg2d_cross(ab, ac);
+        sign = o > 0.0f ? 1 : (o < 0.0f ? -1 : 0);
+    }
+    return sign;
+}
+
+// Whether 2D point p lies in the closed 2D triangle (a, b, c) of non-zero area.
+bool segtri_in_triangle_2d(vec2 p, vec2 a, vec2 b, vec2 c, bool exact)
+{
+    int o0 = segtri_orient2d_sign(a, b, p, exact);
+    int o1 = segtri_orient2d_sign(b, c, p, exact);
+    int o2 = segtri_orient2d_sign(c, a, p, exact);
+    return (o0 >= 0 && o1 >= 0 && o2 >= 0) || (o0 <= 0 && o1 <= 0 && o2 <= 0);
 }
 
 // A segment of positive length in the triangle's plane: clipped against the
-// triangle in the projection that drops the normal's largest axis (an affine
-// bijection of the plane, so parameters along the segment are unchanged).
-// The shared part's ends are segment ends inside the triangle or crossings of
-// the three edges, found with the 2D test.
-SegTriRecord segtri_coplanar(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, bool ray)
+// triangle in the projection that drops axis k, where the normal is not 0
+// (an affine bijection of the plane, so parameters along the segment are
+// unchanged). The shared part's ends are segment ends inside the triangle or
+// crossings of the three edges, found with the 2D test (exact: with exact
+// 2D decisions, on the input coordinates, which the projection keeps).
+SegTriRecord segtri_coplanar(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, uint k, bool ray, bool exact)
 {
-    uint k = segtri_largest_axis(f.n);
     vec2 a = segtri_project(v0, k);
     vec2 b = segtri_project(v1, k);
     vec2 c = segtri_project(v2, k);
@@ -320,31 +381,65 @@ SegTriRecord segtri_coplanar(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTri
     span.hi = 0.0f;
     span.lo_point = p0;
     span.hi_point = p0;
-    if (segtri_in_triangle_2d(segtri_project(p0, k), a, b, c)) {
+    if (segtri_in_triangle_2d(segtri_project(p0, k), a, b, c, exact)) {
         span = segtri_span_add(span, 0.0f, p0);
     }
-    if (!ray && segtri_in_triangle_2d(segtri_project(p1, k), a, b, c)) {
+    if (!ray && segtri_in_triangle_2d(segtri_project(p1, k), a, b, c, exact)) {
         span = segtri_span_add(span, 1.0f, p1);
     }
-    span = segtri_span_add_edge(span, p0, p1, v0, v1, k, ray);
-    span = segtri_span_add_edge(span, p0, p1, v1, v2, k, ray);
-    span = segtri_span_add_edge(span, p0, p1, v2, v0, k, ray);
+    span = segtri_span_add_edge(span, p0, p1, v0, v1, k, ray, exact);
+    span = segtri_span_add_edge(span, p0, p1, v1, v2, k, ray, exact);
+    span = segtri_span_add_edge(span, p0, p1, v2, v0, k, ray, exact);
     if (!span.found) {
         return segtri_no_hit(SEGTRI_KIND_COPLANAR_APART);
     }
-    SegTriLocation lo = segtri_locate(f, v0, span.lo_point);
-    SegTriLocation hi = segtri_locate(f, v0, span.hi_point);
+    SegTriLocation lo = segtri_locate_reported(f, v0, v1, v2, span.lo_point, k);
+    SegTriLocation hi = segtri_locate_reported(f, v0, v1, v2, span.hi_point, k);
     SegTriRecord h = segtri_point_hit(SEGTRI_KIND_COPLANAR, SEGTRI_NO_FEATURE, span.lo, lo.s, lo.t, span.lo_point);
     return segtri_with_end(h, span.hi, hi.s, hi.t, span.hi_point);
 }
 
+#if defined(SEG2D_HAS_EXACT_STAGE)
+// Whether input points a and b are equal, exactly (whatever a device does
+// with subnormals in a float comparison).
+bool segtri_exact_equal(vec3 a, vec3 b)
+{
+    return segtri_exact_point(a) == segtri_exact_point(b);
+}
+
+// The exact sign of component k of (a1 - a0) x (b1 - b0): the 2D cross
+// product of the projections that drop axis k (segtri_cross's contract).
+int segtri_exact_cross_sign(vec3 a0, vec3 a1, vec3 b0, vec3 b1, uint k)
+{
+    return seg2d_exact_sign(seg2d_exact_cross(segtri_project(a0, k), segtri_project(a1, k), segtri_project(b0, k),
+                                              segtri_project(b1, k)));
+}
+
+// An axis where (a1 - a0) x (b1 - b0) is exactly not 0, preferring the
+// largest of its float value c; 3 where the exact cross product is 0.
+uint segtri_exact_cross_axis(vec3 a0, vec3 a1, vec3 b0, vec3 b1, vec3 c)
+{
+    uint k = segtri_largest_axis(c);
+    uint k1 = k == 2u ? 0u : k + 1u;
+    uint k2 = k1 == 2u ? 0u : k1 + 1u;
+    return segtri_exact_cross_sign(a0, a1, b0, b1, k) != 0
+               ? k
+               : (segtri_exact_cross_sign(a0, a1, b0, b1, k1) != 0
+                      ? k1
+                      : (segtri_exact_cross_sign(a0, a1, b0, b1, k2) != 0 ? k2 : 3u));
+}
+#endif
+
 // 3D segment (or ray, or point) [p0, p1] x segment (or point) [qa, qb],
 // reduced to the 2D test in a projection that keeps both: the lines must be
-// coplanar (cross products decide, exactly where they are exact); then the
-// axis dropped is the largest of d x e, or for parallel lines and points the
-// smallest of the common direction. Returns the 2D record (t along p0p1, u
-// along qaqb); kind disjoint where they are skew or apart.
-Hit2DRecord segtri_segment_segment(vec3 p0, vec3 p1, vec3 qa, vec3 qb, bool ray)
+// coplanar; then the axis dropped is one where d x e is not 0 (float: its
+// largest), or for parallel lines and points one that keeps the common
+// direction (float: its smallest). Float precision decides with float32
+// cross products (exact where they are exact), exact precision with exact
+// signs (a coplanarity is an orient3d of the four points) and the exact 2D
+// test. Returns the 2D record (t along p0p1, u along qaqb); kind disjoint
+// where they are skew or apart.
+Hit2DRecord segtri_segment_segment(vec3 p0, vec3 p1, vec3 qa, vec3 qb, bool ray, bool exact)
 {
     precise vec3 d = p1 - p0;
     precise vec3 e = qb - qa;
@@ -352,37 +447,90 @@ Hit2DRecord segtri_segment_segment(vec3 p0, vec3 p1, vec3 qa, vec3 qb, bool ray)
     vec3 c = segtri_cross(d, e);
     bool coplanar;
     uint k;
-    if (!segtri_is_zero(c)) {
-        coplanar = segtri_dot(w, c) == 0.0f;
-        k = segtri_largest_axis(c);
-    } else if (segtri_is_zero(d) && segtri_is_zero(e)) {
-        coplanar = segtri_is_zero(w);
-        k = 2u;
-    } else {
-        vec3 dir = segtri_is_zero(d) ? e : d;
-        coplanar = segtri_is_zero(segtri_cross(w, dir));
-        k = segtri_smallest_axis(dir);
+#if defined(SEG2D_HAS_EXACT_STAGE)
+    if (exact) {
+        uint axis = segtri_exact_cross_axis(p0, p1, qa, qb, c);
+        bool d_zero = segtri_exact_equal(p0, p1);
+        bool e_zero = segtri_exact_equal(qa, qb);
+        if (axis != 3u) {
+            coplanar = segtri_exact_orient3d_sign(p1, qa, qb, p0) == 0;
+            k = axis;
+        } else if (d_zero && e_zero) {
+            coplanar = segtri_exact_equal(p0, qa);
+            k = 2u;
+        } else {
+            // On one line: the other segment's first point on the line of the
+            // direction (a0, a1); drop an axis where a0 and a1 agree, if any.
+            vec3 a0 = d_zero ? qa : p0;
+            vec3 a1 = d_zero ? qb : p1;
+            vec3 x = d_zero ? p0 : qa;
+            coplanar = segtri_exact_cross_axis(a0, a1, a0, x, segtri_cross(a1 - a0, x - a0)) == 3u;
+            dvec3 A0 = segtri_exact_point(a0);
+            dvec3 A1 = segtri_exact_point(a1);
+            k = A0.x == A1.x ? 0u : (A0.y == A1.y ? 1u : 2u);
+        }
+    } else
+#endif
+    {
+        if (!segtri_is_zero(c)) {
+            coplanar = segtri_dot(w, c) == 0.0f;
+            k = segtri_largest_axis(c);
+        } else if (segtri_is_zero(d) && segtri_is_zero(e)) {
+            coplanar = segtri_is_zero(w);
+            k = 2u;
+        } else {
+            vec3 dir = segtri_is_zero(d) ? e : d;
+            coplanar = segtri_is_zero(segtri_cross(w, dir));
+            k = segtri_smallest_axis(dir);
+        }
     }
     Hit2DRecord h = seg2d_intersect(segtri_project(p0, k), segtri_project(p1, k), segtri_project(qa, k),
-                                    segtri_project(qb, k), ray, false);
+                                    segtri_project(qb, k), ray, exact);
     if (!coplanar) {
         h.kind = SEG2D_KIND_DISJOINT;
     }
     return h;
 }
 
-// A degenerate triangle: the segment between its two farthest vertices (its
-// longest edge), or a point. s and t place each reported point on that edge,
-// so that P = V0 + s u + t v still holds.
-SegTriRecord segtri_degenerate(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, bool ray)
+// The edge a degenerate triangle collapses to (0 = V0V1, 2 = V0V2 as
+// V0 -> V2, 1 = V1V2): float precision, the longest; exact precision, the
+// one between the two extreme vertices along the line (an axis where the
+// vertices differ orders them exactly), which contains the third.
+uint segtri_degenerate_edge(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, bool exact)
 {
-    precise vec3 w12 = v2 - v1;
-    precise float ww = segtri_dot(w12, w12);
-    // Edge 0 = V0V1, 2 = V0V2 (as V0 -> V2), 1 = V1V2.
-    uint edge = (f.uu >= f.vv && f.uu >= ww) ? 0u : (f.vv >= ww ? 2u : 1u);
+    uint edge;
+#if defined(SEG2D_HAS_EXACT_STAGE)
+    if (exact) {
+        dvec3 A = segtri_exact_point(v0);
+        dvec3 B = segtri_exact_point(v1);
+        dvec3 C = segtri_exact_point(v2);
+        uint k = (A.x != B.x || A.x != C.x) ? 0u : ((A.y != B.y || A.y != C.y) ? 1u : 2u);
+        double a = k == 0u ? A.x : (k == 1u ? A.y : A.z);
+        double b = k == 0u ? B.x : (k == 1u ? B.y : B.z);
+        double c = k == 0u ? C.x : (k == 1u ? C.y : C.z);
+        // The middle vertex's opposite edge: b between a and c -> edge 2, and so on.
+        bool b_middle = (a <= b && b <= c) || (c <= b && b <= a);
+        bool c_middle = (a <= c && c <= b) || (b <= c && c <= a);
+        edge = b_middle ? 2u : (c_middle ? 0u : 1u);
+    } else
+#endif
+    {
+        precise vec3 w12 = v2 - v1;
+        precise float ww = segtri_dot(w12, w12);
+        edge = (f.uu >= f.vv && f.uu >= ww) ? 0u : (f.vv >= ww ? 2u : 1u);
+    }
+    return edge;
+}
+
+// A degenerate triangle: the segment it collapses to (segtri_degenerate_edge),
+// or a point. s and t place each reported point on that edge, so that
+// P = V0 + s u + t v still holds.
+SegTriRecord segtri_degenerate(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, bool ray, bool exact)
+{
+    uint edge = segtri_degenerate_edge(f, v0, v1, v2, exact);
     vec3 qa = edge == 1u ? v1 : v0;
     vec3 qb = edge == 0u ? v1 : v2;
-    Hit2DRecord e = segtri_segment_segment(p0, p1, qa, qb, ray);
+    Hit2DRecord e = segtri_segment_segment(p0, p1, qa, qb, ray, exact);
     if (!seg2d_is_hit(e.kind)) {
         return segtri_no_hit(SEGTRI_KIND_DISJOINT);
     }
@@ -445,14 +593,12 @@ bool segtri_needs_full_test(SegTriFrame f, SegTriCrossing c)
     return segtri_frame_is_degenerate(f) || (c.den == 0.0f && c.num == 0.0f);
 }
 
-// Classifies S = [p0, p1] (when ray: from p0 through p1, r >= 0) against the
-// triangle (v0, v1, v2). seg and tri are left 0 for the caller. For kinds
-// below SEGTRI_KIND_FIRST_HIT every parameter is 0.
-SegTriRecord segtri_intersect(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray)
+// segtri_intersect in float precision.
+SegTriRecord segtri_intersect_float(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray)
 {
     SegTriFrame f = segtri_frame(v0, v1, v2);
     if (segtri_frame_is_degenerate(f)) {
-        return segtri_degenerate(p0, p1, v0, v1, v2, f, ray);
+        return segtri_degenerate(p0, p1, v0, v1, v2, f, ray, false);
     }
     precise vec3 d = p1 - p0;
     SegTriCrossing c = segtri_crossing(f, v0, p0, p1, d);
@@ -482,7 +628,352 @@ SegTriRecord segtri_intersect(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool 
     if (num != 0.0f) {
         return segtri_no_hit(SEGTRI_KIND_PARALLEL);
     }
-    return segtri_coplanar(p0, p1, v0, v1, v2, f, ray);
+    return segtri_coplanar(p0, p1, v0, v1, v2, f, segtri_largest_axis(f.n), ray, false);
+}
+
+// Exact precision's filter (the contract at the top). With n = u x v from
+// the frame, the plane side values
+//     num = n.(V0 - P0) = orient3d(V0, V1, V2, P0),
+//     dn  = n.(P1 - V0) = -orient3d(V0, V1, V2, P1),
+//     den = n.(P1 - P0) = num + dn,
+// and, for edge e = (Va, Vb) of (V0V1, V1V2, V2V0), the signed volume of the
+// segment's line with the edge
+//     w_e = (P1 - P0).((Va - P0) x (Vb - P0)) = orient3d(Va, Vb, P1, P0),
+// whose sum is den. Each is computed in float32 with a bound on its error
+// against the exact value (segtri_filter_bound).
+struct SegTriSides {
+    float num;
+    float dn;
+    float den;
+    float err_num;
+    float err_dn;
+    float err_den;
+};
+
+struct SegTriEdgeVolumes {
+    vec3 w;   // (w_0, w_1, w_2)
+    vec3 err; // their bounds
+};
+
+// The bound. Each value is a 3 x 3 determinant of rounded differences of
+// input coordinates, in the shape of Shewchuk's orient3d, whose float error
+// is at most (7 + 56 eps) eps times its permanent (the same expansion with
+// every term's magnitude), eps = 2^-24: 16 eps covers it and the rounding of
+// the permanent itself. The absolute term covers underflow where a device
+// flushes float32 subnormals (inputs included): a difference, a product of
+// two or the result may lose up to 2^-124 times the magnitude of its
+// cofactor, at most (1 + size)^2 with size the L1 norms of the differences:
+// 2^-110 (1 + size)^2. Overflow (size beyond 2^64 included) makes the bound
+// infinite or NaN, and the exact stage decides.
+const float SEGTRI_FILTER_RELATIVE = 9.53674316e-7f;  // 16 * 2^-24
+const float SEGTRI_FILTER_ABSOLUTE = 7.70371978e-34f; // 2^-110
+
+float segtri_filter_bound(float permanent, float size)
+{
+    precise float grown = 1.0f + size;
+    precise float err = permanent * SEGTRI_FILTER_RELATIVE + (grown * grown) * SEGTRI_FILTER_ABSOLUTE;
+    return err;
+}
+
+SegTriSides segtri_sides(SegTriFrame f, vec3 v0, vec3 p0, vec3 p1, vec3 d)
+{
+    precise vec3 pv = v0 - p0;
+    precise vec3 qv = p1 - v0;
+    SegTriSides c;
+    c.num = segtri_dot(f.n, pv);
+    c.dn = segtri_dot(f.n, qv);
+    c.den = segtri_dot(f.n, d);
+    c.err_num = segtri_filter_bound(segtri_dot(f.n_abs, abs(pv)), f.size + segtri_l1(pv));
+    c.err_dn = segtri_filter_bound(segtri_dot(f.n_abs, abs(qv)), f.size + segtri_l1(qv));
+    c.err_den = segtri_filter_bound(segtri_dot(f.n_abs, abs(d)), f.size + segtri_l1(d));
+    return c;
+}
+
+SegTriEdgeVolumes segtri_edge_volumes(vec3 p0, vec3 d, vec3 v0, vec3 v1, vec3 v2)
+{
+    precise vec3 a0 = v0 - p0;
+    precise vec3 a1 = v1 - p0;
+    precise vec3 a2 = v2 - p0;
+    vec3 d_abs = abs(d);
+    float size = segtri_l1(d);
+    float s0 = segtri_l1(a0);
+    float s1 = segtri_l1(a1);
+    float s2 = segtri_l1(a2);
+    SegTriEdgeVolumes e;
+    e.w.x = segtri_dot(d, segtri_cross(a0, a1));
+    e.w.y = segtri_dot(d, segtri_cross(a1, a2));
+    e.w.z = segtri_dot(d, segtri_cross(a2, a0));
+    e.err.x = segtri_filter_bound(segtri_dot(d_abs, segtri_abs_cross(a0, a1)), size + s0 + s1);
+    e.err.y = segtri_filter_bound(segtri_dot(d_abs, segtri_abs_cross(a1, a2)), size + s1 + s2);
+    e.err.z = segtri_filter_bound(segtri_dot(d_abs, segtri_abs_cross(a2, a0)), size + s2 + s0);
+    return e;
+}
+
+// A filtered sign: value's where |value| > err, otherwise 2 (undecided).
+int segtri_filter_sign(float value, float err)
+{
+    return value > err ? 1 : (value < -err ? -1 : 2);
+}
+
+// The plane hit's r = num / den (den != 0 of num's sign or num == 0 never
+// reaches here), strictly inside (0, 1) (a ray: (0, FLT_MAX]): where the
+// exact signs put the hit strictly between the ends.
+float segtri_open_r(float num, float den, bool ray)
+{
+    precise float r = num / den;
+    return ray ? max(r, 1.17549435e-38f) : clamp(r, 1.17549435e-38f, 0.99999994f);
+}
+
+// Exact precision's decision for the kernels' first pass over every pair,
+// without branches: whether the filter alone proves a hit of kind inside
+// (den, num, dn for a segment, and every w_e certainly of one sign, so that
+// r and the barycentric coordinates are strictly inside), with its r; and
+// whether it leaves the pair undecided (neither that nor a certain miss:
+// both ends certainly strictly on one side, the hit certainly behind or
+// beyond, or two w_e certainly of opposite signs, where the line passes
+// outside the triangle).
+struct SegTriFiltered {
+    bool hit;
+    bool undecided;
+    float r;
+};
+
+SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, vec3 p1, vec3 d, bool ray)
+{
+    SegTriSides c = segtri_sides(f, v0, p0, p1, d);
+    SegTriEdgeVolumes e = segtri_edge_volumes(p0, d, v0, v1, v2);
+    float sd = c.den < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
+    bool den_certain = abs(c.den) > c.err_den;
+    float num = c.num * sd;
+    float dn = c.dn * sd;
+    vec3 w = e.w * sd;
+    bool num_positive = num > c.err_num;
+    bool dn_positive = ray || dn > c.err_dn;
+    bool inside = w.x > e.err.x && w.y > e.err.y && w.z > e.err.z;
+    bool same_side = !ray && ((c.num > c.err_num && c.dn < -c.err_dn) || (c.num < -c.err_num && c.dn > c.err_dn));
+    bool off_segment = den_certain && (num < -c.err_num || (!ray && dn < -c.err_dn));
+    bool any_positive = e.w.x > e.err.x || e.w.y > e.err.y || e.w.z > e.err.z;
+    bool any_negative = e.w.x < -e.err.x || e.w.y < -e.err.y || e.w.z < -e.err.z;
+    SegTriFiltered q;
+    q.hit = den_certain && num_positive && dn_positive && inside;
+    q.undecided = !q.hit && !same_side && !off_segment && !(any_positive && any_negative);
+    q.r = segtri_open_r(num, abs(c.den), ray);
+    return q;
+}
+
+// The kernels' first pass over every pair, without branches (segtri.comp,
+// segtri_bvh.comp): whether the pair certainly hits, with its r (equal to
+// segtri_intersect's), and whether the pass leaves it to segtri_intersect
+// (undecided; then hit is false). Float precision: segtri_crosses_inside and
+// segtri_needs_full_test on the seed's crossing; exact: segtri_filter.
+SegTriFiltered segtri_first_pass(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, vec3 p1, vec3 d, bool ray,
+                                 bool exact)
+{
+    SegTriFiltered q;
+    if (exact) {
+        q = segtri_filter(f, v0, v1, v2, p0, p1, d, ray);
+    } else {
+        SegTriCrossing c = segtri_crossing(f, v0, p0, p1, d);
+        q.undecided = segtri_needs_full_test(f, c);
+        q.hit = !q.undecided && segtri_crosses_inside(f, v0, c, ray);
+        q.r = c.r;
+    }
+    return q;
+}
+
+#if defined(SEG2D_HAS_EXACT_STAGE)
+// sign = the filtered sign of value, or where undecided exact_sign (an
+// expression, evaluated only then).
+#define SEGTRI_DECIDE(sign, value, err, exact_sign)                                                         \
+    {                                                                                                      \
+        sign = segtri_filter_sign(value, err);                                                             \
+        if (sign == 2) {                                                                                   \
+            sign = exact_sign;                                                                             \
+        }                                                                                                  \
+    }
+
+// The exact den = orient3d(V0, V1, V2, P0) - orient3d(V0, V1, V2, P1), left
+// normalized in the accumulator (segtri_exact_sign, segtri_exact_value).
+void segtri_exact_den(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2)
+{
+    segtri_exact_clear();
+    segtri_exact_add_orient3d(v0, v1, v2, p0, 1.0);
+    segtri_exact_add_orient3d(v0, v1, v2, p1, -1.0);
+    segtri_exact_normalize();
+}
+
+// s and t of a plane hit, agreeing with its kind: vertex -> the vertex's;
+// edge -> exactly 0 on it (s + t exactly 1 on V1V2), the other strictly
+// inside (0, 1); inside -> both at least the smallest normal float, s + t
+// at most 1 (a float sum that rounds may reach 1).
+vec2 segtri_snap_coordinates(float s, float t, uint kind, uint feature)
+{
+    const float tiny = 1.17549435e-38f;
+    const float below_one = 0.99999994f;
+    vec2 st = vec2(s, t);
+    if (kind == SEGTRI_KIND_VERTEX) {
+        st = feature == 0u ? vec2(0.0f, 0.0f) : (feature == 1u ? vec2(1.0f, 0.0f) : vec2(0.0f, 1.0f));
+    } else if (kind == SEGTRI_KIND_EDGE && feature == 0u) {
+        st = vec2(clamp(s, tiny, below_one), 0.0f);
+    } else if (kind == SEGTRI_KIND_EDGE && feature == 2u) {
+        st = vec2(0.0f, clamp(t, tiny, below_one));
+    } else {
+        // Inside, or edge V1V2: the larger of the two in [1/2, 1), the other
+        // 1 minus it, exactly (Sterbenz), so that s + t == 1.
+        bool s_larger = s >= t;
+        float a = clamp(s_larger ? s : t, 0.5f, below_one);
+        precise float b = 1.0f - a;
+        vec2 on_edge = s_larger ? vec2(a, b) : vec2(b, a);
+        vec2 inside = max(st, vec2(tiny));
+        precise float sum = inside.x + inside.y;
+        st = (kind == SEGTRI_KIND_EDGE || sum > 1.0f) ? on_edge : inside;
+    }
+    return st;
+}
+
+// The record of a hit at point p (parameter r) of a non-degenerate
+// triangle that the exact signs put on the edges on0 (V0V1), on1 (V1V2) and
+// on2 (V2V0): none -> inside; one -> that edge; two -> the vertex they share,
+// whose input point the record reports. s and t are the seed's for the point
+// (segtri_locate_reported, projection k where D rounds to 0), snapped to the
+// kind (segtri_snap_coordinates).
+SegTriRecord segtri_located_hit(vec3 p, float r, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, uint k, bool on0, bool on1,
+                                bool on2)
+{
+    uint on = (on0 ? 1u : 0u) + (on1 ? 1u : 0u) + (on2 ? 1u : 0u);
+    uint kind = on == 0u ? SEGTRI_KIND_INSIDE : (on == 1u ? SEGTRI_KIND_EDGE : SEGTRI_KIND_VERTEX);
+    // At a vertex, the edge not through it is the one p is off: V1V2 -> V0, V2V0 -> V1, V0V1 -> V2.
+    uint feature = on == 1u ? (on0 ? 0u : (on1 ? 1u : 2u)) : (on == 2u ? (!on1 ? 0u : (!on2 ? 1u : 2u)) : SEGTRI_NO_FEATURE);
+    vec3 x = kind == SEGTRI_KIND_VERTEX ? (feature == 0u ? v0 : (feature == 1u ? v1 : v2)) : p;
+    SegTriLocation loc = segtri_locate_reported(f, v0, v1, v2, x, k);
+    vec2 st = segtri_snap_coordinates(loc.s, loc.t, kind, feature);
+    return segtri_point_hit(kind, feature, r, st.x, st.y, x);
+}
+
+// A point (or zero-length segment) p of the plane of a non-degenerate
+// triangle, exactly located in the projection along axis k (where the exact
+// normal is not 0): the signs of the three edges' orient2d, which share the
+// sign of the triangle's where p is inside.
+SegTriRecord segtri_exact_point_in_plane(vec3 p, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, uint k)
+{
+    vec2 a = segtri_project(v0, k);
+    vec2 b = segtri_project(v1, k);
+    vec2 c = segtri_project(v2, k);
+    vec2 x = segtri_project(p, k);
+    int area = segtri_orient2d_sign(a, b, c, true);
+    int o0 = segtri_orient2d_sign(a, b, x, true) * area; // edge V0V1
+    int o1 = segtri_orient2d_sign(b, c, x, true) * area; // edge V1V2
+    int o2 = segtri_orient2d_sign(c, a, x, true) * area; // edge V2V0
+    if (o0 < 0 || o1 < 0 || o2 < 0) {
+        return segtri_no_hit(SEGTRI_KIND_COPLANAR_APART);
+    }
+    return segtri_located_hit(p, 0.0f, v0, v1, v2, f, k, o0 == 0, o1 == 0, o2 == 0);
+}
+
+// A segment, ray or point whose den is exactly 0, num's sign s_num: the
+// triangle degenerate (its exact normal 0: the 3D segment x segment test,
+// exact), a point (in the plane: located exactly, r = 0), parallel off the
+// plane, or in it (clipped with exact 2D decisions).
+SegTriRecord segtri_exact_in_plane(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, int s_num, bool ray)
+{
+    uint k = segtri_exact_cross_axis(v0, v1, v0, v2, f.n);
+    if (k == 3u) {
+        return segtri_degenerate(p0, p1, v0, v1, v2, f, ray, true);
+    }
+    if (segtri_exact_equal(p0, p1)) {
+        return s_num != 0 ? segtri_no_hit(SEGTRI_KIND_DISJOINT) : segtri_exact_point_in_plane(p0, v0, v1, v2, f, k);
+    }
+    if (s_num != 0) {
+        return segtri_no_hit(SEGTRI_KIND_PARALLEL);
+    }
+    return segtri_coplanar(p0, p1, v0, v1, v2, f, k, ray, true);
+}
+
+// segtri_intersect in exact precision: every sign from the filter where it
+// decides, from the exact stage where it does not. The segment's line
+// crosses the plane where den != 0; the hit lies on the segment where num
+// (and, for a segment, dn) has den's sign or is 0 (r = 0, r = 1 there); it
+// lies in the closed triangle where every w_e has den's sign or is 0, and
+// the w_e that are 0 name its edge or vertex.
+SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray)
+{
+    SegTriFrame f = segtri_frame(v0, v1, v2);
+    precise vec3 d = p1 - p0;
+    SegTriSides c = segtri_sides(f, v0, p0, p1, d);
+    int s_num;
+    SEGTRI_DECIDE(s_num, c.num, c.err_num, segtri_exact_orient3d_sign(v0, v1, v2, p0))
+    int s_den = segtri_filter_sign(c.den, c.err_den);
+    bool den_filtered = s_den != 2;
+    double den_value = double(c.den);
+    if (!den_filtered) {
+        segtri_exact_den(p0, p1, v0, v1, v2);
+        s_den = segtri_exact_sign();
+        den_value = segtri_exact_value();
+    }
+    if (s_den == 0) {
+        return segtri_exact_in_plane(p0, p1, v0, v1, v2, f, s_num, ray);
+    }
+    if (s_num * s_den < 0) {
+        return segtri_no_hit(SEGTRI_KIND_DISJOINT);
+    }
+    int s_dn = s_den;
+    if (!ray) {
+        SEGTRI_DECIDE(s_dn, c.dn, c.err_dn, -segtri_exact_orient3d_sign(v0, v1, v2, p1))
+        if (s_dn * s_den < 0) {
+            return segtri_no_hit(SEGTRI_KIND_DISJOINT);
+        }
+    }
+    SegTriEdgeVolumes e = segtri_edge_volumes(p0, d, v0, v1, v2);
+    int s0 = segtri_filter_sign(e.w.x, e.err.x);
+    int s1 = segtri_filter_sign(e.w.y, e.err.y);
+    int s2 = segtri_filter_sign(e.w.z, e.err.z);
+    if (s0 == -s_den || s1 == -s_den || s2 == -s_den) {
+        return segtri_no_hit(SEGTRI_KIND_DISJOINT);
+    }
+    if (s0 == 2) {
+        s0 = segtri_exact_orient3d_sign(v0, v1, p1, p0);
+    }
+    if (s1 == 2) {
+        s1 = segtri_exact_orient3d_sign(v1, v2, p1, p0);
+    }
+    if (s2 == 2) {
+        s2 = segtri_exact_orient3d_sign(v2, v0, p1, p0);
+    }
+    if (s0 == -s_den || s1 == -s_den || s2 == -s_den) {
+        return segtri_no_hit(SEGTRI_KIND_DISJOINT);
+    }
+    // r: exactly 0 or 1 where the hit is an end; otherwise num / den as the
+    // first pass computes it (segtri_filter), or where the filter left den
+    // undecided, over the exact den's value, in double.
+    float r_filtered = segtri_open_r(c.num * float(s_den), abs(c.den), ray);
+    float r_open = den_filtered
+                       ? r_filtered
+                       : seg2d_exact_open_ratio(double(c.num) * double(s_den), den_value * double(s_den), ray);
+    float r = s_num == 0 ? 0.0f : (s_dn == 0 ? 1.0f : r_open);
+    precise vec3 at = p0 + r * d;
+    vec3 p = s_num == 0 ? p0 : (s_dn == 0 ? p1 : at);
+    return segtri_located_hit(p, r, v0, v1, v2, f, segtri_largest_axis(f.n), s0 == 0, s1 == 0, s2 == 0);
+}
+
+#endif
+
+// Classifies S = [p0, p1] (when ray: from p0 through p1, r >= 0) against the
+// triangle (v0, v1, v2), in float or exact precision (the contract above).
+// seg and tri are left 0 for the caller. For kinds below
+// SEGTRI_KIND_FIRST_HIT every parameter is 0.
+SegTriRecord segtri_intersect(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray, bool exact)
+{
+    SegTriRecord h;
+#if defined(SEG2D_HAS_EXACT_STAGE)
+    if (exact) {
+        h = segtri_intersect_exact(p0, p1, v0, v1, v2, ray);
+    } else {
+        h = segtri_intersect_float(p0, p1, v0, v1, v2, ray);
+    }
+#else
+    h = segtri_intersect_float(p0, p1, v0, v1, v2, ray);
+#endif
+    return h;
 }
 
 bool segtri_is_hit(uint kind)

@@ -279,4 +279,58 @@ SegTriSet adversarial_segtri_scene(int cells, uint64_t seed)
     return scene;
 }
 
+namespace {
+
+float mapped(float x) { return 0.1f * x + 0.37f; }
+
+Triangle3D mapped(const Triangle3D& t)
+{
+    return {mapped(t.x0), mapped(t.y0), mapped(t.z0), mapped(t.x1), mapped(t.y1),
+            mapped(t.z1), mapped(t.x2), mapped(t.y2), mapped(t.z2)};
+}
+
+// a + b, where it is exact in float32.
+bool exact_sum(float a, float b, float& out)
+{
+    out = a + b;
+    return static_cast<double>(out) == static_cast<double>(a) + static_cast<double>(b);
+}
+
+} // namespace
+
+FloatSegTriSet adversarial_float_segtri_scene(int cells, size_t through, uint64_t seed)
+{
+    FloatSegTriSet out;
+    SegTriSet integer_scene = adversarial_segtri_scene(cells, seed);
+    for (const Triangle3D& t : integer_scene.triangles) {
+        out.scene.triangles.push_back(mapped(t));
+    }
+    for (const Segment3D& s : integer_scene.segments) {
+        out.scene.segments.push_back(
+            {mapped(s.x0), mapped(s.y0), mapped(s.z0), mapped(s.x1), mapped(s.y1), mapped(s.z1)});
+    }
+    out.first_through = out.scene.segments.size();
+    // The mapped cube's triangles come first (lattice_cube order).
+    const size_t cube = lattice_cube(cells).size();
+    Rng rng(seed + 1);
+    while (out.scene.segments.size() - out.first_through < through) {
+        const Triangle3D& t = out.scene.triangles[static_cast<size_t>(integer(rng, 0, static_cast<int>(cube) - 1))];
+        const float v[3][3] = {{t.x0, t.y0, t.z0}, {t.x1, t.y1, t.z1}, {t.x2, t.y2, t.z2}};
+        const int a = integer(rng, 0, 2);
+        const int b = integer(rng, 0, 1) == 0 ? a : (a + 1) % 3; // a vertex, or an edge's midpoint
+        // delta on a coarse dyadic grid, up to about one cell in each axis.
+        float p0[3], p1[3];
+        bool exact = true;
+        for (int k = 0; k < 3; ++k) {
+            const float delta = std::ldexp(static_cast<float>(integer(rng, -64, 64)), -8);
+            exact = exact && exact_sum(v[a][k], -delta, p0[k]) && exact_sum(v[b][k], delta, p1[k]);
+        }
+        const bool moves = p0[0] != p1[0] || p0[1] != p1[1] || p0[2] != p1[2];
+        if (exact && moves) {
+            out.scene.segments.push_back({p0[0], p0[1], p0[2], p1[0], p1[1], p1[2]});
+        }
+    }
+    return out;
+}
+
 } // namespace vkisect::tools

@@ -61,4 +61,20 @@ struct SegTriSet {
 // division is exact in float32.
 SegTriSet adversarial_segtri_scene(int cells, uint64_t seed);
 
+// adversarial_segtri_scene at float32 coordinates that are not integers:
+// every coordinate mapped by x -> fl(0.1 x + 0.37) (the same value for a
+// shared vertex, so the lattice cube stays closed; incidences built on the
+// integers become near hits and near misses by a few ulps), followed by
+// `through` segments exactly through a vertex of the mapped cube or the
+// midpoint of one of its edges: P0 = A - delta and P1 = B + delta (A = B for
+// a vertex) with both sums exact in float32, so that the midpoint of P0P1 is
+// the vertex or the edge's midpoint, exactly. scene.segments ends with those;
+// `first_through` gives where they start. Every one of them meets the closed
+// surface.
+struct FloatSegTriSet {
+    SegTriSet scene;
+    size_t first_through = 0;
+};
+FloatSegTriSet adversarial_float_segtri_scene(int cells, size_t through, uint64_t seed);
+
 } // namespace vkisect::tools

@@ -83,6 +83,9 @@ struct SegTriBuffers {
     BufferSpan triangles;
     ElementCount triangle_count;
     bool rays = false;
+    // How kinds are decided (query_options.hpp): exact needs the context's
+    // shaderFloat64 (ErrorCode::unsupported_feature when recording without it).
+    Precision precision = Precision::exact;
 };
 
 // 2D: A x B (or A against itself with self: pairs i < j; b is then unused).
@@ -105,6 +108,7 @@ struct SceneBuffers {
     BufferSpan segments;
     ElementCount segment_count;
     bool rays = false;
+    Precision precision = Precision::exact; // as SegTriBuffers::precision
 };
 
 // An engine's indexed mesh in its device buffers: vertex v's position is
