@@ -65,6 +65,9 @@ target_compile_definitions(vkisect PRIVATE
 # per-invocation count (the count kernel's own for COUNT).
 # Each mode also gets <family>_<mode>_float_spv, compiled with
 # SEG2D_PRECISION_FLOAT (float32 decisions, no exact stage, no shaderFloat64).
+# <FAMILY>_EXACT_DEFINES: what the exact variant adds (the 3D kernels have no
+# 2D exact stage and decide with exact precision's filter:
+# SEG2D_PRECISION_FLOAT SEGTRI_PRECISION_EXACT).
 function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
   string(TOUPPER ${family} prefix)
   foreach(mode IN LISTS ARGN)
@@ -74,7 +77,7 @@ function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
       set(k ${count_per_invocation})
     endif()
     vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_spv
-                         DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k})
+                         DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k} ${${prefix}_EXACT_DEFINES})
     vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_float_spv
                          DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k} SEG2D_PRECISION_FLOAT)
   endforeach()
@@ -84,6 +87,7 @@ endfunction()
 # shaderFloat64) and float (*_float_spv).
 vkisect_embed_kernel_family(seg2d ${VKISECT_SEG2D_COUNT_A_PER_INVOCATION} ${VKISECT_SEG2D_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST)
+set(SEGTRI_EXACT_DEFINES SEG2D_PRECISION_FLOAT SEGTRI_PRECISION_EXACT)
 vkisect_embed_kernel_family(segtri ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION} ${VKISECT_SEGTRI_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST ANY)
 
@@ -92,7 +96,7 @@ vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/hit_scan.comp NAME hit
 foreach(mode IN ITEMS CLOSEST ANY COUNT FILL)
   string(TOLOWER ${mode} lower)
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_spv
-                       DEFINES SEGTRI_BVH_MODE_${mode})
+                       DEFINES SEGTRI_BVH_MODE_${mode} ${SEGTRI_EXACT_DEFINES})
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_float_spv
                        DEFINES SEGTRI_BVH_MODE_${mode} SEG2D_PRECISION_FLOAT)
 endforeach()

@@ -131,6 +131,7 @@ void main()
     float best_r[K];
 #elif defined(SEGTRI_MODE_ANY)
     bool found[K];
+    bool undecided[K]; // no hit found, and a pair left to the host
 #endif
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         uint i = first + k * SEGTRI_WORKGROUP_SIZE;
@@ -159,7 +160,8 @@ void main()
         // past the end counts as found, so that it does not hold up the early exit.
         // (An atomic read: with triangles spread over workgroup rows, other
         // rows may set the flag meanwhile.)
-        found[k] = i >= a_end || (accumulate && atomicOr(any_hit[i], 0u) != 0u);
+        found[k] = i >= a_end || (accumulate && (atomicOr(any_hit[i], 0u) & 1u) != 0u);
+        undecided[k] = false;
 #endif
     }
 
@@ -247,6 +249,7 @@ void main()
         }
 #elif defined(SEGTRI_MODE_ANY)
         bool found_k = false;
+        bool undecided_k = false;
 #endif
         for (uint j = b_begin; j < b_end; ++j) {
             vec3 v0 = tri_vertex(j, 0u);
@@ -257,9 +260,17 @@ void main()
             bool hit = q.hit;
             float r = q.r;
             if (q.undecided) {
+                // A pair left to the host (kind undecided, r 0) counts as a
+                // hit: count and fill keep it as a candidate, which the
+                // finish kernel marks for the host; closest picks it, and its
+                // final record marks the segment; any marks the segment.
                 SegTriRecord h = segtri_intersect(q0, q1, v0, v1, v2, ray, SEGTRI_EXACT);
                 hit = segtri_is_hit(h.kind);
                 r = h.r;
+#if defined(SEGTRI_MODE_ANY)
+                undecided_k = undecided_k || segtri_is_undecided(h.kind);
+                hit = hit && !segtri_is_undecided(h.kind);
+#endif
             }
 #if defined(SEGTRI_MODE_COUNT)
             n_k += (q.undecided && hit) ? 1u : 0u; // pass 1 counted the others
@@ -284,6 +295,7 @@ void main()
             best_r[m] = m == k ? best_r_k : best_r[m];
 #elif defined(SEGTRI_MODE_ANY)
             found[m] = m == k ? found_k : found[m];
+            undecided[m] = undecided[m] || (m == k && undecided_k && !found_k);
 #endif
         }
     }
@@ -303,9 +315,11 @@ void main()
             }
 #else
             if (!accumulate) {
-                any_hit[i] = found[k] ? 1u : 0u;
+                any_hit[i] = found[k] ? 1u : (undecided[k] ? 2u : 0u);
             } else if (found[k]) {
                 atomicOr(any_hit[i], 1u);
+            } else if (undecided[k]) {
+                atomicOr(any_hit[i], 2u); // exact precision: for the host, unless another row or tile finds a hit
             }
 #endif
         }

@@ -52,6 +52,7 @@ vec3 g_p1;
 vec3 g_d; // P1 - P0, as segtri_intersect rounds it
 bool g_ray;
 uint g_seg;
+bool g_undecided; // met a pair segtri_intersect left undecided
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
 uint g_best_slot; // NO_SLOT if none
 uint g_best_tri;
@@ -99,7 +100,10 @@ bool hits_slot(uint slot, out float r)
     if (q.undecided) {
         SegTriRecord h = segtri_intersect(g_p0, g_p1, v0, v1, v2, g_ray, SEGTRI_EXACT);
         r = h.r;
-        return segtri_is_hit(h.kind);
+        // Exact precision: a pair the device cannot decide leaves the
+        // segment unfinished, for the host.
+        g_undecided = g_undecided || segtri_is_undecided(h.kind);
+        return segtri_is_hit(h.kind) && !segtri_is_undecided(h.kind);
     }
     return q.hit;
 }
@@ -160,13 +164,14 @@ void main()
     g_d = d;
     g_ray = (pc.flags & PAIR_FLAG_A_RAYS) != 0u;
     g_seg = pc.seg_first + i;
+    g_undecided = false;
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
     g_best_slot = NO_SLOT;
     bool finished = bvh_traverse(g_p0, g_p1, g_ray, pc.node_count, pc.step_budget);
     // The record of the closest hit, computed once (segtri_intersect, as
     // the all-pairs closest kernel does).
     SegTriRecord best = segtri_no_hit(SEGTRI_KIND_DISJOINT);
-    if (!finished) {
+    if (!finished || g_undecided) {
         best.kind = BVH_UNFINISHED;
     } else if (g_best_slot != NO_SLOT) {
         best = record_of(g_best_slot);
@@ -175,6 +180,12 @@ void main()
 #elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
     g_hits = 0u;
     bool finished = bvh_traverse(g_p0, g_p1, g_ray, pc.node_count, pc.step_budget);
+#if defined(SEGTRI_BVH_MODE_ANY)
+    // A hit is certain; without one, an undecided pair leaves it to the host.
+    finished = finished && (g_hits != 0u || !g_undecided);
+#else
+    finished = finished && !g_undecided;
+#endif
     flags[i] = finished ? g_hits : BVH_UNFINISHED;
 #else
     g_out = offsets[i] - pc.out_base;

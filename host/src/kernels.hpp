@@ -214,7 +214,7 @@ static inline const Seg2DKernels& seg2d_kernels(Precision precision, bool device
     return precision == Precision::float32 ? seg2d_float_kernels : seg2d_exact_kernels;
 }
 
-// The 3D kernels in float precision (SEG2D_PRECISION_FLOAT).
+// The 3D kernels in float precision (without SEGTRI_PRECISION_EXACT).
 const PairKernel segtri_count_float_kernel{42, segtri_count_float_spv, 64 * segtri_count_a_per_invocation, 0, true,
                                            segtri_b_iterations(segtri_count_a_per_invocation)};
 const PairKernel segtri_fill_float_kernel{43, segtri_fill_float_spv, 64 * segtri_a_per_invocation, 0, false,
@@ -263,10 +263,11 @@ const SegTriKernels segtri_float_kernels{segtri_count_float_kernel,
                                          {segtri_count_float_kernel, segtri_fill_float_kernel,
                                           segtri_finish_float_kernel}};
 
-// The 3D kernels of `precision` (require_exact_support).
-static inline const SegTriKernels& segtri_kernels(Precision precision, bool device_float64, const char* what)
+// The 3D kernels of `precision`. Exact precision needs no shaderFloat64:
+// the kernels decide what the filter decides and leave the rest to the host
+// (SEGTRI_KIND_UNDECIDED, shaders/common/segtri.glsl).
+static inline const SegTriKernels& segtri_kernels(Precision precision)
 {
-    require_exact_support(precision, device_float64, what);
     return precision == Precision::float32 ? segtri_float_kernels : segtri_exact_kernels;
 }
 

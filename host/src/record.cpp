@@ -228,7 +228,7 @@ struct Recorder::Impl {
                     uint32_t capacity, const BufferSpan& counter)
     {
         const char* call = "scene_hits";
-        const detail::SegTriKernels& kernels = segtri_kernels(in.precision, call); // before the buffers are checked
+        const detail::SegTriKernels& kernels = segtri_kernels(in.precision, call, true);
         detail::GpuSceneView v = detail::gpu_scene_view(scene, ctx, call);
         const uint64_t n = in.segment_count.max;
         check(call, "segments", in.segments, n * sizeof(Segment3D));
@@ -360,9 +360,19 @@ struct Recorder::Impl {
     }
 
     // The kernels of the query's precision (exact needs shaderFloat64).
-    const detail::SegTriKernels& segtri_kernels(Precision precision, const char* call) const
+    // The 3D kernels of `precision`. Scene queries (scene) mark a segment
+    // with a pair the device leaves undecided scene_unfinished; the all-pairs
+    // ones have no such mark, and exact precision is refused for them.
+    static const detail::SegTriKernels& segtri_kernels(Precision precision, const char* call, bool scene = false)
     {
-        return detail::segtri_kernels(precision, ctx.float64, (std::string("Recorder::") + call).c_str());
+        if (precision == Precision::exact && !scene) {
+            throw Error(ErrorCode::unsupported_feature,
+                        std::string("Recorder::") + call +
+                            ": exact 3D precision decides the pairs within its filter's bound on the host, which a "
+                            "recorded all-pairs query cannot; record with Precision::float32, record a scene query "
+                            "(it marks such segments scene_unfinished), or use the host API");
+        }
+        return detail::segtri_kernels(precision);
     }
 
     const detail::Seg2DKernels& seg2d_kernels(const Seg2DBuffers& in, const char* call) const
@@ -485,19 +495,19 @@ void Recorder::scene_build(VkCommandBuffer cb, SegTriScene& scene, const Indexed
 
 void Recorder::scene_closest(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan closest)
 {
-    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_closest"); // before the buffers are checked
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_closest", true);
     impl_->scene_query(cb, scene, in, kernels.bvh_closest, closest, sizeof(SegTriHit), "scene_closest");
 }
 
 void Recorder::scene_any(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan any)
 {
-    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_any"); // before the buffers are checked
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_any", true);
     impl_->scene_query(cb, scene, in, kernels.bvh_any, any, sizeof(uint32_t), "scene_any");
 }
 
 void Recorder::scene_count(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan counts)
 {
-    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_count"); // before the buffers are checked
+    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "scene_count", true);
     impl_->scene_query(cb, scene, in, kernels.bvh_count, counts, sizeof(uint32_t), "scene_count");
 }
 

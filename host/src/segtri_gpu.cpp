@@ -1,9 +1,13 @@
 // The GPU 3D backend: shaders/segtri.comp in its five variants, run through
-// the shared pair machinery (pair_gpu.hpp).
+// the shared pair machinery (pair_gpu.hpp). In exact precision the kernels
+// leave the pairs within the filter's bound undecided (shaders/common/
+// segtri.glsl), and the host decides them with the C++ formula: undecided
+// hit records and pair kinds one by one, closest and any per segment.
 #include "context_impl.hpp"
 #include "kernels.hpp"
 #include "pair_gpu.hpp"
 #include "segtri_scene_common.hpp"
+#include "shared_formulas.hpp"
 #include "shared_types.hpp"
 
 #include <vkisect/segtri.hpp>
@@ -45,7 +49,19 @@ public:
             return make_gpu_scene(context_, q.triangles)->hits({q.segments, q.rays}, options);
         }
         std::vector<SegTriHit> out;
-        if (gpu_.hits(pair_input(q), kernels_for(options, "segtri hits").hits, out, options)) {
+        bool several_tiles = gpu_.hits(pair_input(q), kernels_for(options).hits, out, options);
+        // Undecided candidates: decided here; the misses among them dropped.
+        std::erase_if(out, [&](SegTriHit& h) {
+            if (!undecided(h.kind)) {
+                return false;
+            }
+            shared::SegTriRecord r = decide_on_host(q, h.seg, h.tri);
+            r.seg = h.seg;
+            r.tri = h.tri;
+            h = detail::to_public(r);
+            return !is_hit(h.kind);
+        });
+        if (several_tiles) {
             std::sort(out.begin(), out.end(), [](const SegTriHit& x, const SegTriHit& y) {
                 return x.seg != y.seg ? x.seg < y.seg : x.tri < y.tri;
             });
@@ -60,7 +76,17 @@ public:
             return make_gpu_scene(context_, q.triangles)->closest({q.segments, q.rays}, options);
         }
         std::vector<SegTriHit> best(q.segments.size());
-        gpu_.per_a(pair_input(q), kernels_for(options, "segtri closest").closest, sizeof(SegTriHit), best.data(), options);
+        gpu_.per_a(pair_input(q), kernels_for(options).closest, sizeof(SegTriHit), best.data(), options);
+        on_host(q, options, [&](size_t i) { return undecided(best[i].kind); },
+                [&](const SegTriQuery& sub, const std::vector<uint32_t>& seg, const QueryOptions& host) {
+                    for (size_t k = 0; k < seg.size(); ++k) {
+                        best[seg[k]].kind = SegTriKind::disjoint;
+                    }
+                    for (SegTriHit h : cpu_->closest(sub, host)) {
+                        h.seg = seg[h.seg];
+                        best[h.seg] = h;
+                    }
+                });
         std::erase_if(best, [](const SegTriHit& h) { return !is_hit(h.kind); });
         return best;
     }
@@ -72,7 +98,18 @@ public:
             return make_gpu_scene(context_, q.triangles)->any({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> found(q.segments.size(), 0);
-        gpu_.per_a(pair_input(q), kernels_for(options, "segtri any").any, sizeof(uint32_t), found.data(), options);
+        gpu_.per_a(pair_input(q), kernels_for(options).any, sizeof(uint32_t), found.data(), options);
+        // 1: a hit; 2 (exact precision): none found, and a pair left to the host.
+        on_host(q, options, [&](size_t i) { return found[i] == 2u; },
+                [&](const SegTriQuery& sub, const std::vector<uint32_t>& seg, const QueryOptions& host) {
+                    std::vector<uint32_t> any = cpu_->any(sub, host);
+                    for (size_t k = 0; k < seg.size(); ++k) {
+                        found[seg[k]] = any[k];
+                    }
+                });
+        for (uint32_t& f : found) {
+            f &= 1u;
+        }
         return found;
     }
 
@@ -83,7 +120,15 @@ public:
             return make_gpu_scene(context_, q.triangles)->count({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> counts(q.segments.size(), 0);
-        gpu_.per_a(pair_input(q), kernels_for(options, "segtri count").count, sizeof(uint32_t), counts.data(), options);
+        if (options.precision == Precision::exact) {
+            // The count kernel counts undecided pairs as candidates (for the
+            // hits query's offsets): exact counts come from the hits.
+            for (const SegTriHit& h : hits(q, options)) {
+                ++counts[h.seg];
+            }
+            return counts;
+        }
+        gpu_.per_a(pair_input(q), kernels_for(options).count, sizeof(uint32_t), counts.data(), options);
         return counts;
     }
 
@@ -93,7 +138,7 @@ public:
         std::vector<SegTriKind> kinds(q.pair_count());
         const uint64_t n_b = q.triangles.size();
         gpu_.pairs(
-            pair_input(q), kernels_for(options, "segtri pairs").pairs,
+            pair_input(q), kernels_for(options).pairs,
             [&](const PairTile& tile, const uint32_t* tile_kinds) {
                 for (uint64_t i = 0; i < tile.a_count; ++i) {
                     std::memcpy(&kinds[(tile.a_begin + i) * n_b + tile.b_begin], tile_kinds + i * tile.b_count,
@@ -101,18 +146,58 @@ public:
                 }
             },
             options);
+        for (size_t k = 0; k < kinds.size(); ++k) {
+            if (undecided(kinds[k])) {
+                kinds[k] = static_cast<SegTriKind>(decide_on_host(q, k / n_b, k % n_b).kind);
+            }
+        }
         return kinds;
     }
 
 private:
-    // The kernels of the options' precision (exact needs shaderFloat64).
-    const detail::SegTriKernels& kernels_for(const QueryOptions& options, const char* what) const
+    static const detail::SegTriKernels& kernels_for(const QueryOptions& options)
     {
-        return detail::segtri_kernels(options.precision, context_.impl().float64, what);
+        return detail::segtri_kernels(options.precision);
+    }
+
+    static bool undecided(SegTriKind kind) { return static_cast<uint32_t>(kind) == shared::SEGTRI_KIND_UNDECIDED; }
+
+    // Pair (i, j) in exact precision, by the C++ formula.
+    static shared::SegTriRecord decide_on_host(const SegTriQuery& q, size_t i, size_t j)
+    {
+        using shared::vec3;
+        const Segment3D& s = q.segments[i];
+        const Triangle3D& t = q.triangles[j];
+        return shared::segtri_intersect(vec3(s.x0, s.y0, s.z0), vec3(s.x1, s.y1, s.z1), vec3(t.x0, t.y0, t.z0),
+                                        vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2), q.rays, true);
+    }
+
+    // The segments for which `flagged` holds, queried again on the CPU
+    // backend (all their pairs, exact): answer(sub_query, their indices,
+    // the options for it).
+    template <class Flagged, class Answer>
+    void on_host(const SegTriQuery& q, const QueryOptions& options, Flagged flagged, Answer answer)
+    {
+        std::vector<uint32_t> seg;
+        std::vector<Segment3D> segments;
+        for (size_t i = 0; i < q.segments.size(); ++i) {
+            if (flagged(i)) {
+                seg.push_back(static_cast<uint32_t>(i));
+                segments.push_back(q.segments[i]);
+            }
+        }
+        if (!seg.empty()) {
+            // The GPU query's own stats and progress stay the GPU's.
+            QueryOptions host = options;
+            host.stats = nullptr;
+            host.progress = nullptr;
+            answer(SegTriQuery{segments, q.triangles, q.rays}, seg, host);
+        }
     }
 
     Context& context_;
     detail::PairGpu gpu_;
+    std::unique_ptr<SegTriBackend> cpu_ = make_cpu_segtri();
 };
 
 } // namespace

@@ -1,6 +1,7 @@
 // The GPU scene: the host-built BVH in device buffers, traversed by
 // shaders/segtri_bvh.comp one segment per invocation (bvh_gpu.hpp); a
-// segment the device left BVH_UNFINISHED (llvmpipe's loop cap) is finished
+// segment the device left BVH_UNFINISHED (llvmpipe's loop cap; in exact
+// precision, also a pair the device leaves undecided) is finished
 // on the host with the same traversal (bvh_traversal.hpp), reading the
 // mapped device buffers.
 #include "bvh_gpu.hpp"
@@ -95,7 +96,7 @@ public:
         detail::validate_segments(q);
         std::vector<SegTriHit> out;
         device_.per_element(
-            elements_of(q), kernels_for(options, "scene closest").bvh_closest, sizeof(shared::SegTriRecord),
+            elements_of(q), detail::segtri_kernels(options.precision).bvh_closest, sizeof(shared::SegTriRecord),
             [&](uint64_t first, uint64_t n, const void* results) {
                 const auto* records = static_cast<const shared::SegTriRecord*>(results);
                 for (uint64_t k = 0; k < n; ++k) {
@@ -115,13 +116,13 @@ public:
 
     std::vector<uint32_t> any(const SceneQuery& q, const QueryOptions& options) override
     {
-        return flags(q, options, kernels_for(options, "scene any").bvh_any,
+        return flags(q, options, detail::segtri_kernels(options.precision).bvh_any,
                      [&](uint64_t seg) { return detail::bvh_any(view_, q.segments[seg], q.rays, options.precision == Precision::exact) ? 1u : 0u; });
     }
 
     std::vector<uint32_t> count(const SceneQuery& q, const QueryOptions& options) override
     {
-        return flags(q, options, kernels_for(options, "scene count").bvh_count,
+        return flags(q, options, detail::segtri_kernels(options.precision).bvh_count,
                      [&](uint64_t seg) { return detail::bvh_count(view_, q.segments[seg], q.rays, options.precision == Precision::exact); });
     }
 
@@ -133,7 +134,7 @@ public:
         detail::validate_segments(q);
         std::vector<SegTriHit> out;
         device_.hits(
-            elements_of(q), kernels_for(options, "scene hits").bvh_count, kernels_for(options, "scene hits").bvh_fill,
+            elements_of(q), detail::segtri_kernels(options.precision).bvh_count, detail::segtri_kernels(options.precision).bvh_fill,
             sizeof(shared::SegTriRecord),
             [&](uint64_t i, bool on_device, const void* records, uint64_t n) {
                 if (!on_device) {
@@ -164,12 +165,6 @@ public:
     }
 
 private:
-    // The kernels of the options' precision (exact needs shaderFloat64).
-    const detail::SegTriKernels& kernels_for(const QueryOptions& options, const char* what) const
-    {
-        return detail::segtri_kernels(options.precision, ctx_.float64, what);
-    }
-
     struct TimedBuild {
         detail::SceneTimer timer; // started before the build
         detail::BvhData bvh;

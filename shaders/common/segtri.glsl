@@ -40,11 +40,21 @@
 
 #include "seg2d.glsl"
 #include "segtri_types.glsl"
-#if defined(SEG2D_HAS_EXACT_STAGE)
+// The exact stage of the 3D decisions is C++ only (segtri_exact.glsl): the
+// GPU kernels decide what exact precision's filter decides and return kind
+// SEGTRI_KIND_UNDECIDED for the rest, which the host decides. GPU kernels
+// pass SEGTRI_EXACT: compiled with -DSEGTRI_PRECISION_EXACT (and always
+// without the 2D exact stage, -DSEG2D_PRECISION_FLOAT) they take exact
+// precision's decisions, otherwise float precision's.
+#if defined(__cplusplus)
+#define SEGTRI_HAS_EXACT_STAGE
 #include "segtri_exact.glsl"
+#else
+#if defined(SEGTRI_PRECISION_EXACT)
+const bool SEGTRI_EXACT = true;
+#else
+const bool SEGTRI_EXACT = false;
 #endif
-#if !defined(__cplusplus)
-const bool SEGTRI_EXACT = SEG2D_EXACT;
 #endif
 
 // Written out: built-in dot and cross may be evaluated with fused operations.
@@ -224,7 +234,7 @@ SegTriLocation segtri_locate(SegTriFrame f, vec3 v0, vec3 p)
 SegTriLocation segtri_locate_reported(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p, uint k)
 {
     SegTriLocation loc = segtri_locate(f, v0, p);
-#if defined(SEG2D_HAS_EXACT_STAGE)
+#if defined(SEGTRI_HAS_EXACT_STAGE)
     if (f.D == 0.0f) {
         dvec2 a = seg2d_exact_point(segtri_project(v0, k));
         dvec2 b = seg2d_exact_point(segtri_project(v1, k));
@@ -341,7 +351,7 @@ SegTriSpan segtri_span_add_edge(SegTriSpan span, vec3 p0, vec3 p1, vec3 qa, vec3
 int segtri_orient2d_sign(vec2 a, vec2 b, vec2 c, bool exact)
 {
     int sign;
-#if defined(SEG2D_HAS_EXACT_STAGE)
+#if defined(SEGTRI_HAS_EXACT_STAGE)
     if (exact) {
         sign = seg2d_exact_sign(seg2d_exact_cross(a, b, a, c));
     } else
@@ -399,7 +409,7 @@ SegTriRecord segtri_coplanar(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTri
     return segtri_with_end(h, span.hi, hi.s, hi.t, span.hi_point);
 }
 
-#if defined(SEG2D_HAS_EXACT_STAGE)
+#if defined(SEGTRI_HAS_EXACT_STAGE)
 // Whether input points a and b are equal, exactly (whatever a device does
 // with subnormals in a float comparison).
 bool segtri_exact_equal(vec3 a, vec3 b)
@@ -447,7 +457,7 @@ Hit2DRecord segtri_segment_segment(vec3 p0, vec3 p1, vec3 qa, vec3 qb, bool ray,
     vec3 c = segtri_cross(d, e);
     bool coplanar;
     uint k;
-#if defined(SEG2D_HAS_EXACT_STAGE)
+#if defined(SEGTRI_HAS_EXACT_STAGE)
     if (exact) {
         uint axis = segtri_exact_cross_axis(p0, p1, qa, qb, c);
         bool d_zero = segtri_exact_equal(p0, p1);
@@ -499,7 +509,7 @@ Hit2DRecord segtri_segment_segment(vec3 p0, vec3 p1, vec3 qa, vec3 qb, bool ray,
 uint segtri_degenerate_edge(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, bool exact)
 {
     uint edge;
-#if defined(SEG2D_HAS_EXACT_STAGE)
+#if defined(SEGTRI_HAS_EXACT_STAGE)
     if (exact) {
         dvec3 A = segtri_exact_point(v0);
         dvec3 B = segtri_exact_point(v1);
@@ -755,7 +765,9 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, 
     bool any_positive = e.w.x > e.err.x || e.w.y > e.err.y || e.w.z > e.err.z;
     bool any_negative = e.w.x < -e.err.x || e.w.y < -e.err.y || e.w.z < -e.err.z;
     SegTriFiltered q;
-    q.hit = den_certain && num_positive && dn_positive && inside;
+    // (A triangle whose D rounds to 0 is left undecided: segtri_located_hit
+    // reports its s and t from the host's double.)
+    q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f;
     q.undecided = !q.hit && !same_side && !off_segment && !(any_positive && any_negative);
     q.r = segtri_open_r(num, abs(c.den), ray);
     return q;
@@ -781,9 +793,10 @@ SegTriFiltered segtri_first_pass(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 
     return q;
 }
 
-#if defined(SEG2D_HAS_EXACT_STAGE)
 // sign = the filtered sign of value, or where undecided exact_sign (an
-// expression, evaluated only then).
+// expression, evaluated only then); on the GPU, which has no 3D exact
+// stage, the pair is then undecided (segtri_intersect_exact returns).
+#if defined(SEGTRI_HAS_EXACT_STAGE)
 #define SEGTRI_DECIDE(sign, value, err, exact_sign)                                                         \
     {                                                                                                      \
         sign = segtri_filter_sign(value, err);                                                             \
@@ -791,7 +804,17 @@ SegTriFiltered segtri_first_pass(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 
             sign = exact_sign;                                                                             \
         }                                                                                                  \
     }
+#else
+#define SEGTRI_DECIDE(sign, value, err, exact_sign)                                                         \
+    {                                                                                                      \
+        sign = segtri_filter_sign(value, err);                                                             \
+        if (sign == 2) {                                                                                   \
+            return segtri_no_hit(SEGTRI_KIND_UNDECIDED);                                                   \
+        }                                                                                                  \
+    }
+#endif
 
+#if defined(SEGTRI_HAS_EXACT_STAGE)
 // The exact den = orient3d(V0, V1, V2, P0) - orient3d(V0, V1, V2, P1), left
 // normalized in the accumulator (segtri_exact_sign, segtri_exact_value).
 void segtri_exact_den(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2)
@@ -801,6 +824,7 @@ void segtri_exact_den(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2)
     segtri_exact_add_orient3d(v0, v1, v2, p1, -1.0);
     segtri_exact_normalize();
 }
+#endif
 
 // s and t of a plane hit, agreeing with its kind: vertex -> the vertex's;
 // edge -> exactly 0 on it (s + t exactly 1 on V1V2), the other strictly
@@ -845,11 +869,17 @@ SegTriRecord segtri_located_hit(vec3 p, float r, vec3 v0, vec3 v1, vec3 v2, SegT
     // At a vertex, the edge not through it is the one p is off: V1V2 -> V0, V2V0 -> V1, V0V1 -> V2.
     uint feature = on == 1u ? (on0 ? 0u : (on1 ? 1u : 2u)) : (on == 2u ? (!on1 ? 0u : (!on2 ? 1u : 2u)) : SEGTRI_NO_FEATURE);
     vec3 x = kind == SEGTRI_KIND_VERTEX ? (feature == 0u ? v0 : (feature == 1u ? v1 : v2)) : p;
+#if !defined(SEGTRI_HAS_EXACT_STAGE)
+    if (f.D == 0.0f) {
+        return segtri_no_hit(SEGTRI_KIND_UNDECIDED); // s and t need segtri_locate_reported's double
+    }
+#endif
     SegTriLocation loc = segtri_locate_reported(f, v0, v1, v2, x, k);
     vec2 st = segtri_snap_coordinates(loc.s, loc.t, kind, feature);
     return segtri_point_hit(kind, feature, r, st.x, st.y, x);
 }
 
+#if defined(SEGTRI_HAS_EXACT_STAGE)
 // A point (or zero-length segment) p of the plane of a non-degenerate
 // triangle, exactly located in the projection along axis k (where the exact
 // normal is not 0): the signs of the three edges' orient2d, which share the
@@ -888,9 +918,11 @@ SegTriRecord segtri_exact_in_plane(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, 
     }
     return segtri_coplanar(p0, p1, v0, v1, v2, f, k, ray, true);
 }
+#endif
 
 // segtri_intersect in exact precision: every sign from the filter where it
-// decides, from the exact stage where it does not. The segment's line
+// decides, from the exact stage where it does not (on the GPU: kind
+// SEGTRI_KIND_UNDECIDED, for the host). The segment's line
 // crosses the plane where den != 0; the hit lies on the segment where num
 // (and, for a segment, dn) has den's sign or is 0 (r = 0, r = 1 there); it
 // lies in the closed triangle where every w_e has den's sign or is 0, and
@@ -904,15 +936,21 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     SEGTRI_DECIDE(s_num, c.num, c.err_num, segtri_exact_orient3d_sign(v0, v1, v2, p0))
     int s_den = segtri_filter_sign(c.den, c.err_den);
     bool den_filtered = s_den != 2;
-    double den_value = double(c.den);
+    float den_ratio = 0.0f; // num / den where den is not filtered
+#if defined(SEGTRI_HAS_EXACT_STAGE)
     if (!den_filtered) {
         segtri_exact_den(p0, p1, v0, v1, v2);
         s_den = segtri_exact_sign();
-        den_value = segtri_exact_value();
+        den_ratio = seg2d_exact_open_ratio(double(c.num) * double(s_den), segtri_exact_value() * double(s_den), ray);
     }
     if (s_den == 0) {
         return segtri_exact_in_plane(p0, p1, v0, v1, v2, f, s_num, ray);
     }
+#else
+    if (!den_filtered) {
+        return segtri_no_hit(SEGTRI_KIND_UNDECIDED);
+    }
+#endif
     if (s_num * s_den < 0) {
         return segtri_no_hit(SEGTRI_KIND_DISJOINT);
     }
@@ -930,32 +968,21 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     if (s0 == -s_den || s1 == -s_den || s2 == -s_den) {
         return segtri_no_hit(SEGTRI_KIND_DISJOINT);
     }
-    if (s0 == 2) {
-        s0 = segtri_exact_orient3d_sign(v0, v1, p1, p0);
-    }
-    if (s1 == 2) {
-        s1 = segtri_exact_orient3d_sign(v1, v2, p1, p0);
-    }
-    if (s2 == 2) {
-        s2 = segtri_exact_orient3d_sign(v2, v0, p1, p0);
-    }
+    SEGTRI_DECIDE(s0, e.w.x, e.err.x, segtri_exact_orient3d_sign(v0, v1, p1, p0))
+    SEGTRI_DECIDE(s1, e.w.y, e.err.y, segtri_exact_orient3d_sign(v1, v2, p1, p0))
+    SEGTRI_DECIDE(s2, e.w.z, e.err.z, segtri_exact_orient3d_sign(v2, v0, p1, p0))
     if (s0 == -s_den || s1 == -s_den || s2 == -s_den) {
         return segtri_no_hit(SEGTRI_KIND_DISJOINT);
     }
     // r: exactly 0 or 1 where the hit is an end; otherwise num / den as the
     // first pass computes it (segtri_filter), or where the filter left den
     // undecided, over the exact den's value, in double.
-    float r_filtered = segtri_open_r(c.num * float(s_den), abs(c.den), ray);
-    float r_open = den_filtered
-                       ? r_filtered
-                       : seg2d_exact_open_ratio(double(c.num) * double(s_den), den_value * double(s_den), ray);
+    float r_open = den_filtered ? segtri_open_r(c.num * float(s_den), abs(c.den), ray) : den_ratio;
     float r = s_num == 0 ? 0.0f : (s_dn == 0 ? 1.0f : r_open);
     precise vec3 at = p0 + r * d;
     vec3 p = s_num == 0 ? p0 : (s_dn == 0 ? p1 : at);
     return segtri_located_hit(p, r, v0, v1, v2, f, segtri_largest_axis(f.n), s0 == 0, s1 == 0, s2 == 0);
 }
-
-#endif
 
 // Classifies S = [p0, p1] (when ray: from p0 through p1, r >= 0) against the
 // triangle (v0, v1, v2), in float or exact precision (the contract above).
@@ -964,16 +991,18 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
 SegTriRecord segtri_intersect(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray, bool exact)
 {
     SegTriRecord h;
-#if defined(SEG2D_HAS_EXACT_STAGE)
     if (exact) {
         h = segtri_intersect_exact(p0, p1, v0, v1, v2, ray);
     } else {
         h = segtri_intersect_float(p0, p1, v0, v1, v2, ray);
     }
-#else
-    h = segtri_intersect_float(p0, p1, v0, v1, v2, ray);
-#endif
     return h;
+}
+
+// Whether a GPU kernel left the pair to the host (exact precision).
+bool segtri_is_undecided(uint kind)
+{
+    return kind == SEGTRI_KIND_UNDECIDED;
 }
 
 bool segtri_is_hit(uint kind)

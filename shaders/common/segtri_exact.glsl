@@ -19,14 +19,13 @@
 //   terms (den: two orient3d), so a digit stays an integer below 2^35,
 //   exact in double, and so do the carries. The sign is read after carrying
 //   from the lowest digit up.
-// - The accumulator is the invocation's own slice of workgroup shared memory
-//   (16 KiB for the 64 invocations of a 3D kernel's workgroup; a thread's
-//   own array in C++): a local array indexed by a computed digit made
-//   lavapipe's compiler overflow its stack. One sum is live at a time.
+// - The accumulator is a thread's own array; one sum is live at a time.
+// C++ only (the CPU backend, and the host's decisions for the pairs the GPU
+// kernels leave undecided): written out for the GPU, the stage made the 3D
+// kernels take minutes and gigabytes to compile on lavapipe.
 // Assumes IEEE double addition and multiplication rounded to nearest, as
-// seg2d_exact.glsl does. Loop-free, like every per-pair path (llvmpipe caps
-// the loop iterations of an invocation). Needs shaderFloat64; compiled where
-// SEG2D_HAS_EXACT_STAGE is set.
+// seg2d_exact.glsl does. Included by segtri.glsl where
+// SEGTRI_HAS_EXACT_STAGE is set.
 
 #ifndef VKISECT_SEGTRI_EXACT_GLSL
 #define VKISECT_SEGTRI_EXACT_GLSL
@@ -37,31 +36,17 @@ const double SEGTRI_EXACT_DIGIT_BASE = 268435456.0; // 2^28
 
 // Digits 0..31: 30 where a term's leading bit may fall (below 2^384: digit
 // 29 starts at 2^364) and two for carries (a sum of up to 96 terms stays
-// below 2^391; digit 31's unit is 2^420). Every kernel that includes this
-// file runs 64 invocations per workgroup.
-#if defined(__cplusplus)
+// below 2^391; digit 31's unit is 2^420).
 thread_local double segtri_exact_digits[32];
 #define SEGTRI_EXACT_DIGIT(j) segtri_exact_digits[j]
-#else
-shared double segtri_exact_digits[64u * 32u];
-#define SEGTRI_EXACT_DIGIT(j) segtri_exact_digits[gl_LocalInvocationIndex * 32u + uint(j)]
-#endif
 
 // floor(log2 |t|) of a normal double t != 0.
-#if defined(__cplusplus)
 int segtri_exact_exponent(double t)
 {
     int e = 0;
     std::frexp(t, &e);
     return e - 1;
 }
-#else
-int segtri_exact_exponent(double t)
-{
-    uint high = unpackDouble2x32(t).y;
-    return int((high >> 20u) & 0x7ffu) - 1023;
-}
-#endif
 
 #define SEGTRI_EXACT_CLEAR4(j)                                                                                 \
     SEGTRI_EXACT_DIGIT(j) = 0.0;                                                                               \

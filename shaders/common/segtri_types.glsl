@@ -18,6 +18,9 @@ const uint SEGTRI_KIND_VERTEX = 5u;         // two of them
 const uint SEGTRI_KIND_COPLANAR = 6u;       // in the plane, a shared part (start and end)
 const uint SEGTRI_KIND_DEGENERATE = 7u;     // zero normal; meets the segment or point it collapses to
 const uint SEGTRI_KIND_FIRST_HIT = 3u;
+// Not a public kind: a pair the GPU kernels leave to the host in exact
+// precision (segtri.glsl). It counts as a candidate hit (>= FIRST_HIT).
+const uint SEGTRI_KIND_UNDECIDED = 0xfffffffeu;
 
 // SegTriRecord.feature: edges 0 = V0V1 (t = 0), 1 = V1V2 (s + t = 1),
 // 2 = V2V0 (s = 0); vertices 0 = V0, 1 = V1, 2 = V2; otherwise none.
