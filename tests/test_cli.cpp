@@ -158,6 +158,40 @@ TEST_F(Cli, Seg2DPrecisionExactByDefaultFloatOnRequest)
     }
 }
 
+// segtri --precision: the same contract on the float 3D set built to defeat
+// float32 (segments exactly through a closed mesh's vertices and edges).
+TEST_F(Cli, SegTriPrecisionExactByDefaultFloatOnRequest)
+{
+    const vkisect::tools::FloatSegTriSet set = vkisect::tools::adversarial_float_segtri_scene(3, 300, 41);
+    std::ostringstream segs_csv, tris_csv;
+    segs_csv.precision(9);
+    tris_csv.precision(9);
+    for (const vkisect::Segment3D& s : set.scene.segments) {
+        segs_csv << s.x0 << ',' << s.y0 << ',' << s.z0 << ',' << s.x1 << ',' << s.y1 << ',' << s.z1 << '\n';
+    }
+    for (const vkisect::Triangle3D& t : set.scene.triangles) {
+        tris_csv << t.x0 << ',' << t.y0 << ',' << t.z0 << ',' << t.x1 << ',' << t.y1 << ',' << t.z1 << ',' << t.x2
+                 << ',' << t.y2 << ',' << t.z2 << '\n';
+    }
+    const std::string segs = file("adversarial3d.csv", segs_csv.str());
+    const std::string tris = file("adversarial3d_tris.csv", tris_csv.str());
+    for (const char* mode : {"hits", "count"}) {
+        SCOPED_TRACE(mode);
+        const Outcome exact =
+            run("segtri " + segs + " " + tris + " --mode " + mode + " --backend cpu --accel off --precision exact");
+        ASSERT_EQ(exact.status, 0) << exact.err;
+        for (const char* backend : {"gpu", "cpu"}) {
+            const std::string base = "segtri " + segs + " " + tris + " --mode " + mode + " --backend " + backend;
+            const Outcome by_default = run(base);
+            EXPECT_EQ(by_default.status, 0) << by_default.err;
+            EXPECT_TRUE(by_default.out == exact.out) << backend << ": the default is not exact precision";
+            const Outcome plain = run(base + " --precision float");
+            EXPECT_EQ(plain.status, 0) << plain.err;
+            EXPECT_FALSE(plain.out == exact.out) << backend << ": float precision answered exactly on this set";
+        }
+    }
+}
+
 // --backend auto (the default of seg2d and segtri): --timing names the
 // backend it chose and why; the output is that backend's, byte for byte;
 // on a CPU device (lavapipe) small queries go to the CPU backend, and a

@@ -162,16 +162,16 @@ TEST(SegTriBvhCpu, AnInvertedRootBoxIsAnEmptyTree)
     for (const Segment3D& seg : {Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1}, Segment3D{0.1f, 0.2f, -1, 0.3f, 0.4f, 1},
                                  Segment3D{0.5f, 0.25f, -1, 0.55f, 0.3f, -0.5f}}) {
         for (bool ray : {false, true}) {
-            EXPECT_EQ(detail::bvh_count(view, seg, ray), 0u);
-            EXPECT_FALSE(detail::bvh_any(view, seg, ray));
+            EXPECT_EQ(detail::bvh_count(view, seg, ray, true), 0u);
+            EXPECT_FALSE(detail::bvh_any(view, seg, ray, true));
         }
     }
     // The same leaf with the triangle's box: they cross it (the last as a ray).
     root.lo = glm::vec3(-1, -1, 0);
     root.hi = glm::vec3(3, 3, 0);
-    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1}, false), 1u);
-    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.1f, 0.2f, -1, 0.3f, 0.4f, 1}, false), 1u);
-    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.5f, 0.25f, -1, 0.55f, 0.3f, -0.5f}, true), 1u);
+    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.25f, 0.25f, -1, 0.25f, 0.25f, 1}, false, true), 1u);
+    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.1f, 0.2f, -1, 0.3f, 0.4f, 1}, false, true), 1u);
+    EXPECT_EQ(detail::bvh_count(view, Segment3D{0.5f, 0.25f, -1, 0.55f, 0.3f, -0.5f}, true, true), 1u);
 }
 
 TEST(SegTriBvhCpu, EmptyScenesAndQueries)

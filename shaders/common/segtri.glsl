@@ -748,10 +748,33 @@ struct SegTriFiltered {
     float r;
 };
 
+// The plane side values' part of segtri_filter: whether they alone prove a
+// miss (both ends certainly strictly on one side, or the hit certainly
+// behind or beyond).
+bool segtri_sides_miss(SegTriSides c, bool ray)
+{
+    float sd = c.den < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
+    bool den_certain = abs(c.den) > c.err_den;
+    float num = c.num * sd;
+    float dn = c.dn * sd;
+    bool same_side = !ray && ((c.num > c.err_num && c.dn < -c.err_dn) || (c.num < -c.err_num && c.dn > c.err_dn));
+    bool off_segment = den_certain && (num < -c.err_num || (!ray && dn < -c.err_dn));
+    return same_side || off_segment;
+}
+
 SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, vec3 p1, vec3 d, bool ray)
 {
     SegTriSides c = segtri_sides(f, v0, p0, p1, d);
-    SegTriEdgeVolumes e = segtri_edge_volumes(p0, d, v0, v1, v2);
+    bool sides_miss = segtri_sides_miss(c, ray);
+    // The edge volumes only where the sides leave the pair open: most pairs
+    // of a query miss by their sides, and a group of invocations that all
+    // do skips the branch (llvmpipe runs a branch only where a lane takes it).
+    SegTriEdgeVolumes e;
+    e.w = vec3(0.0f);
+    e.err = vec3(1.0f);
+    if (!sides_miss) {
+        e = segtri_edge_volumes(p0, d, v0, v1, v2);
+    }
     float sd = c.den < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
     bool den_certain = abs(c.den) > c.err_den;
     float num = c.num * sd;
@@ -760,15 +783,13 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, 
     bool num_positive = num > c.err_num;
     bool dn_positive = ray || dn > c.err_dn;
     bool inside = w.x > e.err.x && w.y > e.err.y && w.z > e.err.z;
-    bool same_side = !ray && ((c.num > c.err_num && c.dn < -c.err_dn) || (c.num < -c.err_num && c.dn > c.err_dn));
-    bool off_segment = den_certain && (num < -c.err_num || (!ray && dn < -c.err_dn));
     bool any_positive = e.w.x > e.err.x || e.w.y > e.err.y || e.w.z > e.err.z;
     bool any_negative = e.w.x < -e.err.x || e.w.y < -e.err.y || e.w.z < -e.err.z;
     SegTriFiltered q;
     // (A triangle whose D rounds to 0 is left undecided: segtri_located_hit
     // reports its s and t from the host's double.)
     q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f;
-    q.undecided = !q.hit && !same_side && !off_segment && !(any_positive && any_negative);
+    q.undecided = !q.hit && !sides_miss && !(any_positive && any_negative);
     q.r = segtri_open_r(num, abs(c.den), ray);
     return q;
 }
@@ -932,6 +953,12 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     SegTriFrame f = segtri_frame(v0, v1, v2);
     precise vec3 d = p1 - p0;
     SegTriSides c = segtri_sides(f, v0, p0, p1, d);
+    SegTriEdgeVolumes e = segtri_edge_volumes(p0, d, v0, v1, v2);
+    bool w_mixed = (e.w.x > e.err.x || e.w.y > e.err.y || e.w.z > e.err.z) &&
+                   (e.w.x < -e.err.x || e.w.y < -e.err.y || e.w.z < -e.err.z);
+    if ((segtri_sides_miss(c, ray) || w_mixed) && abs(c.den) > c.err_den) {
+        return segtri_no_hit(SEGTRI_KIND_DISJOINT); // the filter's certain miss, without an exact sign
+    }
     int s_num;
     SEGTRI_DECIDE(s_num, c.num, c.err_num, segtri_exact_orient3d_sign(v0, v1, v2, p0))
     int s_den = segtri_filter_sign(c.den, c.err_den);
@@ -961,7 +988,6 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
             return segtri_no_hit(SEGTRI_KIND_DISJOINT);
         }
     }
-    SegTriEdgeVolumes e = segtri_edge_volumes(p0, d, v0, v1, v2);
     int s0 = segtri_filter_sign(e.w.x, e.err.x);
     int s1 = segtri_filter_sign(e.w.y, e.err.y);
     int s2 = segtri_filter_sign(e.w.z, e.err.z);

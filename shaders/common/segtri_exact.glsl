@@ -56,6 +56,9 @@ int segtri_exact_exponent(double t)
 
 void segtri_exact_clear()
 {
+#if defined(SEGTRI_EXACT_PROBE)
+    SEGTRI_EXACT_PROBE(); // a probe's count of exact evaluations (tools/bench/probes/exact3d.cpp)
+#endif
     SEGTRI_EXACT_CLEAR4(0)
     SEGTRI_EXACT_CLEAR4(4)
     SEGTRI_EXACT_CLEAR4(8)

@@ -25,7 +25,7 @@ struct CommonOptions {
     bool validation = false;
     bool timing = false;
     std::string accel = "auto"; // seg2d, segtri: auto, on (a BVH), off (all pairs)
-    std::string precision = "exact"; // seg2d: exact, float (QueryOptions::precision)
+    std::string precision = "exact"; // seg2d, segtri: exact, float (QueryOptions::precision)
 };
 
 inline const std::vector<std::string> seg2d_modes = {"hits", "closest", "count", "pairs"};
@@ -49,6 +49,16 @@ inline void add_common(CLI::App& cmd, CommonOptions& o, bool allow_both, const s
 }
 
 // --accel of seg2d and segtri.
+inline void add_precision(CLI::App& cmd, CommonOptions& o, const char* notes)
+{
+    cmd.add_option("--precision", o.precision,
+                   std::string("how kinds are decided: exact (equal to exact arithmetic on the input coordinates) "
+                               "or float (the float32 formulas alone); ") +
+                       notes)
+        ->check(CLI::IsMember({"exact", "float"}))
+        ->capture_default_str();
+}
+
 inline void add_accel(CLI::App& cmd, CommonOptions& o, const char* what)
 {
     cmd.add_option("--accel", o.accel,
@@ -102,12 +112,9 @@ struct CliApp : CliValues {
                    "smaller b; A against itself: among every other row), count (hits per A row), pairs (kind of "
                    "every pair)");
         add_accel(*seg2d, seg2d_options, "B, or A against itself");
-        seg2d->add_option("--precision", seg2d_options.precision,
-                          "how kinds are decided: exact (equal to exact arithmetic on the input coordinates; the "
-                          "GPU backend needs shaderFloat64) or float (the float32 formulas alone, which misjudge "
-                          "touches and near-parallel pairs of non-integer input)")
-            ->check(CLI::IsMember({"exact", "float"}))
-            ->capture_default_str();
+        add_precision(*seg2d, seg2d_options,
+                      "the GPU backend needs shaderFloat64; float misjudges touches and near-parallel pairs of "
+                      "non-integer input");
 
         segtri = app.add_subcommand("segtri", "3D segments (rows x0,y0,z0,x1,y1,z1) against a triangle mesh");
         segtri->add_option("SEGS", segments_path, "CSV of segments (or rays with --rays)")->required();
@@ -118,6 +125,9 @@ struct CliApp : CliValues {
                    "hits (every intersecting pair), closest (smallest r per segment), any (0 or 1 per segment), "
                    "count (hits per segment), pairs (kind of every pair)");
         add_accel(*segtri, segtri_options, "the mesh");
+        add_precision(*segtri, segtri_options,
+                      "the GPU leaves the rare pairs within its filter's bound to the host; float misses touches "
+                      "and can let a segment through a closed mesh at a shared edge or vertex");
 
         demo = app.add_subcommand("demo", "run a built-in default scene on GPU and CPU and compare them");
         demo->add_flag("--rays", demo_options.rays, "treat the scene's rows as rays");

@@ -3,7 +3,7 @@
 //   vkisect seg2d A.csv [B.csv] [--rays] [--mode hits|closest|count|pairs] [--backend auto|gpu|cpu]
 //                 [--accel auto|on|off] [--precision exact|float] [-o OUT.csv]
 //   vkisect segtri SEGS.csv MESH.obj|TRIS.csv [--rays] [--mode hits|closest|any|count|pairs] [--backend auto|gpu|cpu]
-//                  [--accel auto|on|off] [-o OUT.csv]
+//                  [--accel auto|on|off] [--precision exact|float] [-o OUT.csv]
 //   vkisect demo [--3d] [--uniform N] [--mode ...] [--backend gpu|cpu|both] [-o OUT.csv]
 //   vkisect info
 //   vkisect --version
@@ -461,7 +461,7 @@ struct SegTriResult {
 // has no pairs()). With a backend, `accel` says how it finds its pairs.
 template <class Queries>
 SegTriResult run_segtri(Queries& queries, std::string_view backend_name, const SegTriQuery& q, const std::string& mode,
-                        Accel accel)
+                        Accel accel, Precision precision = Precision::exact)
 {
     SegTriResult r;
     auto query = [&]() -> auto {
@@ -486,7 +486,7 @@ SegTriResult run_segtri(Queries& queries, std::string_view backend_name, const S
                 r.kinds = queries.pairs(query, qo);
             }
         },
-        accel);
+        accel, nullptr, precision);
     return r;
 }
 
@@ -535,9 +535,9 @@ int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, c
                          static_cast<unsigned long long>(info.triangles), static_cast<unsigned long long>(info.nodes),
                          info.depth, double(info.bytes) / 1e6, build);
         }
-        r = run_segtri(*scene, o.backend, q, o.mode, Accel::bvh);
+        r = run_segtri(*scene, o.backend, q, o.mode, Accel::bvh, precision_of(o.precision));
     } else {
-        r = run_segtri(backends.segtri(o.backend), o.backend, q, o.mode, Accel::all_pairs);
+        r = run_segtri(backends.segtri(o.backend), o.backend, q, o.mode, Accel::all_pairs, precision_of(o.precision));
     }
     if (o.timing) {
         report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), r.seconds, o.mode);
