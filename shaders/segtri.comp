@@ -123,6 +123,8 @@ void main()
     bool special_seen[K];
 #if defined(SEGTRI_MODE_COUNT)
     uint n[K];
+    bool undecided[K]; // met a pair left to the host (PAIR_FLAG_MARK_UNDECIDED)
+    bool mark_undecided = (pc.flags & PAIR_FLAG_MARK_UNDECIDED) != 0u;
 #elif defined(SEGTRI_MODE_FILL)
     uint out_start[K]; // where the segment's hits of this dispatch begin in `hits`
     uint out_index[K];
@@ -148,6 +150,7 @@ void main()
         special_seen[k] = false;
 #if defined(SEGTRI_MODE_COUNT)
         n[k] = 0u;
+        undecided[k] = false;
 #elif defined(SEGTRI_MODE_FILL)
         // Past the end: at the capacity, so that nothing is ever stored.
         out_start[k] = i < a_end ? counts[i] - pc.out_base : pc.out_capacity;
@@ -231,6 +234,7 @@ void main()
         precise vec3 d = q1 - q0;
 #if defined(SEGTRI_MODE_COUNT)
         uint n_k = 0u;
+        bool undecided_k = false;
         [[unroll]] for (uint m = 0u; m < K; ++m) {
             n_k = m == k ? n[m] : n_k;
         }
@@ -259,6 +263,7 @@ void main()
             SegTriFiltered q = segtri_first_pass(f, v0, v1, v2, q0, q1, d, ray, SEGTRI_EXACT);
             bool hit = q.hit;
             float r = q.r;
+            uint kind_of_full = SEGTRI_KIND_DISJOINT;
             if (q.undecided) {
                 // A pair left to the host (kind undecided, r 0) counts as a
                 // hit: count and fill keep it as a candidate, which the
@@ -267,13 +272,18 @@ void main()
                 SegTriRecord h = segtri_intersect(q0, q1, v0, v1, v2, ray, SEGTRI_EXACT);
                 hit = segtri_is_hit(h.kind);
                 r = h.r;
+                kind_of_full = h.kind;
 #if defined(SEGTRI_MODE_ANY)
                 undecided_k = undecided_k || segtri_is_undecided(h.kind);
                 hit = hit && !segtri_is_undecided(h.kind);
 #endif
             }
 #if defined(SEGTRI_MODE_COUNT)
-            n_k += (q.undecided && hit) ? 1u : 0u; // pass 1 counted the others
+            // Pass 1 counted the others. An undecided pair is a candidate for
+            // the hits query's offsets, or with PAIR_FLAG_MARK_UNDECIDED (a
+            // count query) a mark on the segment, for the host.
+            undecided_k = undecided_k || (q.undecided && segtri_is_undecided(kind_of_full));
+            n_k += (q.undecided && hit && !(mark_undecided && segtri_is_undecided(kind_of_full))) ? 1u : 0u;
 #elif defined(SEGTRI_MODE_FILL)
             if (hit) {
                 store_hit_index(out_k, pc.b_first + j);
@@ -290,6 +300,7 @@ void main()
         [[unroll]] for (uint m = 0u; m < K; ++m) {
 #if defined(SEGTRI_MODE_COUNT)
             n[m] = m == k ? n_k : n[m];
+            undecided[m] = undecided[m] || (m == k && undecided_k && mark_undecided);
 #elif defined(SEGTRI_MODE_CLOSEST)
             best[m] = m == k ? best_k : best[m];
             best_r[m] = m == k ? best_r_k : best_r[m];
@@ -308,10 +319,14 @@ void main()
             // workgroup rows): added atomically, since other rows may write
             // at the same time.
 #if defined(SEGTRI_MODE_COUNT)
+            uint mark = undecided[k] ? 0x80000000u : 0u;
             if (accumulate) {
                 atomicAdd(counts[i], n[k]);
+                if (mark != 0u) {
+                    atomicOr(counts[i], mark);
+                }
             } else {
-                counts[i] = n[k];
+                counts[i] = n[k] | mark;
             }
 #else
             if (!accumulate) {

@@ -115,6 +115,10 @@ set_tests_properties(hello_segtri PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}"
 # ACCURACY.md); it fails if the oracle finds an aimed segment missing the mesh.
 add_test(NAME accuracy_smoke COMMAND vkisect_accuracy --cells 3 --segments 500)
 set_tests_properties(accuracy_smoke PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}")
+# Exact precision on the same scenes: the tool exits 1 on any pair that differs
+# from the integer oracle or any leak.
+add_test(NAME accuracy_3d_exact COMMAND vkisect_accuracy --cells 3 --segments 500 --precision exact)
+set_tests_properties(accuracy_3d_exact PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}")
 # --2d exits 1 if exact precision gets any pair wrong against CGAL's exact kernel.
 add_test(NAME accuracy_2d COMMAND vkisect_accuracy --2d)
 set_tests_properties(accuracy_2d PROPERTIES ENVIRONMENT "${VKISECT_TEST_ENV}")

@@ -23,6 +23,14 @@
 namespace vkisect::test {
 namespace {
 
+// Recorded all-pairs 3D queries decide in float precision (SegTriBuffers's
+// default, the only one they take): the host API's answers to compare with.
+const QueryOptions recorded_3d = [] {
+    QueryOptions o;
+    o.precision = Precision::float32;
+    return o;
+}();
+
 using detail::GpuBuffer;
 
 class RecordTest : public GpuTest {
@@ -93,13 +101,13 @@ TEST_F(RecordTest, SegTriQueriesEqualTheHostApi)
             r.segtri_closest(cb, in, span(closest));
             r.segtri_hits(cb, in, span(hits), capacity, span(counter));
         });
-        expect_same_elements<uint32_t>(read<uint32_t>(counts, s.size()), gpu->count(q), "count");
-        expect_same_elements<uint32_t>(read<uint32_t>(any, s.size()), gpu->any(q), "any");
+        expect_same_elements<uint32_t>(read<uint32_t>(counts, s.size()), gpu->count(q, recorded_3d), "count");
+        expect_same_elements<uint32_t>(read<uint32_t>(any, s.size()), gpu->any(q, recorded_3d), "any");
         std::vector<SegTriHit> per_segment = read<SegTriHit>(closest, s.size());
         std::erase_if(per_segment, [](const SegTriHit& h) { return !is_hit(h.kind); });
-        expect_same_segtri_hits(per_segment, gpu->closest(q), s, t, "closest");
+        expect_same_segtri_hits(per_segment, gpu->closest(q, recorded_3d), s, t, "closest");
         HitCounter c = read<HitCounter>(counter, 1)[0];
-        std::vector<SegTriHit> want = gpu->hits(q);
+        std::vector<SegTriHit> want = gpu->hits(q, recorded_3d);
         ASSERT_GT(want.size(), 100u);
         ASSERT_LT(want.size(), capacity);
         EXPECT_EQ(c.hits, want.size());
@@ -124,7 +132,7 @@ TEST_F(RecordTest, FinelyTiledRecordingEqualsTheHostApi)
     ASSERT_GT(t.size(), 512u);
     SegTriQuery q{s, t, false};
     auto gpu = make_gpu_segtri(context());
-    std::vector<SegTriHit> want = gpu->hits(q);
+    std::vector<SegTriHit> want = gpu->hits(q, recorded_3d);
     const uint32_t capacity = static_cast<uint32_t>(want.size());
     GpuBuffer sb = buffer_of<Segment3D>(s), tb = buffer_of<Triangle3D>(t);
     GpuBuffer counts = filled(s.size() * 4, 0), closest = filled(s.size() * sizeof(SegTriHit), 0);
@@ -138,10 +146,10 @@ TEST_F(RecordTest, FinelyTiledRecordingEqualsTheHostApi)
             r.segtri_hits(cb, in, span(hits), capacity, span(counter));
         },
         tiny);
-    expect_same_elements<uint32_t>(read<uint32_t>(counts, s.size()), gpu->count(q), "tiled count");
+    expect_same_elements<uint32_t>(read<uint32_t>(counts, s.size()), gpu->count(q, recorded_3d), "tiled count");
     std::vector<SegTriHit> per_segment = read<SegTriHit>(closest, s.size());
     std::erase_if(per_segment, [](const SegTriHit& h) { return !is_hit(h.kind); });
-    expect_same_segtri_hits(per_segment, gpu->closest(q), s, t, "tiled closest");
+    expect_same_segtri_hits(per_segment, gpu->closest(q, recorded_3d), s, t, "tiled closest");
     HitCounter c = read<HitCounter>(counter, 1)[0];
     ASSERT_EQ(c.hits, want.size());
     expect_same_segtri_hits(sorted(read<SegTriHit>(hits, c.hits)), want, s, t, "tiled hits");
@@ -150,7 +158,8 @@ TEST_F(RecordTest, FinelyTiledRecordingEqualsTheHostApi)
     QueryOptions pairs_tiling = tiny;
     pairs_tiling.max_binding_bytes = 0;
     run([&](Recorder& r, VkCommandBuffer cb) { r.segtri_pairs(cb, in, span(kinds)); }, pairs_tiling);
-    expect_same_elements<SegTriKind>(read<SegTriKind>(kinds, s.size() * t.size()), gpu->pairs(q), "tiled pairs");
+    expect_same_elements<SegTriKind>(read<SegTriKind>(kinds, s.size() * t.size()), gpu->pairs(q, recorded_3d),
+                                     "tiled pairs");
 }
 
 TEST_F(RecordTest, PairsEqualTheHostApi)
@@ -163,7 +172,7 @@ TEST_F(RecordTest, PairsEqualTheHostApi)
     SegTriBuffers in{span(sb), {uint32_t(s.size()), std::nullopt}, span(tb), {uint32_t(t.size()), std::nullopt}, false};
     run([&](Recorder& r, VkCommandBuffer cb) { r.segtri_pairs(cb, in, span(kinds)); });
     expect_same_elements<SegTriKind>(read<SegTriKind>(kinds, s.size() * t.size()),
-                                     make_gpu_segtri(context())->pairs({s, t, false}), "3D pairs");
+                                     make_gpu_segtri(context())->pairs({s, t, false}, recorded_3d), "3D pairs");
 
     std::vector<Segment2D> a = tools::uniform_segments(300, 13, 0.3f), b = tools::uniform_segments(500, 14, 0.3f);
     GpuBuffer ab = buffer_of<Segment2D>(a), bb = buffer_of<Segment2D>(b);
@@ -256,7 +265,7 @@ TEST_F(RecordTest, ElementCountsComeFromABufferAtExecution)
     recorder.reset();
     std::vector<uint32_t> got = read<uint32_t>(counts, s.size());
     std::vector<uint32_t> want = make_cpu_segtri()->count(
-        {std::span(s).first(used_segments), std::span(t).first(used_triangles), false});
+        {std::span(s).first(used_segments), std::span(t).first(used_triangles), false}, recorded_3d);
     expect_same_elements<uint32_t>(std::span(got).first(used_segments), want, "counted part");
     for (size_t i = used_segments; i < s.size(); ++i) {
         EXPECT_EQ(got[i], 0xffffffffu) << "segment " << i << " past the count was written";
@@ -275,7 +284,7 @@ TEST_F(RecordTest, HitsOfTilesPastACountFromABufferLeaveEarlierRecordsAlone)
 
     std::vector<Segment3D> s = tools::uniform_segments3d(300, 8, 0.5f);
     std::vector<Triangle3D> t = tools::uniform_triangles(200, 9, 0.3f);
-    std::vector<SegTriHit> want3 = make_cpu_segtri()->hits({std::span(s).first(used), t, false});
+    std::vector<SegTriHit> want3 = make_cpu_segtri()->hits({std::span(s).first(used), t, false}, recorded_3d);
     ASSERT_GT(want3.size(), 20u);
     GpuBuffer sb = buffer_of<Segment3D>(s), tb = buffer_of<Triangle3D>(t), ns = filled(4, 0);
     *ns.as<uint32_t>() = used;
@@ -315,7 +324,7 @@ TEST_F(RecordTest, HitOverflowIsCountedNotWrittenPastTheCapacity)
 {
     std::vector<Segment3D> s = tools::uniform_segments3d(400, 6, 0.5f);
     std::vector<Triangle3D> t = tools::uniform_triangles(800, 7, 0.1f);
-    std::vector<SegTriHit> want = make_cpu_segtri()->hits({s, t, false});
+    std::vector<SegTriHit> want = make_cpu_segtri()->hits({s, t, false}, recorded_3d);
     const uint32_t capacity = 100;
     ASSERT_GT(want.size(), capacity + 50u);
     GpuBuffer sb = buffer_of<Segment3D>(s), tb = buffer_of<Triangle3D>(t);

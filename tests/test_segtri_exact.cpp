@@ -18,7 +18,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <string>
+#include <utility>
 
 namespace vkisect::test {
 namespace {
@@ -28,7 +30,7 @@ struct FloatSet {
     std::vector<Segment3D> segments;
     std::vector<Triangle3D> triangles;
     bool rays = false;
-    size_t first_through = 0; // segments from here on pass exactly through the closed mesh's vertices or edges
+    size_t first_through = 0;  // segments from here on pass exactly through the closed mesh's vertices or edges
     size_t cube_triangles = 0; // the closed mesh: triangles [0, cube_triangles)
 };
 
@@ -86,8 +88,8 @@ std::vector<tools::ExactSegTri> oracle_of(const FloatSet& set)
 }
 
 // Pairs whose kind differs from the oracle's; the first few reported when `report`.
-size_t wrong_kinds(const FloatSet& set, const std::vector<tools::ExactSegTri>& oracle, std::span<const SegTriKind> kinds,
-                   bool report)
+size_t wrong_kinds(const FloatSet& set, const std::vector<tools::ExactSegTri>& oracle,
+                   std::span<const SegTriKind> kinds, bool report)
 {
     size_t wrong = 0;
     for (size_t k = 0; k < kinds.size(); ++k) {
@@ -248,11 +250,38 @@ TEST_F(SegTriExactGpu, EqualsTheCpuInBothPrecisions)
                 const QueryOptions o = with_precision(p, accel);
                 const std::string l = label + (accel == Accel::bvh ? ", bvh" : ", all pairs");
                 expect_same_segtri_hits(gpu->hits(q, o), cpu->hits(q, o), set.segments, set.triangles, l.c_str());
-                expect_same_segtri_hits(gpu->closest(q, o), cpu->closest(q, o), set.segments, set.triangles,
-                                        l.c_str());
+                expect_same_segtri_hits(gpu->closest(q, o), cpu->closest(q, o), set.segments, set.triangles, l.c_str());
                 expect_same_elements<uint32_t>(gpu->count(q, o), cpu->count(q, o), l.c_str());
                 expect_same_elements<uint32_t>(gpu->any(q, o), cpu->any(q, o), l.c_str());
             }
+        }
+    }
+}
+
+// Recorded all-pairs 3D queries cannot reach the host that exact precision
+// needs for the pairs the device leaves undecided: refused with a clear
+// error, before any buffer is looked at.
+TEST_F(SegTriExactGpu, RecordedAllPairsQueriesRefuseExactPrecision)
+{
+    Recorder recorder(context());
+    SegTriBuffers in;
+    in.precision = Precision::exact; // float32 is the recorder's default for all-pairs 3D
+    const std::vector<std::pair<const char*, std::function<void()>>> calls = {
+        {"segtri_count", [&] { recorder.segtri_count(VK_NULL_HANDLE, in, {}); }},
+        {"segtri_closest", [&] { recorder.segtri_closest(VK_NULL_HANDLE, in, {}); }},
+        {"segtri_any", [&] { recorder.segtri_any(VK_NULL_HANDLE, in, {}); }},
+        {"segtri_pairs", [&] { recorder.segtri_pairs(VK_NULL_HANDLE, in, {}); }},
+        {"segtri_hits", [&] { recorder.segtri_hits(VK_NULL_HANDLE, in, {}, 0, {}); }},
+    };
+    for (const auto& [name, call] : calls) {
+        try {
+            call();
+            ADD_FAILURE() << name << " recorded exact precision";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.code(), ErrorCode::unsupported_feature) << name;
+            EXPECT_NE(std::string(e.what()).find(std::string("Recorder::") + name + ": exact 3D precision"),
+                      std::string::npos)
+                << e.what();
         }
     }
 }

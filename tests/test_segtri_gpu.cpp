@@ -130,6 +130,10 @@ TEST_F(SegTriGpu, LongTriangleSetsAreProcessedCompletely)
     SegTriQuery q{segments, triangles};
     QueryOptions all_pairs;
     all_pairs.accel = Accel::all_pairs; // the all-pairs kernels' loops are what this tests
+    // Float precision where every other triangle is degenerate and meets
+    // every segment: exact precision leaves such pairs to the host (73.5
+    // million of them here, minutes of the C++ exact stage).
+    all_pairs.precision = Precision::float32;
     EXPECT_EQ(gpu->count(q, all_pairs), std::vector<uint32_t>(segments.size(), 70000));
     EXPECT_EQ(gpu->any(q, all_pairs), std::vector<uint32_t>(segments.size(), 1));
     // The degenerate triangles meet the segment from r = 0.25; the first of them (index 1) is closest.
@@ -147,6 +151,7 @@ TEST_F(SegTriGpu, LongTriangleSetsAreProcessedCompletely)
         triangles[j] = j % 2 == 0 ? away : away_degenerate;
     }
     triangles.back() = crossing;
+    all_pairs.precision = Precision::exact; // the boxes settle every degenerate pair on the device
     EXPECT_EQ(gpu->count(q, all_pairs), std::vector<uint32_t>(segments.size(), 1));
     EXPECT_EQ(gpu->any(q, all_pairs), std::vector<uint32_t>(segments.size(), 1));
     for (const SegTriHit& h : gpu->closest(q, all_pairs)) {

@@ -123,7 +123,8 @@ inline bool bvh_any(const BvhView& bvh, const Segment3D& s, bool ray, bool exact
 }
 
 // Appends every hit of segment `seg` to `out`, in triangle order.
-inline void bvh_hits(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg, std::vector<SegTriHit>& out)
+inline void bvh_hits(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg,
+                     std::vector<SegTriHit>& out)
 {
     struct Hits {
         const bvh_cpu::SegmentVisit& v;

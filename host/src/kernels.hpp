@@ -42,25 +42,25 @@
 #include <seg2d_groups_mask_spv.h>
 #include <seg2d_pairs_float_spv.h>
 #include <seg2d_pairs_spv.h>
-#include <segtri_any_spv.h>
-#include <segtri_count_float_spv.h>
-#include <segtri_fill_float_spv.h>
-#include <segtri_pairs_float_spv.h>
-#include <segtri_closest_float_spv.h>
 #include <segtri_any_float_spv.h>
-#include <segtri_finish_float_spv.h>
-#include <segtri_bvh_closest_float_spv.h>
+#include <segtri_any_spv.h>
 #include <segtri_bvh_any_float_spv.h>
-#include <segtri_bvh_count_float_spv.h>
-#include <segtri_bvh_fill_float_spv.h>
 #include <segtri_bvh_any_spv.h>
+#include <segtri_bvh_closest_float_spv.h>
 #include <segtri_bvh_closest_spv.h>
+#include <segtri_bvh_count_float_spv.h>
 #include <segtri_bvh_count_spv.h>
+#include <segtri_bvh_fill_float_spv.h>
 #include <segtri_bvh_fill_spv.h>
+#include <segtri_closest_float_spv.h>
 #include <segtri_closest_spv.h>
+#include <segtri_count_float_spv.h>
 #include <segtri_count_spv.h>
+#include <segtri_fill_float_spv.h>
 #include <segtri_fill_spv.h>
+#include <segtri_finish_float_spv.h>
 #include <segtri_finish_spv.h>
+#include <segtri_pairs_float_spv.h>
 #include <segtri_pairs_spv.h>
 
 namespace vkisect::detail {
@@ -89,22 +89,22 @@ static_assert(below_mesa_22_3_miscompile(segtri_a_per_invocation), "see the Mesa
 // through the stored hits (shaders/common/hit_finish.glsl).
 inline constexpr uint32_t finish_groups = 1024;
 
-// The 3D pass kernels' loop iterations per triangle (shaders/segtri.comp):
-// pass 1, then pass 2 for each of an invocation's K segments.
-constexpr uint32_t segtri_b_iterations(uint32_t k) { return 1 + k; }
+// The 3D pass kernels' loop iterations per triangle (PairKernel::b_iterations,
+// shaders/segtri.comp): pass 1, then pass 2 for each of an invocation's K
+// segments.
+constexpr uint32_t segtri_count_passes = 1 + segtri_count_a_per_invocation;
+constexpr uint32_t segtri_passes = 1 + segtri_a_per_invocation;
+constexpr uint32_t segtri_count_group = 64 * segtri_count_a_per_invocation; // segments a workgroup holds
+constexpr uint32_t segtri_group = 64 * segtri_a_per_invocation;
 
 const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation, 0, true};
 const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
 const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
-const PairKernel segtri_count_kernel{3, segtri_count_spv, 64 * segtri_count_a_per_invocation, 0, true,
-                                     segtri_b_iterations(segtri_count_a_per_invocation)};
-const PairKernel segtri_fill_kernel{4, segtri_fill_spv, 64 * segtri_a_per_invocation, 0, false,
-                                    segtri_b_iterations(segtri_a_per_invocation)};
+const PairKernel segtri_count_kernel{3, segtri_count_spv, segtri_count_group, 0, true, segtri_count_passes};
+const PairKernel segtri_fill_kernel{4, segtri_fill_spv, segtri_group, 0, false, segtri_passes};
 const PairKernel segtri_pairs_kernel{5, segtri_pairs_spv};
-const PairKernel segtri_closest_kernel{6, segtri_closest_spv, 64 * segtri_a_per_invocation, 0, false,
-                                       segtri_b_iterations(segtri_a_per_invocation)};
-const PairKernel segtri_any_kernel{7, segtri_any_spv, 64 * segtri_a_per_invocation, 0, true,
-                                   segtri_b_iterations(segtri_a_per_invocation)};
+const PairKernel segtri_closest_kernel{6, segtri_closest_spv, segtri_group, 0, false, segtri_passes};
+const PairKernel segtri_any_kernel{7, segtri_any_spv, segtri_group, 0, true, segtri_passes};
 const PairKernel hit_scan_kernel{8, hit_scan_spv, 64, 1};
 const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_groups};
 const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
@@ -215,15 +215,12 @@ static inline const Seg2DKernels& seg2d_kernels(Precision precision, bool device
 }
 
 // The 3D kernels in float precision (without SEGTRI_PRECISION_EXACT).
-const PairKernel segtri_count_float_kernel{42, segtri_count_float_spv, 64 * segtri_count_a_per_invocation, 0, true,
-                                           segtri_b_iterations(segtri_count_a_per_invocation)};
-const PairKernel segtri_fill_float_kernel{43, segtri_fill_float_spv, 64 * segtri_a_per_invocation, 0, false,
-                                          segtri_b_iterations(segtri_a_per_invocation)};
+const PairKernel segtri_count_float_kernel{42, segtri_count_float_spv, segtri_count_group, 0, true,
+                                           segtri_count_passes};
+const PairKernel segtri_fill_float_kernel{43, segtri_fill_float_spv, segtri_group, 0, false, segtri_passes};
 const PairKernel segtri_pairs_float_kernel{44, segtri_pairs_float_spv};
-const PairKernel segtri_closest_float_kernel{45, segtri_closest_float_spv, 64 * segtri_a_per_invocation, 0, false,
-                                             segtri_b_iterations(segtri_a_per_invocation)};
-const PairKernel segtri_any_float_kernel{46, segtri_any_float_spv, 64 * segtri_a_per_invocation, 0, true,
-                                         segtri_b_iterations(segtri_a_per_invocation)};
+const PairKernel segtri_closest_float_kernel{45, segtri_closest_float_spv, segtri_group, 0, false, segtri_passes};
+const PairKernel segtri_any_float_kernel{46, segtri_any_float_spv, segtri_group, 0, true, segtri_passes};
 const PairKernel segtri_finish_float_kernel{47, segtri_finish_float_spv, 64, finish_groups};
 const PairKernel segtri_bvh_closest_float_kernel{48, segtri_bvh_closest_float_spv};
 const PairKernel segtri_bvh_any_float_kernel{49, segtri_bvh_any_float_spv};
@@ -243,25 +240,19 @@ struct SegTriKernels {
     HitKernels hits;
 };
 
-const SegTriKernels segtri_exact_kernels{segtri_count_kernel,
-                                         segtri_pairs_kernel,
-                                         segtri_closest_kernel,
-                                         segtri_any_kernel,
-                                         segtri_bvh_closest_kernel,
-                                         segtri_bvh_any_kernel,
-                                         segtri_bvh_count_kernel,
-                                         segtri_bvh_fill_kernel,
-                                         segtri_hit_kernels};
-const SegTriKernels segtri_float_kernels{segtri_count_float_kernel,
-                                         segtri_pairs_float_kernel,
-                                         segtri_closest_float_kernel,
-                                         segtri_any_float_kernel,
-                                         segtri_bvh_closest_float_kernel,
-                                         segtri_bvh_any_float_kernel,
-                                         segtri_bvh_count_float_kernel,
-                                         segtri_bvh_fill_float_kernel,
-                                         {segtri_count_float_kernel, segtri_fill_float_kernel,
-                                          segtri_finish_float_kernel}};
+const SegTriKernels segtri_exact_kernels{segtri_count_kernel,     segtri_pairs_kernel,       segtri_closest_kernel,
+                                         segtri_any_kernel,       segtri_bvh_closest_kernel, segtri_bvh_any_kernel,
+                                         segtri_bvh_count_kernel, segtri_bvh_fill_kernel,    segtri_hit_kernels};
+const SegTriKernels segtri_float_kernels{
+    segtri_count_float_kernel,
+    segtri_pairs_float_kernel,
+    segtri_closest_float_kernel,
+    segtri_any_float_kernel,
+    segtri_bvh_closest_float_kernel,
+    segtri_bvh_any_float_kernel,
+    segtri_bvh_count_float_kernel,
+    segtri_bvh_fill_float_kernel,
+    {segtri_count_float_kernel, segtri_fill_float_kernel, segtri_finish_float_kernel}};
 
 // The 3D kernels of `precision`. Exact precision needs no shaderFloat64:
 // the kernels decide what the filter decides and leave the rest to the host

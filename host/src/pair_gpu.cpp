@@ -334,8 +334,9 @@ bool PairGpu::hits(const PairInput& input, const HitKernels& kernels, uint64_t r
                    const std::function<void(const void* records, uint64_t count)>& on_records,
                    const QueryOptions& options)
 {
-    const PairShape shape{input.a_bytes, input.b_bytes, count_bytes, record_bytes, false,
-                          std::max(kernels.count.b_iterations, kernels.fill.b_iterations)};
+    const PairShape shape{input.a_bytes, input.b_bytes,
+                          count_bytes,   record_bytes,
+                          false,         std::max(kernels.count.b_iterations, kernels.fill.b_iterations)};
     return run(input, shape, options, [&](Run& r, const PairTile& tile) {
         ctx_.submit_and_wait(
             [&](VkCommandBuffer cb) {

@@ -99,8 +99,9 @@ struct Recorder::Impl {
         src.out = {hits_span.buffer, hits_span.offset, std::max<uint64_t>(uint64_t(capacity) * record_bytes, 4)};
         src.counter = {counter.buffer, counter.offset, sizeof(HitCounter)};
         std::lock_guard lock(ctx.query_mutex);
-        detail::PairTiling p = plan(n_a, n_b, self, {src.a_bytes, src.b_bytes, 4, record_bytes, false,
-                                                    std::max(kernels.count.b_iterations, kernels.fill.b_iterations)});
+        detail::PairTiling p = plan(n_a, n_b, self,
+                                    {src.a_bytes, src.b_bytes, 4, record_bytes, false,
+                                     std::max(kernels.count.b_iterations, kernels.fill.b_iterations)});
         scratch.emplace_back(ctx, std::max<uint64_t>(p.a_tile, 1) * sizeof(uint32_t));
         src.per_a = {scratch.back().handle(), 0, scratch.back().size()};
         src.per_a_bytes = sizeof(uint32_t);
@@ -260,9 +261,10 @@ struct Recorder::Impl {
             b[6] = {counter.buffer, counter.offset, sizeof(HitCounter)};
             detail::record_dispatch(ctx, cb, arena, detail::hit_scan_kernel, b, &pc, sizeof pc, 1);
         }
-        record_scene_kernel(cb, v, in, count, kernels.bvh_fill, offsets, sizeof(uint32_t),
-                            {hits_span.buffer, hits_span.offset, std::max<uint64_t>(uint64_t(capacity) * sizeof(SegTriHit), 4)},
-                            capacity);
+        record_scene_kernel(
+            cb, v, in, count, kernels.bvh_fill, offsets, sizeof(uint32_t),
+            {hits_span.buffer, hits_span.offset, std::max<uint64_t>(uint64_t(capacity) * sizeof(SegTriHit), 4)},
+            capacity);
     }
 
     // The mesh's buffers checked for `call` against the scene's triangles.
@@ -406,23 +408,26 @@ Recorder::~Recorder() = default;
 
 void Recorder::segtri_count(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan counts)
 {
-    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_count"); // before the buffers are checked
+    const detail::SegTriKernels& kernels =
+        impl_->segtri_kernels(in.precision, "segtri_count"); // before the buffers are checked
     impl_->per_a(cb, kernels.count, impl_->segtri_sources(in, "segtri_count"), in.segment_count.max,
                  in.triangle_count.max, false, counts, sizeof(uint32_t), "segtri_count");
 }
 
 void Recorder::segtri_closest(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan closest)
 {
-    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_closest"); // before the buffers are checked
+    const detail::SegTriKernels& kernels =
+        impl_->segtri_kernels(in.precision, "segtri_closest"); // before the buffers are checked
     impl_->per_a(cb, kernels.closest, impl_->segtri_sources(in, "segtri_closest"), in.segment_count.max,
                  in.triangle_count.max, false, closest, sizeof(SegTriHit), "segtri_closest");
 }
 
 void Recorder::segtri_any(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan any)
 {
-    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_any"); // before the buffers are checked
-    impl_->per_a(cb, kernels.any, impl_->segtri_sources(in, "segtri_any"), in.segment_count.max,
-                 in.triangle_count.max, false, any, sizeof(uint32_t), "segtri_any");
+    const detail::SegTriKernels& kernels =
+        impl_->segtri_kernels(in.precision, "segtri_any"); // before the buffers are checked
+    impl_->per_a(cb, kernels.any, impl_->segtri_sources(in, "segtri_any"), in.segment_count.max, in.triangle_count.max,
+                 false, any, sizeof(uint32_t), "segtri_any");
 }
 
 void Recorder::seg2d_count(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan counts)
@@ -443,7 +448,8 @@ void Recorder::seg2d_closest(VkCommandBuffer cb, const Seg2DBuffers& in, BufferS
 
 void Recorder::segtri_pairs(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan kinds)
 {
-    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_pairs"); // before the buffers are checked
+    const detail::SegTriKernels& kernels =
+        impl_->segtri_kernels(in.precision, "segtri_pairs"); // before the buffers are checked
     impl_->pairs(cb, kernels.pairs, impl_->segtri_sources(in, "segtri_pairs"), in.segment_count.max,
                  in.triangle_count.max, kinds, "segtri_pairs");
 }
@@ -462,10 +468,10 @@ void Recorder::seg2d_pairs(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpa
 void Recorder::segtri_hits(VkCommandBuffer cb, const SegTriBuffers& in, BufferSpan hits, uint32_t capacity,
                            BufferSpan counter)
 {
-    const detail::SegTriKernels& kernels = impl_->segtri_kernels(in.precision, "segtri_hits"); // before the buffers are checked
-    impl_->hits(cb, kernels.hits, impl_->segtri_sources(in, "segtri_hits"),
-                in.segment_count.max, in.triangle_count.max, false, hits, capacity, sizeof(SegTriHit), counter,
-                "segtri_hits");
+    const detail::SegTriKernels& kernels =
+        impl_->segtri_kernels(in.precision, "segtri_hits"); // before the buffers are checked
+    impl_->hits(cb, kernels.hits, impl_->segtri_sources(in, "segtri_hits"), in.segment_count.max, in.triangle_count.max,
+                false, hits, capacity, sizeof(SegTriHit), counter, "segtri_hits");
 }
 
 void Recorder::seg2d_hits(VkCommandBuffer cb, const Seg2DBuffers& in, BufferSpan hits, uint32_t capacity,

@@ -78,7 +78,8 @@ public:
         std::vector<uint32_t> found(q.segments.size(), 0);
         rows(q, options, [&](size_t, size_t i, size_t n_b) {
             for (size_t j = 0; j < n_b && found[i] == 0; ++j) {
-                found[i] = shared::segtri_is_hit(intersect(q.segments[i], q.triangles[j], q.rays, options).kind) ? 1u : 0u;
+                found[i] =
+                    shared::segtri_is_hit(intersect(q.segments[i], q.triangles[j], q.rays, options).kind) ? 1u : 0u;
             }
         });
         return found;
@@ -107,7 +108,8 @@ public:
         std::vector<SegTriKind> kinds(q.pair_count());
         rows(q, options, [&](size_t, size_t i, size_t n_b) {
             for (size_t j = 0; j < n_b; ++j) {
-                kinds[i * n_b + j] = static_cast<SegTriKind>(intersect(q.segments[i], q.triangles[j], q.rays, options).kind);
+                kinds[i * n_b + j] =
+                    static_cast<SegTriKind>(intersect(q.segments[i], q.triangles[j], q.rays, options).kind);
             }
         });
         return kinds;

@@ -22,7 +22,6 @@ namespace {
 using detail::PairKernel;
 using detail::PairTile;
 
-
 detail::PairInput pair_input(const SegTriQuery& q)
 {
     detail::PairInput in;
@@ -77,16 +76,17 @@ public:
         }
         std::vector<SegTriHit> best(q.segments.size());
         gpu_.per_a(pair_input(q), kernels_for(options).closest, sizeof(SegTriHit), best.data(), options);
-        on_host(q, options, [&](size_t i) { return undecided(best[i].kind); },
-                [&](const SegTriQuery& sub, const std::vector<uint32_t>& seg, const QueryOptions& host) {
-                    for (size_t k = 0; k < seg.size(); ++k) {
-                        best[seg[k]].kind = SegTriKind::disjoint;
-                    }
-                    for (SegTriHit h : cpu_->closest(sub, host)) {
-                        h.seg = seg[h.seg];
-                        best[h.seg] = h;
-                    }
-                });
+        on_host(
+            q, options, [&](size_t i) { return undecided(best[i].kind); },
+            [&](const SegTriQuery& sub, const std::vector<uint32_t>& seg, const QueryOptions& host) {
+                for (size_t k = 0; k < seg.size(); ++k) {
+                    best[seg[k]].kind = SegTriKind::disjoint;
+                }
+                for (SegTriHit h : cpu_->closest(sub, host)) {
+                    h.seg = seg[h.seg];
+                    best[h.seg] = h;
+                }
+            });
         std::erase_if(best, [](const SegTriHit& h) { return !is_hit(h.kind); });
         return best;
     }
@@ -100,13 +100,14 @@ public:
         std::vector<uint32_t> found(q.segments.size(), 0);
         gpu_.per_a(pair_input(q), kernels_for(options).any, sizeof(uint32_t), found.data(), options);
         // 1: a hit; 2 (exact precision): none found, and a pair left to the host.
-        on_host(q, options, [&](size_t i) { return found[i] == 2u; },
-                [&](const SegTriQuery& sub, const std::vector<uint32_t>& seg, const QueryOptions& host) {
-                    std::vector<uint32_t> any = cpu_->any(sub, host);
-                    for (size_t k = 0; k < seg.size(); ++k) {
-                        found[seg[k]] = any[k];
-                    }
-                });
+        on_host(
+            q, options, [&](size_t i) { return found[i] == 2u; },
+            [&](const SegTriQuery& sub, const std::vector<uint32_t>& seg, const QueryOptions& host) {
+                std::vector<uint32_t> any = cpu_->any(sub, host);
+                for (size_t k = 0; k < seg.size(); ++k) {
+                    found[seg[k]] = any[k];
+                }
+            });
         for (uint32_t& f : found) {
             f &= 1u;
         }
@@ -120,15 +121,17 @@ public:
             return make_gpu_scene(context_, q.triangles)->count({q.segments, q.rays}, options);
         }
         std::vector<uint32_t> counts(q.segments.size(), 0);
-        if (options.precision == Precision::exact) {
-            // The count kernel counts undecided pairs as candidates (for the
-            // hits query's offsets): exact counts come from the hits.
-            for (const SegTriHit& h : hits(q, options)) {
-                ++counts[h.seg];
-            }
-            return counts;
-        }
-        gpu_.per_a(pair_input(q), kernels_for(options).count, sizeof(uint32_t), counts.data(), options);
+        detail::PairInput in = pair_input(q);
+        in.flags |= shared::PAIR_FLAG_MARK_UNDECIDED; // exact precision: bit 31 marks a segment for the host
+        gpu_.per_a(in, kernels_for(options).count, sizeof(uint32_t), counts.data(), options);
+        constexpr uint32_t marked = 0x80000000u;
+        on_host(q, options, [&](size_t i) { return (counts[i] & marked) != 0; },
+                [&](const SegTriQuery& sub, const std::vector<uint32_t>& seg, const QueryOptions& host) {
+                    std::vector<uint32_t> n = cpu_->count(sub, host);
+                    for (size_t k = 0; k < seg.size(); ++k) {
+                        counts[seg[k]] = n[k];
+                    }
+                });
         return counts;
     }
 

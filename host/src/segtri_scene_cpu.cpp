@@ -30,7 +30,8 @@ public:
         detail::validate_segments(q);
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i) {
-            detail::bvh_hits(view_, q.segments[i], q.rays, options.precision == Precision::exact, static_cast<uint32_t>(i), per_chunk[chunk]);
+            detail::bvh_hits(view_, q.segments[i], q.rays, options.precision == Precision::exact,
+                             static_cast<uint32_t>(i), per_chunk[chunk]);
         });
         return detail::concatenate(per_chunk);
     }
@@ -40,7 +41,8 @@ public:
         detail::validate_segments(q);
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i) {
-            shared::SegTriRecord best = detail::bvh_closest(view_, q.segments[i], q.rays, options.precision == Precision::exact, static_cast<uint32_t>(i));
+            shared::SegTriRecord best = detail::bvh_closest(
+                view_, q.segments[i], q.rays, options.precision == Precision::exact, static_cast<uint32_t>(i));
             if (shared::segtri_is_hit(best.kind)) {
                 per_chunk[chunk].push_back(detail::to_public(best));
             }
@@ -52,7 +54,9 @@ public:
     {
         detail::validate_segments(q);
         std::vector<uint32_t> found(q.segments.size(), 0);
-        rows(q, options, [&](size_t, size_t i) { found[i] = detail::bvh_any(view_, q.segments[i], q.rays, options.precision == Precision::exact) ? 1u : 0u; });
+        rows(q, options, [&](size_t, size_t i) {
+            found[i] = detail::bvh_any(view_, q.segments[i], q.rays, options.precision == Precision::exact) ? 1u : 0u;
+        });
         return found;
     }
 
@@ -60,7 +64,9 @@ public:
     {
         detail::validate_segments(q);
         std::vector<uint32_t> counts(q.segments.size(), 0);
-        rows(q, options, [&](size_t, size_t i) { counts[i] = detail::bvh_count(view_, q.segments[i], q.rays, options.precision == Precision::exact); });
+        rows(q, options, [&](size_t, size_t i) {
+            counts[i] = detail::bvh_count(view_, q.segments[i], q.rays, options.precision == Precision::exact);
+        });
         return counts;
     }
 

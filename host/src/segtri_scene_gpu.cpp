@@ -103,7 +103,8 @@ public:
                     shared::SegTriRecord h = records[k];
                     if (h.kind == shared::BVH_UNFINISHED) {
                         const uint32_t seg = static_cast<uint32_t>(first + k);
-                        h = detail::bvh_closest(view_, q.segments[seg], q.rays, options.precision == Precision::exact, seg);
+                        h = detail::bvh_closest(view_, q.segments[seg], q.rays, options.precision == Precision::exact,
+                                                seg);
                     }
                     if (shared::segtri_is_hit(h.kind)) {
                         out.push_back(detail::to_public(h));
@@ -116,14 +117,16 @@ public:
 
     std::vector<uint32_t> any(const SceneQuery& q, const QueryOptions& options) override
     {
-        return flags(q, options, detail::segtri_kernels(options.precision).bvh_any,
-                     [&](uint64_t seg) { return detail::bvh_any(view_, q.segments[seg], q.rays, options.precision == Precision::exact) ? 1u : 0u; });
+        return flags(q, options, detail::segtri_kernels(options.precision).bvh_any, [&](uint64_t seg) {
+            return detail::bvh_any(view_, q.segments[seg], q.rays, options.precision == Precision::exact) ? 1u : 0u;
+        });
     }
 
     std::vector<uint32_t> count(const SceneQuery& q, const QueryOptions& options) override
     {
-        return flags(q, options, detail::segtri_kernels(options.precision).bvh_count,
-                     [&](uint64_t seg) { return detail::bvh_count(view_, q.segments[seg], q.rays, options.precision == Precision::exact); });
+        return flags(q, options, detail::segtri_kernels(options.precision).bvh_count, [&](uint64_t seg) {
+            return detail::bvh_count(view_, q.segments[seg], q.rays, options.precision == Precision::exact);
+        });
     }
 
     // Counts, then the fill kernel (BvhDeviceQueries::hits); segments left
@@ -134,11 +137,12 @@ public:
         detail::validate_segments(q);
         std::vector<SegTriHit> out;
         device_.hits(
-            elements_of(q), detail::segtri_kernels(options.precision).bvh_count, detail::segtri_kernels(options.precision).bvh_fill,
-            sizeof(shared::SegTriRecord),
+            elements_of(q), detail::segtri_kernels(options.precision).bvh_count,
+            detail::segtri_kernels(options.precision).bvh_fill, sizeof(shared::SegTriRecord),
             [&](uint64_t i, bool on_device, const void* records, uint64_t n) {
                 if (!on_device) {
-                    detail::bvh_hits(view_, q.segments[i], q.rays, options.precision == Precision::exact, static_cast<uint32_t>(i), out);
+                    detail::bvh_hits(view_, q.segments[i], q.rays, options.precision == Precision::exact,
+                                     static_cast<uint32_t>(i), out);
                     return;
                 }
                 const size_t first = out.size();

@@ -21,6 +21,8 @@ const uint PAIR_FLAG_UNFINISHED_COUNTS = 64u;  // hit scan: a count of 0xfffffff
                                                // unfinished) counts 0 and makes the total 0xffffffff
 const uint PAIR_FLAG_OWNER_IN_RECORD = 128u;   // 2D finish: each stored record holds its global A index in
                                                // `a` beside `b` (the 2D broad phase's groups): no search
+const uint PAIR_FLAG_MARK_UNDECIDED = 256u;    // 3D count in exact precision: count decided hits only, and set
+                                               // bit 31 of a segment's count if it met a pair left undecided
 
 // Push constants of every pair kernel (std430, 32 bytes).
 struct PairDispatch {

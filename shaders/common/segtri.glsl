@@ -19,7 +19,34 @@
 // is a point: in the plane it is located like a plane hit with r = 0.
 //
 // Shared by the compute shaders and the C++ reference (see seg2d_types.glsl
-// for the language subset). Contracts:
+// for the language subset). Two precisions (QueryOptions::precision):
+//
+// Exact precision (segtri_intersect_exact). The seed's quantities are
+// orientations of the input points: with n = u x v,
+//     num = n.(V0 - P0) = orient3d(V0, V1, V2, P0)   (seed step 1's numerator),
+//     den = n.(P1 - P0) = num + dn,  dn = n.(P1 - V0) = -orient3d(V0, V1, V2, P1),
+// so r = num / den lies in [0, 1] where num and dn have den's sign or are 0
+// (r = 0 or 1 exactly where one is 0). For the line of S and edge e = (Va, Vb)
+// (V0V1, V1V2, V2V0), the signed volume
+//     w_e = (P1 - P0).((Va - P0) x (Vb - P0)) = orient3d(Va, Vb, P1, P0)
+// sums with the other two to den, and the plane hit's barycentric coordinates
+// are w_e / den: the seed's t = w_0 / den (t = 0 on V0V1), s = w_2 / den,
+// 1 - s - t = w_1 / den. So the hit lies in the closed triangle where every
+// w_e has den's sign or is 0, and the w_e that are 0 name its edge (one) or
+// vertex (two): the seed's step 3 decided on the input points. w_e depends
+// only on the edge and S, and the triangle across the edge sees it with the
+// opposite sign (Woop, Benthin and Wald 2013), so a segment through a shared
+// edge or vertex meets every triangle there, and a closed mesh has no gap.
+// Each sign is decided in float32 against a static error bound (the filter,
+// segtri_filter_bound) and, within it, exactly (segtri_exact.glsl, C++ only;
+// the GPU kernels return kind SEGTRI_KIND_UNDECIDED and the host decides).
+// Where den is exactly 0 the segment is parallel, in the plane (clipped with
+// the exact 2D test in a coordinate plane where the exact normal is not 0),
+// a point, or the triangle degenerate (its exact normal 0: the exact 3D
+// segment x segment test). Reported r, s, t are Sunday's (r = num / den and
+// the seed's s, t of P), snapped to the kind (segtri_snap_coordinates).
+//
+// Float precision (segtri_intersect_float), the seed's method in float32:
 // - Decisions never divide: r is tested as num against den, s and t as their
 //   numerators against D, after normalising the sign of each denominator.
 //   Every deciding value is `precise`.
@@ -734,14 +761,14 @@ float segtri_open_r(float num, float den, bool ray)
     return ray ? max(r, 1.17549435e-38f) : clamp(r, 1.17549435e-38f, 0.99999994f);
 }
 
-// Exact precision's decision for the kernels' first pass over every pair,
-// without branches: whether the filter alone proves a hit of kind inside
-// (den, num, dn for a segment, and every w_e certainly of one sign, so that
-// r and the barycentric coordinates are strictly inside), with its r; and
-// whether it leaves the pair undecided (neither that nor a certain miss:
-// both ends certainly strictly on one side, the hit certainly behind or
-// beyond, or two w_e certainly of opposite signs, where the line passes
-// outside the triangle).
+// Exact precision's decision for the kernels' first pass over every pair:
+// whether the filter alone proves a hit of kind inside (den, num, dn for a
+// segment, and every w_e certainly of one sign, so that r and the
+// barycentric coordinates are strictly inside), with its r; and whether it
+// leaves the pair undecided (neither that nor a certain miss: both ends
+// certainly strictly on one side, the hit certainly behind or beyond, two
+// w_e certainly of opposite signs, where the line passes outside the
+// triangle, or boxes apart).
 struct SegTriFiltered {
     bool hit;
     bool undecided;
@@ -760,6 +787,25 @@ bool segtri_sides_miss(SegTriSides c, bool ray)
     bool same_side = !ray && ((c.num > c.err_num && c.dn < -c.err_dn) || (c.num < -c.err_num && c.dn > c.err_dn));
     bool off_segment = den_certain && (num < -c.err_num || (!ray && dn < -c.err_dn));
     return same_side || off_segment;
+}
+
+// Whether the boxes of S (a ray: of its half-line) and of the triangle are
+// apart: a certain miss, from comparisons of input coordinates alone (exact;
+// a device that flushes subnormals maps them to 0 on both sides, which keeps
+// every strict inequality it then sees).
+bool segtri_boxes_apart(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray)
+{
+    const float far = 3.40282347e38f;
+    vec3 t_lo = min(v0, min(v1, v2));
+    vec3 t_hi = max(v0, max(v1, v2));
+    vec3 s_lo = min(p0, p1);
+    vec3 s_hi = max(p0, p1);
+    if (ray) {
+        s_lo = vec3(p1.x < p0.x ? -far : p0.x, p1.y < p0.y ? -far : p0.y, p1.z < p0.z ? -far : p0.z);
+        s_hi = vec3(p1.x > p0.x ? far : p0.x, p1.y > p0.y ? far : p0.y, p1.z > p0.z ? far : p0.z);
+    }
+    return s_hi.x < t_lo.x || s_hi.y < t_lo.y || s_hi.z < t_lo.z || s_lo.x > t_hi.x || s_lo.y > t_hi.y ||
+           s_lo.z > t_hi.z;
 }
 
 SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, vec3 p1, vec3 d, bool ray)
@@ -789,7 +835,10 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, 
     // (A triangle whose D rounds to 0 is left undecided: segtri_located_hit
     // reports its s and t from the host's double.)
     q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f;
-    q.undecided = !q.hit && !sides_miss && !(any_positive && any_negative);
+    // Apart boxes also settle the pairs the signs cannot (a degenerate
+    // triangle, a parallel segment) where they are far apart.
+    q.undecided = !q.hit && !sides_miss && !(any_positive && any_negative) &&
+                  !segtri_boxes_apart(p0, p1, v0, v1, v2, ray);
     q.r = segtri_open_r(num, abs(c.den), ray);
     return q;
 }
@@ -965,6 +1014,11 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     bool den_filtered = s_den != 2;
     float den_ratio = 0.0f; // num / den where den is not filtered
 #if defined(SEGTRI_HAS_EXACT_STAGE)
+    if (!den_filtered && segtri_exact_cross_axis(v0, v1, v0, v2, f.n) == 3u) {
+        // A degenerate triangle (exact normal 0, so den is exactly 0): the
+        // exact 2D cross products decide it for less than den's expansion.
+        return segtri_degenerate(p0, p1, v0, v1, v2, f, ray, true);
+    }
     if (!den_filtered) {
         segtri_exact_den(p0, p1, v0, v1, v2);
         s_den = segtri_exact_sign();

@@ -1,8 +1,10 @@
 // vkisect-accuracy: how often the float 3D segment x triangle method
-// (Sunday's parametric plane coordinates, shaders/common/segtri.glsl)
+// (Sunday's parametric plane coordinates, shaders/common/segtri.glsl, in
+// float precision; --precision exact measures exact precision instead)
 // disagrees with the exact integer oracle (tools/common/exact_segtri.hpp).
 //
-//   vkisect-accuracy [--backend gpu|cpu|both] [--cells N] [--segments N] [--seed S] [--device NAME] [--validation]
+//   vkisect-accuracy [--backend gpu|cpu|both] [--cells N] [--segments N] [--seed S] [--precision float|exact]
+//                    [--device NAME] [--validation]
 //   vkisect-accuracy --2d [--backend gpu|cpu|both] [--seed S] [--device NAME] [--validation]
 //
 // A. The adversarial lattice scene, as segments and as rays: the pairs whose
@@ -16,7 +18,8 @@
 //
 // Prints a plain text report on stdout, progress on stderr. Exit status 0 on
 // success, 1 on an error (or if the oracle finds an aimed segment that meets
-// no triangle), CLI11's non-zero code on bad usage.
+// no triangle, or with --precision exact if a pair differs from the oracle
+// or a segment leaks), CLI11's non-zero code on bad usage.
 #include "accuracy_2d.hpp"
 #include "command_line.hpp"
 #include "exact_segtri.hpp"
@@ -50,7 +53,10 @@ struct Options {
     std::string device;
     bool validation = false;
     bool two_d = false;
+    std::string precision = "float"; // the 3D runs: float (the method measured here) or exact
 };
+
+Precision precision_of(const Options& o) { return o.precision == "exact" ? Precision::exact : Precision::float32; }
 
 // Memory per pair: 8 bytes for the oracle's answer, 8 per backend (kind and feature).
 constexpr uint64_t max_pairs = 100'000'000;
@@ -101,14 +107,17 @@ struct FloatResult {
     std::vector<uint32_t> counts;   // hits per segment (count()); only where asked for
 };
 
-FloatResult run_float(SegTriBackend& backend, const std::string& name, const SegTriQuery& q, bool with_counts)
+FloatResult run_float(SegTriBackend& backend, const std::string& name, const SegTriQuery& q, bool with_counts,
+                      Precision precision)
 {
+    QueryOptions options;
+    options.precision = precision;
     FloatResult r;
     r.name = name;
-    r.kinds = backend.pairs(q);
+    r.kinds = backend.pairs(q, options);
     r.features.assign(r.kinds.size(), no_feature);
     size_t n_tri = q.triangles.size();
-    for (const SegTriHit& h : backend.hits(q)) {
+    for (const SegTriHit& h : backend.hits(q, options)) {
         size_t at = size_t(h.seg) * n_tri + h.tri;
         if (at >= r.kinds.size() || r.kinds[at] != h.kind) {
             throw std::runtime_error(name + ": hits() and pairs() disagree on pair (" + std::to_string(h.seg) + ", " +
@@ -117,7 +126,7 @@ FloatResult run_float(SegTriBackend& backend, const std::string& name, const Seg
         r.features[at] = h.feature;
     }
     if (with_counts) {
-        r.counts = backend.count(q);
+        r.counts = backend.count(q, options);
     }
     return r;
 }
@@ -309,7 +318,8 @@ void check_size(const SegTriQuery& q, const char* what)
 
 // ---- A. Adversarial scene ----
 
-void adversarial(Backends& backends, const Options& o)
+// Returns the pairs that differ from the oracle, over every backend and mode.
+uint64_t adversarial(Backends& backends, const Options& o)
 {
     tools::SegTriSet scene = tools::adversarial_segtri_scene(o.cells, o.seed);
     SegTriQuery q{scene.segments, scene.triangles, false};
@@ -330,7 +340,7 @@ void adversarial(Backends& backends, const Options& o)
         for (size_t b = 0; b < backends.size(); ++b) {
             std::fprintf(stderr, "vkisect-accuracy: adversarial scene, %s: %s\n", rays ? "rays" : "segments",
                          backends.name(b).c_str());
-            results.push_back(run_float(backends.backend(b), backends.name(b), q, false));
+            results.push_back(run_float(backends.backend(b), backends.name(b), q, false, precision_of(o)));
             stats[rays ? 1 : 0].push_back(compare_all(exact, results.back()));
             header.push_back(std::string(rays ? "rays " : "segs ") + backends.name(b));
         }
@@ -371,6 +381,11 @@ void adversarial(Backends& backends, const Options& o)
     for (size_t b = 0; b < backends.size(); ++b) {
         print_confusion(stats[0][b], "Confusion, adversarial scene as segments, " + backends.name(b));
     }
+    uint64_t differing = 0;
+    for (const Stats* s : columns) {
+        differing += s->differing();
+    }
+    return differing;
 }
 
 // ---- B. Closed mesh ----
@@ -450,7 +465,7 @@ int closed_mesh(Backends& backends, const Options& o)
     std::vector<FloatResult> results;
     for (size_t b = 0; b < backends.size(); ++b) {
         std::fprintf(stderr, "vkisect-accuracy: closed mesh: %s\n", backends.name(b).c_str());
-        results.push_back(run_float(backends.backend(b), backends.name(b), q, true));
+        results.push_back(run_float(backends.backend(b), backends.name(b), q, true, precision_of(o)));
     }
 
     // Target classes per segment: vertex if the oracle reports a vertex hit
@@ -557,6 +572,19 @@ int closed_mesh(Backends& backends, const Options& o)
                      static_cast<unsigned long long>(exact_none));
         return 1;
     }
+    if (o.precision == "exact") {
+        uint64_t differing = 0;
+        for (size_t b = 0; b < results.size(); ++b) {
+            differing += stats[b][all_targets].pairs.differing() + stats[b][all_targets].float_no_hit;
+        }
+        if (differing != 0) {
+            std::fprintf(stderr,
+                         "vkisect-accuracy: exact precision differs from the oracle on the closed mesh (%llu pairs "
+                         "and leaks)\n",
+                         static_cast<unsigned long long>(differing));
+            return 1;
+        }
+    }
     return 0;
 }
 
@@ -587,9 +615,9 @@ int run(const Options& o, const std::string& command)
     }
     std::printf("vkisect-accuracy: float segment x triangle (parametric plane coordinates) against the exact oracle\n");
     std::printf("command: %s\n", command.c_str());
-    std::printf("options: --backend %s --cells %d --segments %zu --seed %llu%s%s%s\n", o.backend.c_str(), o.cells,
-                o.segments, static_cast<unsigned long long>(o.seed), o.device.empty() ? "" : " --device ",
-                o.device.c_str(), o.validation ? " --validation" : "");
+    std::printf("options: --backend %s --cells %d --segments %zu --seed %llu --precision %s%s%s%s\n", o.backend.c_str(),
+                o.cells, o.segments, static_cast<unsigned long long>(o.seed), o.precision.c_str(),
+                o.device.empty() ? "" : " --device ", o.device.c_str(), o.validation ? " --validation" : "");
     std::unique_ptr<Backends> backends;
     try {
         backends = std::make_unique<Backends>(o);
@@ -604,8 +632,14 @@ int run(const Options& o, const std::string& command)
         std::printf("cpu: C++ reference, %u threads\n", std::max(1u, std::thread::hardware_concurrency()));
     }
     std::fflush(stdout);
-    adversarial(*backends, o);
+    const uint64_t adversarial_differing = adversarial(*backends, o);
     std::fflush(stdout);
+    if (o.precision == "exact" && adversarial_differing != 0) {
+        std::fprintf(stderr, "vkisect-accuracy: exact precision differs from the oracle on %llu adversarial pairs\n",
+                     static_cast<unsigned long long>(adversarial_differing));
+        closed_mesh(*backends, o);
+        return 1;
+    }
     return closed_mesh(*backends, o);
 }
 
@@ -626,6 +660,11 @@ int main(int argc, char** argv)
                    "Vulkan device name substring (default: $VKISECT_DEVICE, then the best GPU, then lavapipe)");
     app.add_flag("--validation", o.validation, "enable VK_LAYER_KHRONOS_validation (also VKISECT_VALIDATION=1)");
     app.add_flag("--2d", o.two_d, "instead: the 2D kinds of both precisions against CGAL's exact kernel");
+    app.add_option("--precision", o.precision,
+                   "the 3D runs' precision: float (the float32 method these tables measure) or exact (every "
+                   "count 0)")
+        ->check(CLI::IsMember({"float", "exact"}))
+        ->capture_default_str();
 
     if (std::optional<int> status = vkisect::tools::parse_command_line(app, argc, argv)) {
         return *status;

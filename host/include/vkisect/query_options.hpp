@@ -45,25 +45,30 @@ enum class Accel : uint32_t {
                    // A's in a self query), built for the query
 };
 
-// How the kinds of 2D queries are decided (shaders/common/seg2d.glsl's
-// contract; ACCURACY.md has the figures of both). 3D queries decide in
-// float32 with either (exact 3D decisions are not built yet).
+// How the kinds of queries are decided (the contracts of
+// shaders/common/seg2d.glsl and segtri.glsl; ACCURACY.md has the figures of
+// both).
 enum class Precision : uint32_t {
-    // Every kind equals exact arithmetic on the input coordinates, for any
-    // finite float32 input: a float32 filter with a static error bound
-    // decides almost every pair, an exact stage (double-precision expansions)
-    // the rest. The GPU backends need the device's shaderFloat64
-    // (ErrorCode::unsupported_feature otherwise; Context::has_float64).
+    // Every kind (and 3D feature) equals exact arithmetic on the input
+    // coordinates, for any finite float32 input: a float32 filter with a
+    // static error bound decides almost every pair, an exact stage the rest.
+    // 2D: the exact stage runs on the device too, in double-precision
+    // expansions, so the GPU backends need the device's shaderFloat64
+    // (ErrorCode::unsupported_feature otherwise; Context::has_float64). 3D:
+    // watertight (a segment through a shared edge or vertex meets every
+    // triangle there); the exact stage runs on the host, for the pairs the
+    // GPU kernels leave undecided (no device feature needed).
     exact = 0,
     // The seed's float32 decisions: exact where every product is exact in
     // float32 (integer coordinates of magnitude <= 1000, say); touches and
-    // near-parallel pairs of other inputs may be misjudged.
+    // near-parallel pairs of other inputs may be misjudged, and in 3D a
+    // segment through a shared edge or vertex may miss both triangles.
     float32 = 1,
 };
 
 struct QueryOptions {
     ProgressFn progress;
-    // How 2D kinds are decided.
+    // How kinds are decided, 2D and 3D.
     Precision precision = Precision::exact;
     // The broad phase of 2D and 3D queries.
     Accel accel = Accel::automatic;

@@ -83,9 +83,13 @@ struct SegTriBuffers {
     BufferSpan triangles;
     ElementCount triangle_count;
     bool rays = false;
-    // How kinds are decided (query_options.hpp): exact needs the context's
-    // shaderFloat64 (ErrorCode::unsupported_feature when recording without it).
-    Precision precision = Precision::exact;
+    // How kinds are decided (query_options.hpp): float32 only, and so the
+    // default here. In exact precision the device leaves the pairs within
+    // its filter's bound to the host, which a recorded all-pairs query
+    // cannot reach: exact throws ErrorCode::unsupported_feature (record a
+    // scene query, which marks such segments scene_unfinished, or use the
+    // host API, for exact 3D kinds).
+    Precision precision = Precision::float32;
 };
 
 // 2D: A x B (or A against itself with self: pairs i < j; b is then unused).
@@ -108,7 +112,10 @@ struct SceneBuffers {
     BufferSpan segments;
     ElementCount segment_count;
     bool rays = false;
-    Precision precision = Precision::exact; // as SegTriBuffers::precision
+    // Exact (the default): a segment that meets a pair the device cannot
+    // decide exactly (within its filter's bound, about 1 in a million pairs
+    // on random input) is marked scene_unfinished, for the host API.
+    Precision precision = Precision::exact;
 };
 
 // An engine's indexed mesh in its device buffers: vertex v's position is
@@ -125,9 +132,10 @@ struct IndexedMeshBuffers {
 
 // A recorded scene query marks a segment whose traversal took more node
 // steps than the device allows (8000 on CPU devices, whose llvmpipe caps a
-// shader's loop iterations; unbounded on GPUs) with this value instead of
-// its result: as its count or any flag, or as its closest record's kind.
-// The host API finishes such segments on the host; recorded queries cannot.
+// shader's loop iterations; unbounded on GPUs), or, in exact precision, that
+// met a pair the device leaves to the host, with this value instead of its
+// result: as its count or any flag, or as its closest record's kind. The
+// host API finishes such segments on the host; recorded queries cannot.
 inline constexpr uint32_t scene_unfinished = 0xffffffffu;
 
 class Recorder {

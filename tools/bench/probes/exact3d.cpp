@@ -42,8 +42,8 @@ shared::vec3 v(float x, float y, float z) { return shared::vec3(x, y, z); }
 
 shared::SegTriRecord decide(const Segment3D& s, const Triangle3D& t, bool ray, bool exact)
 {
-    return shared::segtri_intersect(v(s.x0, s.y0, s.z0), v(s.x1, s.y1, s.z1), v(t.x0, t.y0, t.z0),
-                                    v(t.x1, t.y1, t.z1), v(t.x2, t.y2, t.z2), ray, exact);
+    return shared::segtri_intersect(v(s.x0, s.y0, s.z0), v(s.x1, s.y1, s.z1), v(t.x0, t.y0, t.z0), v(t.x1, t.y1, t.z1),
+                                    v(t.x2, t.y2, t.z2), ray, exact);
 }
 
 void accuracy(bool rays)
@@ -126,8 +126,8 @@ void timing(const std::string& label, SegTriBackend& backend, const SegTriQuery&
             t[p] = seconds([&] { n[p] = backend.closest(q, o).size(); });
         }
     }
-    std::printf("%-44s closest: exact %.3f s (%zu hits), float %.3f s (%zu hits), exact / float %.2f\n",
-                label.c_str(), t[0], n[0], t[1], n[1], t[0] / t[1]);
+    std::printf("%-44s closest: exact %.3f s (%zu hits), float %.3f s (%zu hits), exact / float %.2f\n", label.c_str(),
+                t[0], n[0], t[1], n[1], t[0] / t[1]);
 }
 
 } // namespace
