@@ -269,7 +269,7 @@ void main()
                 // hit: count and fill keep it as a candidate, which the
                 // finish kernel marks for the host; closest picks it, and its
                 // final record marks the segment; any marks the segment.
-                SegTriRecord h = segtri_intersect(q0, q1, v0, v1, v2, ray, SEGTRI_EXACT);
+                SegTriRecord h = segtri_intersect_hit(q0, q1, v0, v1, v2, ray, SEGTRI_EXACT);
                 hit = segtri_is_hit(h.kind);
                 r = h.r;
                 kind_of_full = h.kind;
@@ -361,7 +361,7 @@ void main()
             if (j != NO_TRIANGLE) {
                 vec3 q0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
                 vec3 q1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
-                SegTriRecord mine = segtri_intersect(q0, q1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray, SEGTRI_EXACT);
+                SegTriRecord mine = segtri_intersect_hit(q0, q1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray, SEGTRI_EXACT);
                 mine.seg = pc.a_first + i;
                 mine.tri = pc.b_first + j;
                 // Earlier tiles hold smaller triangle indices: they keep ties.
@@ -385,7 +385,7 @@ void main()
         uint j = hits[index].tri - pc.b_first;
         vec3 p0 = vec3(seg_data[6u * i], seg_data[6u * i + 1u], seg_data[6u * i + 2u]);
         vec3 p1 = vec3(seg_data[6u * i + 3u], seg_data[6u * i + 4u], seg_data[6u * i + 5u]);
-        SegTriRecord h = segtri_intersect(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray, SEGTRI_EXACT);
+        SegTriRecord h = segtri_intersect_hit(p0, p1, tri_vertex(j, 0u), tri_vertex(j, 1u), tri_vertex(j, 2u), ray, SEGTRI_EXACT);
         h.seg = pc.a_first + i;
         h.tri = pc.b_first + j;
         hits[index] = h;

@@ -98,7 +98,7 @@ bool hits_slot(uint slot, out float r)
     SegTriFiltered q = segtri_first_pass(f, v0, v1, v2, g_p0, g_p1, g_d, g_ray, SEGTRI_EXACT);
     r = q.r;
     if (q.undecided) {
-        SegTriRecord h = segtri_intersect(g_p0, g_p1, v0, v1, v2, g_ray, SEGTRI_EXACT);
+        SegTriRecord h = segtri_intersect_hit(g_p0, g_p1, v0, v1, v2, g_ray, SEGTRI_EXACT);
         r = h.r;
         // Exact precision: a pair the device cannot decide leaves the
         // segment unfinished, for the host.
@@ -110,7 +110,7 @@ bool hits_slot(uint slot, out float r)
 
 SegTriRecord record_of(uint slot)
 {
-    SegTriRecord h = segtri_intersect(g_p0, g_p1, tri_vertex(slot, 0u), tri_vertex(slot, 1u), tri_vertex(slot, 2u), g_ray, SEGTRI_EXACT);
+    SegTriRecord h = segtri_intersect_hit(g_p0, g_p1, tri_vertex(slot, 0u), tri_vertex(slot, 1u), tri_vertex(slot, 2u), g_ray, SEGTRI_EXACT);
     h.seg = g_seg;
     h.tri = triangle_index[slot];
     return h;

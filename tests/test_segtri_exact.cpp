@@ -233,9 +233,7 @@ class SegTriExactGpu : public GpuTest {};
 // against the CPU backend in the same precision.
 TEST_F(SegTriExactGpu, EqualsTheCpuInBothPrecisions)
 {
-    if (!context().has_float64()) {
-        GTEST_SKIP() << context().device().name << " lacks shaderFloat64 (lavapipe, which CI runs, has it)";
-    }
+    // (Exact 3D precision needs no shaderFloat64: the exact stage is the host's.)
     auto gpu = make_gpu_segtri(context());
     auto cpu = make_cpu_segtri();
     std::vector<FloatSet> sets = float_sets();

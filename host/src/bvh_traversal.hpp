@@ -59,7 +59,7 @@ struct SegmentVisit {
     shared::SegTriRecord test(uint slot) const
     {
         const Triangle3D& t = bvh.triangles[slot];
-        shared::SegTriRecord h = shared::segtri_intersect(p0, p1, vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1),
+        shared::SegTriRecord h = shared::segtri_intersect_hit(p0, p1, vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1),
                                                           vec3(t.x2, t.y2, t.z2), ray, exact);
         h.seg = seg;
         h.tri = bvh.triangle_index[slot];

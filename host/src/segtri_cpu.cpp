@@ -9,12 +9,17 @@
 namespace vkisect {
 namespace {
 
-shared::SegTriRecord intersect(const Segment3D& s, const Triangle3D& t, bool ray, const QueryOptions& options)
+// The pair's record; with miss_kinds the kind of a miss too (pairs()),
+// otherwise a miss may be reported disjoint (shared::segtri_intersect_hit).
+shared::SegTriRecord intersect(const Segment3D& s, const Triangle3D& t, bool ray, const QueryOptions& options,
+                               bool miss_kinds = false)
 {
     using shared::vec3;
-    return shared::segtri_intersect(vec3(s.x0, s.y0, s.z0), vec3(s.x1, s.y1, s.z1), vec3(t.x0, t.y0, t.z0),
-                                    vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2), ray,
-                                    options.precision == Precision::exact);
+    const vec3 p0(s.x0, s.y0, s.z0), p1(s.x1, s.y1, s.z1);
+    const vec3 v0(t.x0, t.y0, t.z0), v1(t.x1, t.y1, t.z1), v2(t.x2, t.y2, t.z2);
+    const bool exact = options.precision == Precision::exact;
+    return miss_kinds ? shared::segtri_intersect(p0, p1, v0, v1, v2, ray, exact)
+                      : shared::segtri_intersect_hit(p0, p1, v0, v1, v2, ray, exact);
 }
 
 constexpr size_t chunk_rows = 16;
@@ -109,7 +114,7 @@ public:
         rows(q, options, [&](size_t, size_t i, size_t n_b) {
             for (size_t j = 0; j < n_b; ++j) {
                 kinds[i * n_b + j] =
-                    static_cast<SegTriKind>(intersect(q.segments[i], q.triangles[j], q.rays, options).kind);
+                    static_cast<SegTriKind>(intersect(q.segments[i], q.triangles[j], q.rays, options, true).kind);
             }
         });
         return kinds;

@@ -54,7 +54,7 @@ public:
             if (!undecided(h.kind)) {
                 return false;
             }
-            shared::SegTriRecord r = decide_on_host(q, h.seg, h.tri);
+            shared::SegTriRecord r = decide_on_host(q, h.seg, h.tri, false);
             r.seg = h.seg;
             r.tri = h.tri;
             h = detail::to_public(r);
@@ -151,7 +151,7 @@ public:
             options);
         for (size_t k = 0; k < kinds.size(); ++k) {
             if (undecided(kinds[k])) {
-                kinds[k] = static_cast<SegTriKind>(decide_on_host(q, k / n_b, k % n_b).kind);
+                kinds[k] = static_cast<SegTriKind>(decide_on_host(q, k / n_b, k % n_b, true).kind);
             }
         }
         return kinds;
@@ -165,14 +165,17 @@ private:
 
     static bool undecided(SegTriKind kind) { return static_cast<uint32_t>(kind) == shared::SEGTRI_KIND_UNDECIDED; }
 
-    // Pair (i, j) in exact precision, by the C++ formula.
-    static shared::SegTriRecord decide_on_host(const SegTriQuery& q, size_t i, size_t j)
+    // Pair (i, j) in exact precision, by the C++ formula; with miss_kinds
+    // the kind of a miss too (pairs()).
+    static shared::SegTriRecord decide_on_host(const SegTriQuery& q, size_t i, size_t j, bool miss_kinds)
     {
         using shared::vec3;
         const Segment3D& s = q.segments[i];
         const Triangle3D& t = q.triangles[j];
-        return shared::segtri_intersect(vec3(s.x0, s.y0, s.z0), vec3(s.x1, s.y1, s.z1), vec3(t.x0, t.y0, t.z0),
-                                        vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2), q.rays, true);
+        const vec3 p0(s.x0, s.y0, s.z0), p1(s.x1, s.y1, s.z1);
+        const vec3 v0(t.x0, t.y0, t.z0), v1(t.x1, t.y1, t.z1), v2(t.x2, t.y2, t.z2);
+        return miss_kinds ? shared::segtri_intersect(p0, p1, v0, v1, v2, q.rays, true)
+                          : shared::segtri_intersect_hit(p0, p1, v0, v1, v2, q.rays, true);
     }
 
     // The segments for which `flagged` holds, queried again on the CPU

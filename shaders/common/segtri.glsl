@@ -997,7 +997,7 @@ SegTriRecord segtri_exact_in_plane(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, 
 // (and, for a segment, dn) has den's sign or is 0 (r = 0, r = 1 there); it
 // lies in the closed triangle where every w_e has den's sign or is 0, and
 // the w_e that are 0 name its edge or vertex.
-SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray)
+SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray, bool miss_kinds)
 {
     SegTriFrame f = segtri_frame(v0, v1, v2);
     precise vec3 d = p1 - p0;
@@ -1005,8 +1005,10 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     SegTriEdgeVolumes e = segtri_edge_volumes(p0, d, v0, v1, v2);
     bool w_mixed = (e.w.x > e.err.x || e.w.y > e.err.y || e.w.z > e.err.z) &&
                    (e.w.x < -e.err.x || e.w.y < -e.err.y || e.w.z < -e.err.z);
-    if ((segtri_sides_miss(c, ray) || w_mixed) && abs(c.den) > c.err_den) {
-        return segtri_no_hit(SEGTRI_KIND_DISJOINT); // the filter's certain miss, without an exact sign
+    if ((segtri_sides_miss(c, ray) || w_mixed) && (abs(c.den) > c.err_den || !miss_kinds)) {
+        // The filter's certain miss, without an exact sign: disjoint where
+        // den is certainly not 0 (or the miss's kind is not asked for).
+        return segtri_no_hit(SEGTRI_KIND_DISJOINT);
     }
     int s_num;
     SEGTRI_DECIDE(s_num, c.num, c.err_num, segtri_exact_orient3d_sign(v0, v1, v2, p0))
@@ -1072,7 +1074,22 @@ SegTriRecord segtri_intersect(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool 
 {
     SegTriRecord h;
     if (exact) {
-        h = segtri_intersect_exact(p0, p1, v0, v1, v2, ray);
+        h = segtri_intersect_exact(p0, p1, v0, v1, v2, ray, true);
+    } else {
+        h = segtri_intersect_float(p0, p1, v0, v1, v2, ray);
+    }
+    return h;
+}
+
+// segtri_intersect for the queries that keep hits only (hits, closest, any,
+// count): the same record where the pair meets; a miss may come back as
+// disjoint whatever its kind, which spares exact precision the exact signs
+// that only name a miss's kind (parallel against disjoint).
+SegTriRecord segtri_intersect_hit(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray, bool exact)
+{
+    SegTriRecord h;
+    if (exact) {
+        h = segtri_intersect_exact(p0, p1, v0, v1, v2, ray, false);
     } else {
         h = segtri_intersect_float(p0, p1, v0, v1, v2, ray);
     }
