@@ -37,14 +37,6 @@ std::vector<Set> adversarial_float_sets()
     return sets;
 }
 
-QueryOptions with_precision(Precision precision, Accel accel = Accel::automatic)
-{
-    QueryOptions options;
-    options.precision = precision;
-    options.accel = accel;
-    return options;
-}
-
 // Calls f(i, j, a_i, b_j) for every pair of the query, in pairs() order.
 template <class Fn> void for_each_pair(const Set& set, Fn&& f)
 {

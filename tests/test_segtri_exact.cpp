@@ -65,14 +65,6 @@ FloatSet scaled(const FloatSet& set, int e)
     return out;
 }
 
-QueryOptions with_precision(Precision p, Accel accel = Accel::all_pairs)
-{
-    QueryOptions o;
-    o.precision = p;
-    o.accel = accel;
-    return o;
-}
-
 SegTriQuery query_of(const FloatSet& set) { return {set.segments, set.triangles, set.rays}; }
 
 std::vector<tools::ExactSegTri> oracle_of(const FloatSet& set)
@@ -127,8 +119,10 @@ TEST(SegTriExact, KindsEqualTheExactOracleWhereFloatPrecisionMisjudges)
     for (const FloatSet& set : float_sets()) {
         const std::vector<tools::ExactSegTri> oracle = oracle_of(set);
         const SegTriQuery q = query_of(set);
-        EXPECT_EQ(wrong_kinds(set, oracle, cpu->pairs(q, with_precision(Precision::exact)), true), 0u) << set.name;
-        EXPECT_GT(wrong_kinds(set, oracle, cpu->pairs(q, with_precision(Precision::float32)), false), 0u)
+        EXPECT_EQ(wrong_kinds(set, oracle, cpu->pairs(q, with_precision(Precision::exact, Accel::all_pairs)), true), 0u)
+            << set.name;
+        EXPECT_GT(wrong_kinds(set, oracle, cpu->pairs(q, with_precision(Precision::float32, Accel::all_pairs)), false),
+                  0u)
             << set.name << ": float precision gets every pair right, so the set tests little";
     }
 }
@@ -189,7 +183,7 @@ TEST(SegTriExact, NoSegmentLeaksThroughSharedVerticesAndEdges)
     auto cpu = make_cpu_segtri();
     for (const FloatSet& set : float_sets()) {
         const SegTriQuery q = query_of(set);
-        const std::vector<SegTriHit> exact = cpu->hits(q, with_precision(Precision::exact));
+        const std::vector<SegTriHit> exact = cpu->hits(q, with_precision(Precision::exact, Accel::all_pairs));
         EXPECT_EQ(leaks(set, exact), 0u) << set.name;
         size_t through_hits = 0;
         for (const SegTriHit& h : exact) {
@@ -209,7 +203,9 @@ TEST(SegTriExact, ExtremeScalesEqualTheExactOracle)
         FloatSet set = scaled(float_sets()[0], e);
         set.segments.resize(std::min<size_t>(set.segments.size(), 300));
         const SegTriQuery q = query_of(set);
-        EXPECT_EQ(wrong_kinds(set, oracle_of(set), cpu->pairs(q, with_precision(Precision::exact)), true), 0u)
+        EXPECT_EQ(
+            wrong_kinds(set, oracle_of(set), cpu->pairs(q, with_precision(Precision::exact, Accel::all_pairs)), true),
+            0u)
             << set.name;
     }
 }
@@ -221,7 +217,7 @@ TEST(SegTriExact, BroadPhaseEqualsAllPairs)
     auto cpu = make_cpu_segtri();
     for (const FloatSet& set : float_sets()) {
         const SegTriQuery q = query_of(set);
-        const std::vector<SegTriHit> all = cpu->hits(q, with_precision(Precision::exact));
+        const std::vector<SegTriHit> all = cpu->hits(q, with_precision(Precision::exact, Accel::all_pairs));
         expect_same_segtri_hits(cpu->hits(q, with_precision(Precision::exact, Accel::bvh)), all, set.segments,
                                 set.triangles, (set.name + ", broad phase").c_str());
     }
@@ -242,7 +238,7 @@ TEST_F(SegTriExactGpu, EqualsTheCpuInBothPrecisions)
         const SegTriQuery q = query_of(set);
         for (Precision p : {Precision::exact, Precision::float32}) {
             const std::string label = set.name + (p == Precision::exact ? ", exact" : ", float");
-            const QueryOptions all = with_precision(p);
+            const QueryOptions all = with_precision(p, Accel::all_pairs);
             expect_same_elements<SegTriKind>(gpu->pairs(q, all), cpu->pairs(q, all), label.c_str());
             for (Accel accel : {Accel::all_pairs, Accel::bvh}) {
                 const QueryOptions o = with_precision(p, accel);

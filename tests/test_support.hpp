@@ -41,6 +41,15 @@ struct CaseName {
     }
 };
 
+// Options for a query in `precision` with broad phase `accel`.
+inline QueryOptions with_precision(Precision precision, Accel accel = Accel::automatic)
+{
+    QueryOptions options;
+    options.precision = precision;
+    options.accel = accel;
+    return options;
+}
+
 inline float ulp_at(float magnitude)
 {
     magnitude = std::max(std::fabs(magnitude), std::numeric_limits<float>::min());
