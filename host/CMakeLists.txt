@@ -44,15 +44,16 @@ set_target_properties(vkisect PROPERTIES POSITION_INDEPENDENT_CODE ON
 set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS "VKISECT_VERSION=\"${PROJECT_VERSION}\"")
 
 # A elements each invocation of the count, fill, closest and any kernels holds
-# in registers (BENCHMARKS.md: the variants measured). The count kernels, also
-# the first pass of every hits query, hold 32: the fastest measured on
-# lavapipe, at 256 and at 512 bits. The others hold 16: at 32 the closest
+# in registers (BENCHMARKS.md: the variants measured). The 2D count kernel,
+# also the first pass of every 2D hits query, holds 32: the fastest measured
+# on lavapipe, at 256 and at 512 bits. The others hold 16: at 32 the closest
 # kernel's first compilation with a cold shader cache took 13 s instead of
-# 2.7 to 3.5 s. Mesa 22.3's llvmpipe miscompiled 40 or more; the tests check the
-# kernels at the values built.
+# 2.7 to 3.5 s, and the 3D count kernel in exact precision ran 1.45 times as
+# long as at 16 (float: 0.93 times). Mesa 22.3's llvmpipe miscompiled 40 or
+# more; the tests check the kernels at the values built.
 set(VKISECT_SEG2D_COUNT_A_PER_INVOCATION 32 CACHE STRING "A segments per invocation of the 2D count kernel")
 set(VKISECT_SEG2D_A_PER_INVOCATION 16 CACHE STRING "A segments per invocation of the 2D fill kernel")
-set(VKISECT_SEGTRI_COUNT_A_PER_INVOCATION 32 CACHE STRING "segments per invocation of the 3D count kernel")
+set(VKISECT_SEGTRI_COUNT_A_PER_INVOCATION 16 CACHE STRING "segments per invocation of the 3D count kernel")
 set(VKISECT_SEGTRI_A_PER_INVOCATION 16 CACHE STRING "segments per invocation of the 3D fill, closest and any kernels")
 target_compile_definitions(vkisect PRIVATE
   VKISECT_SEG2D_COUNT_A_PER_INVOCATION=${VKISECT_SEG2D_COUNT_A_PER_INVOCATION}

@@ -38,7 +38,7 @@
 // opposite sign (Woop, Benthin and Wald 2013), so a segment through a shared
 // edge or vertex meets every triangle there, and a closed mesh has no gap.
 // Each sign is decided in float32 against a static error bound (the filter,
-// segtri_filter_bound) and, within it, exactly (segtri_exact.glsl, C++ only;
+// segtri_sides) and, within it, exactly (segtri_exact.glsl, C++ only;
 // the GPU kernels return kind SEGTRI_KIND_UNDECIDED and the host decides).
 // Where den is exactly 0 the segment is parallel, in the plane (clipped with
 // the exact 2D test in a coordinate plane where the exact normal is not 0),
@@ -130,8 +130,11 @@ struct SegTriFrame {
     vec3 u;
     vec3 v;
     vec3 n;
-    vec3 n_abs; // the permanent of n, for exact precision's filter (segtri_abs_cross)
-    float size; // |u|_1 + |v|_1, for the filter's underflow term
+    // For exact precision's filter (segtri_sides): the L1 norms of u, v and
+    // of n's permanent (segtri_abs_cross(u, v)).
+    float u_l1;
+    float v_l1;
+    float n_l1;
     float uu;
     float uv;
     float vv;
@@ -139,7 +142,7 @@ struct SegTriFrame {
 };
 
 // (|a.y b.z| + |a.z b.y|, ...): bounds |a x b| componentwise, and the error
-// of a determinant with a x b in it (segtri_filter_bound).
+// of a determinant with a x b in it (segtri_sides).
 vec3 segtri_abs_cross(vec3 a, vec3 b)
 {
     precise float cx = abs(a.y * b.z) + abs(a.z * b.y);
@@ -166,9 +169,9 @@ SegTriFrame segtri_frame(vec3 v0, vec3 v1, vec3 v2)
     f.u = u;
     f.v = v;
     f.n = segtri_cross(u, v);
-    f.n_abs = segtri_abs_cross(u, v);
-    precise float size = segtri_l1(u) + segtri_l1(v);
-    f.size = size;
+    f.u_l1 = segtri_l1(u);
+    f.v_l1 = segtri_l1(v);
+    f.n_l1 = segtri_l1(segtri_abs_cross(u, v));
     f.uu = uu;
     f.uv = uv;
     f.vv = vv;
@@ -669,15 +672,17 @@ SegTriRecord segtri_intersect_float(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
 }
 
 // Exact precision's filter (the contract at the top). With n = u x v from
-// the frame, the plane side values
-//     num = n.(V0 - P0) = orient3d(V0, V1, V2, P0),
-//     dn  = n.(P1 - V0) = -orient3d(V0, V1, V2, P1),
-//     den = n.(P1 - P0) = num + dn,
+// the frame, a = V0 - P0 and d = P1 - P0, the plane side values
+//     num = n.a          = orient3d(V0, V1, V2, P0),
+//     den = n.d          = orient3d(V0, V1, V2, P0) - orient3d(V0, V1, V2, P1),
+//     dn  = den - num    = n.(P1 - V0) = -orient3d(V0, V1, V2, P1),
 // and, for edge e = (Va, Vb) of (V0V1, V1V2, V2V0), the signed volume of the
 // segment's line with the edge
-//     w_e = (P1 - P0).((Va - P0) x (Vb - P0)) = orient3d(Va, Vb, P1, P0),
-// whose sum is den. Each is computed in float32 with a bound on its error
-// against the exact value (segtri_filter_bound).
+//     w_e = d.((Va - P0) x (Vb - P0)) = orient3d(Va, Vb, P1, P0),
+// whose sum is den: with m = d x a (Moller and Trumbore's cross product),
+// w_0 = d.(a x u) = u.m, w_2 = d.(v x a) = -v.m and w_1 = den - w_0 - w_2.
+// Each is computed in float32 with a bound on its error against the exact
+// value (segtri_sides).
 struct SegTriSides {
     float num;
     float dn;
@@ -685,6 +690,9 @@ struct SegTriSides {
     float err_num;
     float err_dn;
     float err_den;
+    vec3 a;            // V0 - P0, for segtri_edge_volumes
+    float err_product; // 2 RELATIVE |d|_inf |a|_inf: w_0's relative term per unit of |u|_1, w_2's of |v|_1
+    float absolute;    // the underflow term of every value of the pair
 };
 
 struct SegTriEdgeVolumes {
@@ -692,57 +700,79 @@ struct SegTriEdgeVolumes {
     vec3 err; // their bounds
 };
 
-// The bound. Each value is a 3 x 3 determinant of rounded differences of
-// input coordinates, in the shape of Shewchuk's orient3d, whose float error
-// is at most (7 + 56 eps) eps times its permanent (the same expansion with
-// every term's magnitude), eps = 2^-24: 16 eps covers it and the rounding of
-// the permanent itself. The absolute term covers underflow where a device
-// flushes float32 subnormals (inputs included): a difference, a product of
-// two or the result may lose up to 2^-124 times the magnitude of its
-// cofactor, at most (1 + size)^2 with size the L1 norms of the differences:
-// 2^-110 (1 + size)^2. Overflow (size beyond 2^64 included) makes the bound
-// infinite or NaN, and the exact stage decides.
+// The bounds. num, den, w_0 and w_2 are 3 x 3 determinants of rounded
+// differences of input coordinates, in the shape of Shewchuk's orient3d:
+// each one's float error is at most gamma_8 = 8 eps / (1 - 8 eps) times its
+// permanent (the same expansion with every term's magnitude: three
+// differences, two products and three sums or differences on each term's
+// path; Shewchuk proves (7 + 56 eps) eps), eps = 2^-24. dn = den - num and
+// w_1 = den - w_0 - w_2 add one and two roundings: within gamma_10 of the sum
+// of their parts' permanents, which the sum of their parts' bounds covers.
+// The permanents are bounded with norms that the frame (per triangle) and
+// the segment hold, and one per pair (semi-static, as in CGAL's filters):
+//     perm(num) = |n|.|a| <= |n|_1 |a|_inf,   perm(den) <= |n|_1 |d|_inf,
+//     perm(w_0) = |u|.|m| <= 2 |u|_1 |d|_inf |a|_inf, and |v|_1 for w_2,
+// with |n| = segtri_abs_cross(u, v) and |m| = segtri_abs_cross(d, a)
+// componentwise. 16 eps times them covers gamma_10 and the rounding of the
+// bounds themselves (at most seven roundings each). The absolute term covers
+// underflow where a device flushes float32 subnormals (inputs included): a
+// difference, a product of two or the result may lose up to 2^-124 times the
+// magnitude of its cofactor, at most (1 + size)^2 with size the sum of the L1
+// norms of the differences: 2^-110 (1 + size)^2 for one determinant. Every
+// value of the pair gets four times that (2^-108, which also covers dn's and
+// w_1's subtractions flushing to 0), with size |u|_1 + |v|_1 + 3 (|a|_inf +
+// |d|_inf), at least every value's. Overflow (size beyond 2^64 included)
+// makes a bound infinite or NaN, and the exact stage decides.
 const float SEGTRI_FILTER_RELATIVE = 9.53674316e-7f;  // 16 * 2^-24
-const float SEGTRI_FILTER_ABSOLUTE = 7.70371978e-34f; // 2^-110
+const float SEGTRI_FILTER_ABSOLUTE = 3.08148791e-33f; // 2^-108
 
-float segtri_filter_bound(float permanent, float size)
+float segtri_inf_norm(vec3 a)
 {
-    precise float grown = 1.0f + size;
-    precise float err = permanent * SEGTRI_FILTER_RELATIVE + (grown * grown) * SEGTRI_FILTER_ABSOLUTE;
-    return err;
+    vec3 m = abs(a);
+    return max(m.x, max(m.y, m.z));
 }
 
-SegTriSides segtri_sides(SegTriFrame f, vec3 v0, vec3 p0, vec3 p1, vec3 d)
+SegTriSides segtri_sides(SegTriFrame f, vec3 v0, vec3 p0, vec3 d)
 {
-    precise vec3 pv = v0 - p0;
-    precise vec3 qv = p1 - v0;
+    precise vec3 a = v0 - p0;
+    precise float num = segtri_dot(f.n, a);
+    precise float den = segtri_dot(f.n, d);
+    precise float dn = den - num;
+    float a_inf = segtri_inf_norm(a);
+    float d_inf = segtri_inf_norm(d); // per segment: hoisted out of a kernel's loop over triangles
+    precise float size = (f.u_l1 + f.v_l1) + 3.0f * (a_inf + d_inf);
+    precise float grown = 1.0f + size;
+    precise float absolute = (grown * grown) * SEGTRI_FILTER_ABSOLUTE;
+    precise float n_relative = f.n_l1 * SEGTRI_FILTER_RELATIVE;
+    precise float err_num = n_relative * a_inf + absolute;
+    precise float err_den = n_relative * d_inf + absolute;
+    precise float err_dn = err_num + err_den;
+    precise float err_product = ((2.0f * SEGTRI_FILTER_RELATIVE) * d_inf) * a_inf;
     SegTriSides c;
-    c.num = segtri_dot(f.n, pv);
-    c.dn = segtri_dot(f.n, qv);
-    c.den = segtri_dot(f.n, d);
-    c.err_num = segtri_filter_bound(segtri_dot(f.n_abs, abs(pv)), f.size + segtri_l1(pv));
-    c.err_dn = segtri_filter_bound(segtri_dot(f.n_abs, abs(qv)), f.size + segtri_l1(qv));
-    c.err_den = segtri_filter_bound(segtri_dot(f.n_abs, abs(d)), f.size + segtri_l1(d));
+    c.num = num;
+    c.den = den;
+    c.dn = dn;
+    c.err_num = err_num;
+    c.err_den = err_den;
+    c.err_dn = err_dn;
+    c.a = a;
+    c.err_product = err_product;
+    c.absolute = absolute;
     return c;
 }
 
-SegTriEdgeVolumes segtri_edge_volumes(vec3 p0, vec3 d, vec3 v0, vec3 v1, vec3 v2)
+SegTriEdgeVolumes segtri_edge_volumes(SegTriFrame f, SegTriSides c, vec3 d)
 {
-    precise vec3 a0 = v0 - p0;
-    precise vec3 a1 = v1 - p0;
-    precise vec3 a2 = v2 - p0;
-    vec3 d_abs = abs(d);
-    float size = segtri_l1(d);
-    float s0 = segtri_l1(a0);
-    float s1 = segtri_l1(a1);
-    float s2 = segtri_l1(a2);
+    precise vec3 m = segtri_cross(d, c.a);
+    precise float w0 = segtri_dot(f.u, m);
+    precise float w2 = -segtri_dot(f.v, m);
+    precise float w1 = (c.den - w0) - w2;
+    precise float err0 = f.u_l1 * c.err_product + c.absolute;
+    precise float err2 = f.v_l1 * c.err_product + c.absolute;
+    precise float err1 = (c.err_den + err0) + err2;
     SegTriEdgeVolumes e;
-    e.w.x = segtri_dot(d, segtri_cross(a0, a1));
-    e.w.y = segtri_dot(d, segtri_cross(a1, a2));
-    e.w.z = segtri_dot(d, segtri_cross(a2, a0));
-    e.err.x = segtri_filter_bound(segtri_dot(d_abs, segtri_abs_cross(a0, a1)), size + s0 + s1);
-    e.err.y = segtri_filter_bound(segtri_dot(d_abs, segtri_abs_cross(a1, a2)), size + s1 + s2);
-    e.err.z = segtri_filter_bound(segtri_dot(d_abs, segtri_abs_cross(a2, a0)), size + s2 + s0);
+    e.w = vec3(w0, w1, w2);
+    e.err = vec3(err0, err1, err2);
     return e;
 }
 
@@ -810,17 +840,13 @@ bool segtri_boxes_apart(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray)
 
 SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, vec3 p1, vec3 d, bool ray)
 {
-    SegTriSides c = segtri_sides(f, v0, p0, p1, d);
+    SegTriSides c = segtri_sides(f, v0, p0, d);
     bool sides_miss = segtri_sides_miss(c, ray);
-    // The edge volumes only where the sides leave the pair open: most pairs
-    // of a query miss by their sides, and a group of invocations that all
-    // do skips the branch (llvmpipe runs a branch only where a lane takes it).
-    SegTriEdgeVolumes e;
-    e.w = vec3(0.0f);
-    e.err = vec3(1.0f);
-    if (!sides_miss) {
-        e = segtri_edge_volumes(p0, d, v0, v1, v2);
-    }
+    // The edge volumes for every pair: in a branch taken where the sides
+    // leave the pair open they cost as much (a random pair's segment often
+    // crosses the plane, and llvmpipe runs a branch where any lane of a group
+    // takes it), and the branch cost lavapipe 10% (BENCHMARKS.md).
+    SegTriEdgeVolumes e = segtri_edge_volumes(f, c, d);
     float sd = c.den < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
     bool den_certain = abs(c.den) > c.err_den;
     float num = c.num * sd;
@@ -836,9 +862,13 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, 
     // reports its s and t from the host's double.)
     q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f;
     // Apart boxes also settle the pairs the signs cannot (a degenerate
-    // triangle, a parallel segment) where they are far apart.
-    q.undecided = !q.hit && !sides_miss && !(any_positive && any_negative) &&
-                  !segtri_boxes_apart(p0, p1, v0, v1, v2, ray);
+    // triangle, a parallel segment) where they are far apart. (In a branch:
+    // few pairs are left open, and llvmpipe skips a branch that no lane of a
+    // group takes.)
+    q.undecided = !q.hit && !sides_miss && !(any_positive && any_negative);
+    if (q.undecided) {
+        q.undecided = !segtri_boxes_apart(p0, p1, v0, v1, v2, ray);
+    }
     q.r = segtri_open_r(num, abs(c.den), ray);
     return q;
 }
@@ -1001,13 +1031,17 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
 {
     SegTriFrame f = segtri_frame(v0, v1, v2);
     precise vec3 d = p1 - p0;
-    SegTriSides c = segtri_sides(f, v0, p0, p1, d);
-    SegTriEdgeVolumes e = segtri_edge_volumes(p0, d, v0, v1, v2);
+    SegTriSides c = segtri_sides(f, v0, p0, d);
+    // The filter's certain misses, without an exact sign: disjoint where den
+    // is certainly not 0 (or the miss's kind is not asked for).
+    bool miss_is_disjoint = abs(c.den) > c.err_den || !miss_kinds;
+    if (segtri_sides_miss(c, ray) && miss_is_disjoint) {
+        return segtri_no_hit(SEGTRI_KIND_DISJOINT);
+    }
+    SegTriEdgeVolumes e = segtri_edge_volumes(f, c, d);
     bool w_mixed = (e.w.x > e.err.x || e.w.y > e.err.y || e.w.z > e.err.z) &&
                    (e.w.x < -e.err.x || e.w.y < -e.err.y || e.w.z < -e.err.z);
-    if ((segtri_sides_miss(c, ray) || w_mixed) && (abs(c.den) > c.err_den || !miss_kinds)) {
-        // The filter's certain miss, without an exact sign: disjoint where
-        // den is certainly not 0 (or the miss's kind is not asked for).
+    if (w_mixed && miss_is_disjoint) {
         return segtri_no_hit(SEGTRI_KIND_DISJOINT);
     }
     int s_num;

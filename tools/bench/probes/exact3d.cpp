@@ -8,8 +8,10 @@
 //   2. per workload, the share of pairs the first pass leaves undecided
 //      (segtri_filter) and the share whose decision runs the C++ exact stage
 //      (orient3d evaluations counted through SEGTRI_EXACT_PROBE);
-//   3. the time of exact and float precision side by side, CPU backend and
-//      GPU backend (the first Vulkan device), all pairs and through a BVH.
+//   3. the time of exact and float precision side by side (closest and
+//      count, the fastest of five rounds), CPU backend and GPU backend (the
+//      first Vulkan device), all pairs and through a BVH.
+// `exact3d share` runs part 2 alone, `exact3d time` part 3 alone.
 // Not built by CMake. Build and run (from the repository root, after a build
 // in build/):
 //
@@ -29,6 +31,7 @@ thread_local uint64_t exact_evaluations = 0;
 
 #include <vkisect/vkisect.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -116,27 +119,57 @@ double seconds(const std::function<void()>& f)
 
 void timing(const std::string& label, SegTriBackend& backend, const SegTriQuery& q, Accel accel)
 {
-    double t[2];
-    size_t n[2];
-    for (int rep = 0; rep < 2; ++rep) { // the second round is the one reported (warm pipelines)
+    // The fastest of five rounds, the precisions alternating (the first
+    // round also warms the pipelines).
+    double t[4] = {1e30, 1e30, 1e30, 1e30};
+    for (int rep = 0; rep < 5; ++rep) {
         for (int p = 0; p < 2; ++p) {
             QueryOptions o;
             o.accel = accel;
             o.precision = p == 0 ? Precision::exact : Precision::float32;
-            t[p] = seconds([&] { n[p] = backend.closest(q, o).size(); });
+            t[p] = std::min(t[p], seconds([&] { backend.closest(q, o); }));
+            t[2 + p] = std::min(t[2 + p], seconds([&] { backend.count(q, o); }));
         }
     }
-    std::printf("%-44s closest: exact %.3f s (%zu hits), float %.3f s (%zu hits), exact / float %.2f\n", label.c_str(),
-                t[0], n[0], t[1], n[1], t[0] / t[1]);
+    std::printf("%-44s closest: exact %.3f s, float %.3f s, exact / float %.2f; count: exact %.3f s, float %.3f s, "
+                "exact / float %.2f\n",
+                label.c_str(), t[0], t[1], t[0] / t[1], t[2], t[3], t[2] / t[3]);
+}
+
+// 3: both precisions side by side, closest and count.
+void times()
+{
+    std::printf("\n3. Time, exact and float precision side by side\n");
+    std::vector<Segment3D> segs = tools::sphere_workload_segments(20000, 5, 0.5f);
+    std::vector<Triangle3D> sphere = tools::uv_sphere(200, 201, 0.5f, 0.5f, 0.5f, 0.35f);
+    std::vector<Segment3D> usegs = tools::uniform_segments3d(4000, 6);
+    std::vector<Segment3D> usegs_large = tools::uniform_segments3d(16000, 8);
+    std::vector<Triangle3D> utris = tools::uniform_triangles(4000, 7);
+    auto cpu = make_cpu_segtri();
+    timing("cpu, uniform 4000 x 4000, all pairs", *cpu, {usegs, utris, false}, Accel::all_pairs);
+    timing("cpu, sphere 20000 x 79,600 triangles, bvh", *cpu, {segs, sphere, false}, Accel::bvh);
+    Context context;
+    std::printf("gpu: %s\n", context.device().name.c_str());
+    auto gpu = make_gpu_segtri(context);
+    timing("gpu, uniform 4000 x 4000, all pairs", *gpu, {usegs, utris, false}, Accel::all_pairs);
+    timing("gpu, uniform 16000 x 4000, all pairs", *gpu, {usegs_large, utris, false}, Accel::all_pairs);
+    timing("gpu, sphere 20000 x 79,600 triangles, bvh", *gpu, {segs, sphere, false}, Accel::bvh);
 }
 
 } // namespace
 
-int main()
+int main(int argc, char** argv)
 {
-    std::printf("1. Adversarial float sets against the exact oracle\n");
-    accuracy(false);
-    accuracy(true);
+    if (argc > 1 && std::string(argv[1]) == "time") {
+        times();
+        return 0;
+    }
+    const bool share_only = argc > 1 && std::string(argv[1]) == "share";
+    if (!share_only) {
+        std::printf("1. Adversarial float sets against the exact oracle\n");
+        accuracy(false);
+        accuracy(true);
+    }
 
     std::printf("\n2. Share of pairs left to the exact stage\n");
     std::vector<Workload> workloads;
@@ -150,19 +183,10 @@ int main()
     for (const Workload& w : workloads) {
         share(w);
     }
+    if (share_only) {
+        return 0;
+    }
 
-    std::printf("\n3. Time, exact and float precision side by side\n");
-    std::vector<Segment3D> segs = tools::sphere_workload_segments(20000, 5, 0.5f);
-    std::vector<Triangle3D> sphere = tools::uv_sphere(200, 201, 0.5f, 0.5f, 0.5f, 0.35f);
-    std::vector<Segment3D> usegs = tools::uniform_segments3d(4000, 6);
-    std::vector<Triangle3D> utris = tools::uniform_triangles(4000, 7);
-    auto cpu = make_cpu_segtri();
-    timing("cpu, uniform 4000 x 4000, all pairs", *cpu, {usegs, utris, false}, Accel::all_pairs);
-    timing("cpu, sphere 20000 x 79,600 triangles, bvh", *cpu, {segs, sphere, false}, Accel::bvh);
-    Context context;
-    std::printf("gpu: %s\n", context.device().name.c_str());
-    auto gpu = make_gpu_segtri(context);
-    timing("gpu, uniform 4000 x 4000, all pairs", *gpu, {usegs, utris, false}, Accel::all_pairs);
-    timing("gpu, sphere 20000 x 79,600 triangles, bvh", *gpu, {segs, sphere, false}, Accel::bvh);
+    times();
     return 0;
 }
