@@ -5,20 +5,29 @@
 // adversarial_float_segtri_scene): every kind and feature right, no segment
 // through a shared vertex or edge of the closed mesh lost, the reported
 // coordinates agreeing with the kind; float precision misjudges these sets
-// (they are adversarial). Then the broad phase against all pairs, and the GPU
+// (they are adversarial). The filter's bounds against the exact signs of its
+// values, near 0. Then the broad phase against all pairs, and the GPU
 // against the CPU in both precisions, element by element.
 #include "exact_oracle_3d.hpp"
 #include "gpu_fixture.hpp"
 #include "scenes3d.hpp"
+#include "shared_formulas.hpp"
 #include "test_support.hpp"
 
 #include <vkisect/vkisect.hpp>
 
 #include <gtest/gtest.h>
 
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
+#include <random>
 #include <string>
 #include <utility>
 
@@ -220,6 +229,161 @@ TEST(SegTriExact, BroadPhaseEqualsAllPairs)
         const std::vector<SegTriHit> all = cpu->hits(q, with_precision(Precision::exact, Accel::all_pairs));
         expect_same_segtri_hits(cpu->hits(q, with_precision(Precision::exact, Accel::bvh)), all, set.segments,
                                 set.triangles, (set.name + ", broad phase").c_str());
+    }
+}
+
+// Pairs built to put the filter's values near 0: segment ends on the plane
+// or within a few ulps of it, segments through edge points and vertices,
+// segments nearly parallel to the plane, at scales 2^-60 to 2^40 and far from
+// the origin, rounded to float32 and nudged by ulps.
+struct NearZeroPair {
+    glm::vec3 p0, p1, v0, v1, v2;
+};
+
+std::vector<NearZeroPair> near_zero_pairs(size_t count, uint32_t seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::uniform_int_distribution<int> scales(-60, 40);
+    std::uniform_int_distribution<int> offsets(0, 14);
+    std::uniform_int_distribution<int> shapes(0, 4);
+    std::uniform_int_distribution<int> nudges(-3, 3);
+    auto nudge = [&](float v) {
+        int k = nudges(rng);
+        for (; k > 0; --k) {
+            v = std::nextafter(v, std::numeric_limits<float>::infinity());
+        }
+        for (; k < 0; ++k) {
+            v = std::nextafter(v, -std::numeric_limits<float>::infinity());
+        }
+        return v;
+    };
+    auto to_float = [&](glm::dvec3 p, bool nudged) {
+        glm::vec3 f(p);
+        return nudged ? glm::vec3(nudge(f.x), nudge(f.y), nudge(f.z)) : f;
+    };
+    std::vector<NearZeroPair> pairs;
+    while (pairs.size() < count) {
+        const double s = std::ldexp(1.0, scales(rng));
+        const glm::dvec3 offset = glm::dvec3(unit(rng), unit(rng), unit(rng)) * s * std::ldexp(1.0, offsets(rng));
+        auto random_point = [&] { return offset + glm::dvec3(unit(rng), unit(rng), unit(rng)) * s; };
+        NearZeroPair q{};
+        q.v0 = to_float(random_point(), false);
+        q.v1 = to_float(random_point(), false);
+        q.v2 = to_float(random_point(), false);
+        const glm::dvec3 a(q.v0), b(q.v1), c(q.v2);
+        const double l = (unit(rng) + 1.0) / 2.0, m = (unit(rng) + 1.0) / 2.0;
+        const glm::dvec3 in_plane = a + (b - a) * l + (c - a) * m * (1.0 - l); // on the triangle (or its plane)
+        const glm::dvec3 on_edge = shapes(rng) < 2 ? a + (b - a) * l : b + (c - b) * l;
+        const glm::dvec3 dir = glm::dvec3(unit(rng), unit(rng), unit(rng)) * s;
+        const bool nudged = shapes(rng) < 3;
+        switch (shapes(rng)) {
+        case 0: // an end on the plane
+            q.p0 = to_float(in_plane, nudged);
+            q.p1 = to_float(in_plane + dir, false);
+            break;
+        case 1: // the other end on the plane
+            q.p0 = to_float(in_plane - dir, false);
+            q.p1 = to_float(in_plane, nudged);
+            break;
+        case 2: // through an edge point
+            q.p0 = to_float(on_edge - dir, nudged);
+            q.p1 = to_float(on_edge + dir * l, nudged);
+            break;
+        case 3: // through a vertex
+            q.p0 = to_float(b - dir, nudged);
+            q.p1 = to_float(b + dir, nudged);
+            break;
+        default: // nearly parallel to the plane
+            q.p0 = to_float(in_plane + dir * 1e-3, nudged);
+            q.p1 = to_float(in_plane + (b - a) * m + (c - a) * l, nudged);
+            break;
+        }
+        pairs.push_back(q);
+    }
+    return pairs;
+}
+
+// Sets the x86 flush modes (FTZ, DAZ: float32 subnormals read and written as
+// 0) for its lifetime, where on is set and the target has them.
+#if defined(__SSE__)
+constexpr bool can_flush_subnormals = true;
+class FlushSubnormals {
+public:
+    explicit FlushSubnormals(bool on) : saved_(_mm_getcsr())
+    {
+        if (on) {
+            _mm_setcsr(saved_ | 0x8040u); // FTZ (bit 15) and DAZ (bit 6)
+        }
+    }
+    ~FlushSubnormals() { _mm_setcsr(saved_); }
+    FlushSubnormals(const FlushSubnormals&) = delete;
+    FlushSubnormals& operator=(const FlushSubnormals&) = delete;
+
+private:
+    unsigned saved_;
+};
+#else
+constexpr bool can_flush_subnormals = false;
+struct FlushSubnormals {
+    explicit FlushSubnormals(bool) {}
+};
+#endif
+
+// Every sign the filter decides (|value| > its bound: num, dn, den and the
+// three edge volumes) is the exact sign on the input points, computed on
+// CGAL's rationals, also where float32 subnormals flush to 0 (inputs
+// included, as on devices that flush them). The set is hard enough that
+// float32 signs are wrong for some values, and the filter decides most.
+TEST(SegTriExact, FilterDecidesOnlyExactSigns)
+{
+    using R = CGAL::Exact_rational;
+    using C = tools::detail::RationalClassifier;
+    auto rational = [](glm::vec3 p) { return tools::detail::rational_point(p.x, p.y, p.z); };
+    for (bool flush : {false, true}) {
+        if (flush && !can_flush_subnormals) {
+            continue;
+        }
+        size_t values = 0, decided = 0, wrong = 0, float_wrong = 0;
+        for (const NearZeroPair& q : near_zero_pairs(20000, flush ? 8 : 7)) {
+            const C::V3 p0 = rational(q.p0), p1 = rational(q.p1), v0 = rational(q.v0), v1 = rational(q.v1),
+                        v2 = rational(q.v2);
+            const C::V3 d = p1 - p0;
+            const C::V3 n = C::cross(v1 - v0, v2 - v0);
+            const R num = C::dot(n, v0 - p0);
+            const R den = C::dot(n, d);
+            const R exact[6] = {num,
+                                den - num,
+                                den,
+                                C::dot(d, C::cross(v0 - p0, v1 - p0)),
+                                C::dot(d, C::cross(v1 - p0, v2 - p0)),
+                                C::dot(d, C::cross(v2 - p0, v0 - p0))};
+            float value[6], err[6];
+            {
+                FlushSubnormals mode(flush);
+                const shared::SegTriFrame f = shared::segtri_frame(q.v0, q.v1, q.v2);
+                const glm::vec3 dir = q.p1 - q.p0;
+                const shared::SegTriSides c = shared::segtri_sides(f, q.v0, q.p0, dir);
+                const shared::SegTriEdgeVolumes e = shared::segtri_edge_volumes(f, c, dir);
+                const float v[6] = {c.num, c.dn, c.den, e.w.x, e.w.y, e.w.z};
+                const float b[6] = {c.err_num, c.err_dn, c.err_den, e.err.x, e.err.y, e.err.z};
+                std::copy(v, v + 6, value);
+                std::copy(b, b + 6, err);
+            }
+            for (int k = 0; k < 6; ++k) {
+                const int want = C::sign(exact[k]);
+                const int got = value[k] > 0.0f ? 1 : (value[k] < 0.0f ? -1 : 0);
+                ++values;
+                float_wrong += got != want;
+                if (std::abs(value[k]) > err[k]) {
+                    ++decided;
+                    wrong += got != want;
+                }
+            }
+        }
+        EXPECT_EQ(wrong, 0u) << "flush " << flush;
+        EXPECT_GT(float_wrong, values / 200) << "flush " << flush << ": the set should reach float32's failures";
+        EXPECT_GT(decided, values / 2) << "flush " << flush << ": the filter should decide most values";
     }
 }
 
