@@ -183,7 +183,7 @@ void main()
         vec3 v2 = tri_vertex(j, 2u);
         SegTriFrame f = segtri_frame(v0, v1, v2);
         [[unroll]] for (uint k = 0u; k < K; ++k) {
-            SegTriFiltered q = segtri_first_pass(f, v0, v1, v2, p0[k], p1[k], dir[k], ray, SEGTRI_EXACT);
+            SegTriFiltered q = segtri_first_pass(f, v0, p0[k], p1[k], dir[k], ray, SEGTRI_EXACT);
             bool hit = q.hit;
             special_seen[k] = special_seen[k] || q.undecided;
 #if defined(SEGTRI_MODE_COUNT)
@@ -260,7 +260,7 @@ void main()
             vec3 v1 = tri_vertex(j, 1u);
             vec3 v2 = tri_vertex(j, 2u);
             SegTriFrame f = segtri_frame(v0, v1, v2);
-            SegTriFiltered q = segtri_first_pass(f, v0, v1, v2, q0, q1, d, ray, SEGTRI_EXACT);
+            SegTriFiltered q = segtri_first_pass(f, v0, q0, q1, d, ray, SEGTRI_EXACT);
             bool hit = q.hit;
             float r = q.r;
             uint kind_of_full = SEGTRI_KIND_DISJOINT;

@@ -95,7 +95,7 @@ bool hits_slot(uint slot, out float r)
     vec3 v1 = tri_vertex(slot, 1u);
     vec3 v2 = tri_vertex(slot, 2u);
     SegTriFrame f = segtri_frame(v0, v1, v2);
-    SegTriFiltered q = segtri_first_pass(f, v0, v1, v2, g_p0, g_p1, g_d, g_ray, SEGTRI_EXACT);
+    SegTriFiltered q = segtri_first_pass(f, v0, g_p0, g_p1, g_d, g_ray, SEGTRI_EXACT);
     r = q.r;
     if (q.undecided) {
         SegTriRecord h = segtri_intersect_hit(g_p0, g_p1, v0, v1, v2, g_ray, SEGTRI_EXACT);

@@ -796,9 +796,9 @@ float segtri_open_r(float num, float den, bool ray)
 // segment, and every w_e certainly of one sign, so that r and the
 // barycentric coordinates are strictly inside), with its r; and whether it
 // leaves the pair undecided (neither that nor a certain miss: both ends
-// certainly strictly on one side, the hit certainly behind or beyond, two
+// certainly strictly on one side, the hit certainly behind or beyond, or two
 // w_e certainly of opposite signs, where the line passes outside the
-// triangle, or boxes apart).
+// triangle).
 struct SegTriFiltered {
     bool hit;
     bool undecided;
@@ -838,14 +838,13 @@ bool segtri_boxes_apart(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray)
            s_lo.z > t_hi.z;
 }
 
-SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, vec3 p1, vec3 d, bool ray)
+SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 p0, vec3 d, bool ray)
 {
     SegTriSides c = segtri_sides(f, v0, p0, d);
     bool sides_miss = segtri_sides_miss(c, ray);
-    // The edge volumes for every pair: in a branch taken where the sides
-    // leave the pair open they cost as much (a random pair's segment often
-    // crosses the plane, and llvmpipe runs a branch where any lane of a group
-    // takes it), and the branch cost lavapipe 10% (BENCHMARKS.md).
+    // The edge volumes for every pair: the first pass is branch-free (a
+    // branch here, taken where the sides leave the pair open, cost lavapipe
+    // time: BENCHMARKS.md, "Exact 3D precision").
     SegTriEdgeVolumes e = segtri_edge_volumes(f, c, d);
     float sd = c.den < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
     bool den_certain = abs(c.den) > c.err_den;
@@ -861,14 +860,11 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, 
     // (A triangle whose D rounds to 0 is left undecided: segtri_located_hit
     // reports its s and t from the host's double.)
     q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f;
-    // Apart boxes also settle the pairs the signs cannot (a degenerate
-    // triangle, a parallel segment) where they are far apart. (In a branch:
-    // few pairs are left open, and llvmpipe skips a branch that no lane of a
-    // group takes.)
+    // (No box test: branch-free or in a branch it cost lavapipe as much as
+    // the rest of the filter, BENCHMARKS.md. The pairs only boxes
+    // settle, a segment in the plane or along a degenerate triangle, go to
+    // segtri_intersect, which tests them.)
     q.undecided = !q.hit && !sides_miss && !(any_positive && any_negative);
-    if (q.undecided) {
-        q.undecided = !segtri_boxes_apart(p0, p1, v0, v1, v2, ray);
-    }
     q.r = segtri_open_r(num, abs(c.den), ray);
     return q;
 }
@@ -878,12 +874,11 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, 
 // segtri_intersect's), and whether the pass leaves it to segtri_intersect
 // (undecided; then hit is false). Float precision: segtri_crosses_inside and
 // segtri_needs_full_test on the seed's crossing; exact: segtri_filter.
-SegTriFiltered segtri_first_pass(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p0, vec3 p1, vec3 d, bool ray,
-                                 bool exact)
+SegTriFiltered segtri_first_pass(SegTriFrame f, vec3 v0, vec3 p0, vec3 p1, vec3 d, bool ray, bool exact)
 {
     SegTriFiltered q;
     if (exact) {
-        q = segtri_filter(f, v0, v1, v2, p0, p1, d, ray);
+        q = segtri_filter(f, v0, p0, d, ray);
     } else {
         SegTriCrossing c = segtri_crossing(f, v0, p0, p1, d);
         q.undecided = segtri_needs_full_test(f, c);
@@ -1042,6 +1037,11 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     bool w_mixed = (e.w.x > e.err.x || e.w.y > e.err.y || e.w.z > e.err.z) &&
                    (e.w.x < -e.err.x || e.w.y < -e.err.y || e.w.z < -e.err.z);
     if (w_mixed && miss_is_disjoint) {
+        return segtri_no_hit(SEGTRI_KIND_DISJOINT);
+    }
+    if (!miss_kinds && segtri_boxes_apart(p0, p1, v0, v1, v2, ray)) {
+        // Apart boxes settle what the signs cannot (a segment in the plane,
+        // a degenerate triangle) where the miss's kind is not asked for.
         return segtri_no_hit(SEGTRI_KIND_DISJOINT);
     }
     int s_num;

@@ -97,7 +97,7 @@ void share(const Workload& w)
             const shared::vec3 p0 = v(s.x0, s.y0, s.z0), p1 = v(s.x1, s.y1, s.z1);
             const shared::vec3 v0 = v(t.x0, t.y0, t.z0), v1 = v(t.x1, t.y1, t.z1), v2 = v(t.x2, t.y2, t.z2);
             shared::SegTriFrame f = shared::segtri_frame(v0, v1, v2);
-            shared::SegTriFiltered q = shared::segtri_filter(f, v0, v1, v2, p0, p1, p1 - p0, w.rays);
+            shared::SegTriFiltered q = shared::segtri_filter(f, v0, p0, p1 - p0, w.rays);
             ++pairs;
             undecided += q.undecided;
             const uint64_t before = exact_evaluations;
@@ -154,6 +154,12 @@ void times()
     timing("gpu, uniform 4000 x 4000, all pairs", *gpu, {usegs, utris, false}, Accel::all_pairs);
     timing("gpu, uniform 16000 x 4000, all pairs", *gpu, {usegs_large, utris, false}, Accel::all_pairs);
     timing("gpu, sphere 20000 x 79,600 triangles, bvh", *gpu, {segs, sphere, false}, Accel::bvh);
+    // Exact incidences, where the first pass leaves pairs to the second.
+    tools::SegTriSet aimed{tools::aimed_segments(8, 8000, 4), tools::lattice_cube(8)};
+    timing("cpu, aimed lattice 8000 x 768, all pairs", *cpu, {aimed.segments, aimed.triangles, false},
+           Accel::all_pairs);
+    timing("gpu, aimed lattice 8000 x 768, all pairs", *gpu, {aimed.segments, aimed.triangles, false},
+           Accel::all_pairs);
 }
 
 } // namespace
