@@ -208,7 +208,7 @@ TEST(SegTriExact, NoSegmentLeaksThroughSharedVerticesAndEdges)
 TEST(SegTriExact, ExtremeScalesEqualTheExactOracle)
 {
     auto cpu = make_cpu_segtri();
-    for (int e : {-140, -60, 100}) {
+    for (int e : {-140, -60, 42, 43, 100}) {
         FloatSet set = scaled(float_sets()[0], e);
         set.segments.resize(std::min<size_t>(set.segments.size(), 300));
         const SegTriQuery q = query_of(set);
@@ -234,8 +234,9 @@ TEST(SegTriExact, BroadPhaseEqualsAllPairs)
 
 // Pairs built to put the filter's values near 0: segment ends on the plane
 // or within a few ulps of it, segments through edge points and vertices,
-// segments nearly parallel to the plane, at scales 2^-60 to 2^40 and far from
-// the origin, rounded to float32 and nudged by ulps.
+// segments nearly parallel to the plane, at scales 2^-60 to 2^50 (from about
+// 2^43 on some values overflow float32) and far from the origin, rounded to
+// float32 and nudged by ulps.
 struct NearZeroPair {
     glm::vec3 p0, p1, v0, v1, v2;
 };
@@ -244,7 +245,7 @@ std::vector<NearZeroPair> near_zero_pairs(size_t count, uint32_t seed)
 {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    std::uniform_int_distribution<int> scales(-60, 40);
+    std::uniform_int_distribution<int> scales(-60, 50);
     std::uniform_int_distribution<int> offsets(0, 14);
     std::uniform_int_distribution<int> shapes(0, 4);
     std::uniform_int_distribution<int> nudges(-3, 3);

@@ -18,6 +18,7 @@ using glm::dvec3;
 using glm::floatBitsToInt;
 using glm::max;
 using glm::min;
+using glm::uintBitsToFloat;
 using glm::vec2;
 using glm::vec3;
 using std::floor;

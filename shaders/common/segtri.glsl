@@ -37,7 +37,7 @@
 // only on the edge and S, and the triangle across the edge sees it with the
 // opposite sign (Woop, Benthin and Wald 2013), so a segment through a shared
 // edge or vertex meets every triangle there, and a closed mesh has no gap.
-// Each sign is decided in float32 against a static error bound (the filter,
+// Each sign is decided in float32 against a semi-static error bound (the filter,
 // segtri_sides) and, within it, exactly (segtri_exact.glsl, C++ only;
 // the GPU kernels return kind SEGTRI_KIND_UNDECIDED and the host decides).
 // Where den is exactly 0 the segment is parallel, in the plane (clipped with
@@ -714,17 +714,22 @@ struct SegTriEdgeVolumes {
 //     perm(w_0) = |u|.|m| <= 2 |u|_1 |d|_inf |a|_inf, and |v|_1 for w_2,
 // with |n| = segtri_abs_cross(u, v) and |m| = segtri_abs_cross(d, a)
 // componentwise. 16 eps times them covers gamma_10 and the rounding of the
-// bounds themselves (at most seven roundings each). The absolute term covers
+// bounds themselves (at most eight roundings each). The absolute term covers
 // underflow where a device flushes float32 subnormals (inputs included): a
 // difference, a product of two or the result may lose up to 2^-124 times the
 // magnitude of its cofactor, at most (1 + size)^2 with size the sum of the L1
 // norms of the differences: 2^-110 (1 + size)^2 for one determinant. Every
 // value of the pair gets four times that (2^-108, which also covers dn's and
 // w_1's subtractions flushing to 0), with size |u|_1 + |v|_1 + 3 (|a|_inf +
-// |d|_inf), at least every value's. Overflow (size beyond 2^64 included)
-// makes a bound infinite or NaN, and the exact stage decides.
+// |d|_inf), at least every value's. Every value and every intermediate
+// result is at most size^3 in magnitude (|n_i| <= |u|_1 |v|_1 <= size^2 / 4,
+// for one), below float32's 2^128 while size < 2^42; from size 2^40 on
+// (coordinates about 10^11 apart) a value may overflow where its bound would
+// not, so every bound is infinite (or NaN) there, and the exact stage
+// decides.
 const float SEGTRI_FILTER_RELATIVE = 9.53674316e-7f;  // 16 * 2^-24
 const float SEGTRI_FILTER_ABSOLUTE = 3.08148791e-33f; // 2^-108
+const float SEGTRI_FILTER_SIZE_LIMIT = 1.09951163e12f; // 2^40
 
 float segtri_inf_norm(vec3 a)
 {
@@ -742,7 +747,8 @@ SegTriSides segtri_sides(SegTriFrame f, vec3 v0, vec3 p0, vec3 d)
     float d_inf = segtri_inf_norm(d); // per segment: hoisted out of a kernel's loop over triangles
     precise float size = (f.u_l1 + f.v_l1) + 3.0f * (a_inf + d_inf);
     precise float grown = 1.0f + size;
-    precise float absolute = (grown * grown) * SEGTRI_FILTER_ABSOLUTE;
+    precise float in_range = (grown * grown) * SEGTRI_FILTER_ABSOLUTE;
+    float absolute = size < SEGTRI_FILTER_SIZE_LIMIT ? in_range : uintBitsToFloat(0x7f800000u); // +inf
     precise float n_relative = f.n_l1 * SEGTRI_FILTER_RELATIVE;
     precise float err_num = n_relative * a_inf + absolute;
     precise float err_den = n_relative * d_inf + absolute;
@@ -861,9 +867,9 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 p0, vec3 d, bool ray)
     // reports its s and t from the host's double.)
     q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f;
     // (No box test: branch-free or in a branch it cost lavapipe as much as
-    // the rest of the filter, BENCHMARKS.md. The pairs only boxes
-    // settle, a segment in the plane or along a degenerate triangle, go to
-    // segtri_intersect, which tests them.)
+    // the rest of the filter, BENCHMARKS.md. The pairs only boxes settle, a
+    // segment in the plane or along a degenerate triangle, go to
+    // segtri_intersect_hit, which tests them.)
     q.undecided = !q.hit && !sides_miss && !(any_positive && any_negative);
     q.r = segtri_open_r(num, abs(c.den), ray);
     return q;
