@@ -43,6 +43,38 @@ protected:
 
 const char* crossing_pair = "x0,y0,x1,y1\n0,0,2,2\n0,2,2,0\n";
 
+// CSV rows of a 2D set, of 3D segments and of triangles, 9 digits.
+std::string csv_of(const std::vector<vkisect::Segment2D>& set)
+{
+    std::ostringstream out;
+    out.precision(9);
+    for (const vkisect::Segment2D& x : set) {
+        out << x.x0 << ',' << x.y0 << ',' << x.x1 << ',' << x.y1 << '\n';
+    }
+    return out.str();
+}
+
+std::string csv_of(const std::vector<vkisect::Segment3D>& set)
+{
+    std::ostringstream out;
+    out.precision(9);
+    for (const vkisect::Segment3D& x : set) {
+        out << x.x0 << ',' << x.y0 << ',' << x.z0 << ',' << x.x1 << ',' << x.y1 << ',' << x.z1 << '\n';
+    }
+    return out.str();
+}
+
+std::string csv_of(const std::vector<vkisect::Triangle3D>& set)
+{
+    std::ostringstream out;
+    out.precision(9);
+    for (const vkisect::Triangle3D& t : set) {
+        out << t.x0 << ',' << t.y0 << ',' << t.z0 << ',' << t.x1 << ',' << t.y1 << ',' << t.z1 << ',' << t.x2 << ','
+            << t.y2 << ',' << t.z2 << '\n';
+    }
+    return out.str();
+}
+
 TEST_F(Cli, HitsCountAndPairsOutputs)
 {
     std::string a = file("a.csv", crossing_pair);
@@ -99,14 +131,6 @@ TEST_F(Cli, Seg2DClosestIsTheFirstWallEachRayMeets)
 // and writing on a line each.
 TEST_F(Cli, Seg2DAccelChoicesWriteTheSameOutput)
 {
-    auto csv_of = [](const std::vector<vkisect::Segment2D>& set) {
-        std::ostringstream out;
-        out.precision(9);
-        for (const vkisect::Segment2D& x : set) {
-            out << x.x0 << ',' << x.y0 << ',' << x.x1 << ',' << x.y1 << '\n';
-        }
-        return out.str();
-    };
     const std::string segs = file("mixed.csv", csv_of(vkisect::tools::mixed_length_segments(3000, 9)));
     const std::string rays = file("rays.csv", csv_of(vkisect::tools::uniform_rays(500, 10)));
     for (const std::string& query : {"seg2d " + segs, "seg2d " + rays + " " + segs + " --rays"}) {
@@ -132,16 +156,44 @@ TEST_F(Cli, Seg2DAccelChoicesWriteTheSameOutput)
     }
 }
 
+// --hits-per-chunk: --mode hits in ranges of rows (a count query first)
+// writes the same output as one query, for A against itself, rays against B
+// and 3D through the BVH and all pairs, on both backends; the timing line
+// says so.
+TEST_F(Cli, HitsInRangesWriteTheSameOutput)
+{
+    const std::string segs = file("mixed.csv", csv_of(vkisect::tools::mixed_length_segments(2000, 9)));
+    const std::string rays = file("rays.csv", csv_of(vkisect::tools::uniform_rays(300, 10)));
+    const std::string mesh = "segtri " +
+                             file("segs3.csv", csv_of(vkisect::tools::sphere_workload_segments(1500, 7, 0.5f))) + " " +
+                             file("tris.csv", csv_of(vkisect::tools::uv_sphere(30, 20, 0.5f, 0.5f, 0.5f, 0.35f)));
+    for (const std::string& query :
+         {"seg2d " + segs, "seg2d " + rays + " " + segs + " --rays", mesh + " --accel on", mesh + " --accel off"}) {
+        for (const char* backend : {"gpu", "cpu"}) {
+            SCOPED_TRACE(query + " " + backend);
+            const std::string common = query + " --mode hits --backend " + backend;
+            Outcome want = run(common);
+            ASSERT_EQ(want.status, 0) << want.err;
+            EXPECT_GT(std::count(want.out.begin(), want.out.end(), '\n'), 400);
+            EXPECT_EQ(want.out.rfind(query.rfind("segtri", 0) == 0 ? "seg,tri," : "a,b,", 0), 0u);
+            for (const char* per_chunk : {"1", "97"}) {
+                Outcome got = run(common + " --hits-per-chunk " + per_chunk + " --timing");
+                EXPECT_EQ(got.status, 0) << got.err;
+                EXPECT_TRUE(got.out == want.out) << "outputs differ at --hits-per-chunk " << per_chunk;
+                EXPECT_NE(got.err.find(" hits (count, then ranges): "), std::string::npos) << got.err;
+            }
+        }
+    }
+    Outcome bad = run("seg2d " + segs + " --hits-per-chunk 0");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.err.find("--hits-per-chunk"), std::string::npos) << bad.err;
+}
+
 // --precision: exact is the default, the same output on both backends; float
 // precision answers differently on float input built to defeat it.
 TEST_F(Cli, Seg2DPrecisionExactByDefaultFloatOnRequest)
 {
-    std::ostringstream csv;
-    csv.precision(9); // float32 round trip
-    for (const vkisect::Segment2D& x : vkisect::tools::adversarial_float_segments(800, 40)) {
-        csv << x.x0 << ',' << x.y0 << ',' << x.x1 << ',' << x.y1 << '\n';
-    }
-    const std::string segs = file("adversarial.csv", csv.str());
+    const std::string segs = file("adversarial.csv", csv_of(vkisect::tools::adversarial_float_segments(800, 40)));
     for (const char* mode : {"hits", "count"}) {
         SCOPED_TRACE(mode);
         const Outcome exact = run("seg2d " + segs + " --mode " + mode + " --backend cpu --precision exact");
@@ -163,18 +215,8 @@ TEST_F(Cli, Seg2DPrecisionExactByDefaultFloatOnRequest)
 TEST_F(Cli, SegTriPrecisionExactByDefaultFloatOnRequest)
 {
     const vkisect::tools::FloatSegTriSet set = vkisect::tools::adversarial_float_segtri_scene(3, 300, 41);
-    std::ostringstream segs_csv, tris_csv;
-    segs_csv.precision(9);
-    tris_csv.precision(9);
-    for (const vkisect::Segment3D& s : set.scene.segments) {
-        segs_csv << s.x0 << ',' << s.y0 << ',' << s.z0 << ',' << s.x1 << ',' << s.y1 << ',' << s.z1 << '\n';
-    }
-    for (const vkisect::Triangle3D& t : set.scene.triangles) {
-        tris_csv << t.x0 << ',' << t.y0 << ',' << t.z0 << ',' << t.x1 << ',' << t.y1 << ',' << t.z1 << ',' << t.x2
-                 << ',' << t.y2 << ',' << t.z2 << '\n';
-    }
-    const std::string segs = file("adversarial3d.csv", segs_csv.str());
-    const std::string tris = file("adversarial3d_tris.csv", tris_csv.str());
+    const std::string segs = file("adversarial3d.csv", csv_of(set.scene.segments));
+    const std::string tris = file("adversarial3d_tris.csv", csv_of(set.scene.triangles));
     for (const char* mode : {"hits", "count"}) {
         SCOPED_TRACE(mode);
         const Outcome exact =
@@ -414,17 +456,9 @@ TEST_F(Cli, SegTriOutputsForObjAndCsvMeshes)
 // auto on both backends; --timing reports the build on a line of its own.
 TEST_F(Cli, SegTriAccelChoicesWriteTheSameOutput)
 {
-    std::ostringstream tris, segs;
-    tris.precision(9);
-    segs.precision(9);
-    for (const vkisect::Triangle3D& t : vkisect::tools::uv_sphere(60, 30, 0.5f, 0.5f, 0.5f, 0.35f)) {
-        tris << t.x0 << ',' << t.y0 << ',' << t.z0 << ',' << t.x1 << ',' << t.y1 << ',' << t.z1 << ',' << t.x2 << ','
-             << t.y2 << ',' << t.z2 << '\n';
-    }
-    for (const vkisect::Segment3D& x : vkisect::tools::sphere_workload_segments(3000, 7, 0.5f)) {
-        segs << x.x0 << ',' << x.y0 << ',' << x.z0 << ',' << x.x1 << ',' << x.y1 << ',' << x.z1 << '\n';
-    }
-    const std::string common = "segtri " + file("segs.csv", segs.str()) + " " + file("tris.csv", tris.str());
+    const std::string common = "segtri " +
+                               file("segs.csv", csv_of(vkisect::tools::sphere_workload_segments(3000, 7, 0.5f))) + " " +
+                               file("tris.csv", csv_of(vkisect::tools::uv_sphere(60, 30, 0.5f, 0.5f, 0.5f, 0.35f)));
     for (const char* mode : {"hits", "closest", "any", "count"}) {
         Outcome want = run(common + " --mode " + mode + " --backend cpu --accel off");
         ASSERT_EQ(want.status, 0) << want.err;

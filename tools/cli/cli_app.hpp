@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,6 +27,7 @@ struct CommonOptions {
     bool timing = false;
     std::string accel = "auto"; // seg2d, segtri: auto, on (a BVH), off (all pairs)
     std::string precision = "exact"; // seg2d, segtri: exact, float (QueryOptions::precision)
+    uint64_t hits_per_chunk = uint64_t(1) << 24; // seg2d, segtri: --mode hits holds at most this many at a time
 };
 
 inline const std::vector<std::string> seg2d_modes = {"hits", "closest", "count", "pairs"};
@@ -56,6 +58,17 @@ inline void add_precision(CLI::App& cmd, CommonOptions& o, const char* notes)
                                "or float (the float32 formulas alone); ") +
                        notes)
         ->check(CLI::IsMember({"exact", "float"}))
+        ->capture_default_str();
+}
+
+// --hits-per-chunk of seg2d and segtri.
+inline void add_hits_per_chunk(CLI::App& cmd, CommonOptions& o)
+{
+    cmd.add_option("--hits-per-chunk", o.hits_per_chunk,
+                   "--mode hits: at most this many hits in memory at a time (a count query first splits the rows "
+                   "of A into ranges of at most this many hits, each queried and written in turn; a row with "
+                   "more is a range of its own); the output is the same with any value")
+        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40))
         ->capture_default_str();
 }
 
@@ -115,6 +128,7 @@ struct CliApp : CliValues {
         add_precision(*seg2d, seg2d_options,
                       "the GPU backend needs shaderFloat64; float misjudges touches and near-parallel pairs of "
                       "non-integer input");
+        add_hits_per_chunk(*seg2d, seg2d_options);
 
         segtri = app.add_subcommand("segtri", "3D segments (rows x0,y0,z0,x1,y1,z1) against a triangle mesh");
         segtri->add_option("SEGS", segments_path, "CSV of segments (or rays with --rays)")->required();
@@ -128,6 +142,7 @@ struct CliApp : CliValues {
         add_precision(*segtri, segtri_options,
                       "the GPU leaves the rare pairs within its filter's bound to the host; float misses touches "
                       "and can let a segment through a closed mesh at a shared edge or vertex");
+        add_hits_per_chunk(*segtri, segtri_options);
 
         demo = app.add_subcommand("demo", "run a built-in default scene on GPU and CPU and compare them");
         demo->add_flag("--rays", demo_options.rays, "treat the scene's rows as rays");

@@ -57,9 +57,11 @@ void CsvWriter::flush()
     }
 }
 
-void write_hits(CsvWriter& out, std::span<const Hit2D> hits)
+void write_hits(CsvWriter& out, std::span<const Hit2D> hits, bool header)
 {
-    out.text("a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end").end_row();
+    if (header) {
+        out.text("a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end").end_row();
+    }
     for (const Hit2D& h : hits) {
         out.number(uint64_t{h.a}).comma().number(uint64_t{h.b}).comma().text(to_string(h.kind));
         for (float v : {h.t, h.u, h.x, h.y, h.t_end, h.u_end, h.x_end, h.y_end}) {
@@ -90,9 +92,11 @@ void write_pairs(CsvWriter& out, std::span<const Kind2D> kinds, const Seg2DQuery
     }
 }
 
-void write_segtri_hits(CsvWriter& out, std::span<const SegTriHit> hits)
+void write_segtri_hits(CsvWriter& out, std::span<const SegTriHit> hits, bool header)
 {
-    out.text("seg,tri,kind,feature,r,s,t,x,y,z,r_end,s_end,t_end,x_end,y_end,z_end").end_row();
+    if (header) {
+        out.text("seg,tri,kind,feature,r,s,t,x,y,z,r_end,s_end,t_end,x_end,y_end,z_end").end_row();
+    }
     for (const SegTriHit& h : hits) {
         out.number(uint64_t{h.seg}).comma().number(uint64_t{h.tri}).comma().text(to_string(h.kind)).comma();
         if (h.feature != no_feature) {

@@ -29,8 +29,8 @@ private:
     std::string buffer_;
 };
 
-// hits: a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end
-void write_hits(CsvWriter& out, std::span<const Hit2D> hits);
+// hits: a,b,kind,t,u,x,y,t_end,u_end,x_end,y_end (the header row where `header`)
+void write_hits(CsvWriter& out, std::span<const Hit2D> hits, bool header = true);
 // One number per row of A: `header` is "a,hits" (2D count), "seg,hits" (3D
 // count) or "seg,hit" (3D any).
 void write_counts(CsvWriter& out, std::span<const uint32_t> counts, std::string_view header);
@@ -38,8 +38,8 @@ void write_counts(CsvWriter& out, std::span<const uint32_t> counts, std::string_
 void write_pairs(CsvWriter& out, std::span<const Kind2D> kinds, const Seg2DQuery& query);
 
 // 3D hits and closest: seg,tri,kind,feature,r,s,t,x,y,z,r_end,s_end,t_end,x_end,y_end,z_end
-// (feature: the edge or vertex index, empty for other kinds)
-void write_segtri_hits(CsvWriter& out, std::span<const SegTriHit> hits);
+// (feature: the edge or vertex index, empty for other kinds; the header row where `header`)
+void write_segtri_hits(CsvWriter& out, std::span<const SegTriHit> hits, bool header = true);
 // 3D pairs: seg,tri,kind for every pair, row-major
 void write_segtri_pairs(CsvWriter& out, std::span<const SegTriKind> kinds, uint64_t n_triangles);
 

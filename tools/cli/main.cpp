@@ -325,6 +325,35 @@ void check_pair_limit(uint64_t pair_count, const std::string& mode)
     }
 }
 
+// --mode hits with --hits-per-chunk: the rows of A in ranges of at most
+// per_chunk hits by `counts` (a row with more is a range of its own), in
+// order; empty for no rows.
+std::vector<std::pair<size_t, size_t>> hit_ranges(std::span<const uint32_t> counts, uint64_t per_chunk)
+{
+    std::vector<std::pair<size_t, size_t>> ranges;
+    size_t begin = 0;
+    uint64_t in_range = 0;
+    for (size_t i = 0; i < counts.size(); ++i) {
+        if (i > begin && in_range + counts[i] > per_chunk) {
+            ranges.emplace_back(begin, i);
+            begin = i;
+            in_range = 0;
+        }
+        in_range += counts[i];
+    }
+    if (begin < counts.size()) {
+        ranges.emplace_back(begin, counts.size());
+    }
+    return ranges;
+}
+
+// Whether --mode hits goes in ranges: where it could hold more hits than
+// --hits-per-chunk (more pairs than that).
+bool hits_in_ranges(const CommonOptions& o, uint64_t pair_count)
+{
+    return o.mode == "hits" && pair_count > o.hits_per_chunk;
+}
+
 // Runs run(name) on each backend that --backend names (gpu, then cpu for
 // "both"), reporting each one's timing; with both, compares the results with
 // same(). Returns the first result, or nothing when the backends disagree.
@@ -373,6 +402,57 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
 // build time comes from QueryStats::build_seconds). --timing: one line per
 // phase, reading, the BVH's build (when there is one), the query (its time
 // includes the build), writing.
+// --mode hits in ranges of rows (hit_ranges): count() first, then hits() of
+// each range, written in turn with global indices, so that at most
+// --hits-per-chunk hits (plus one row's) are in memory. A range [i0, i1) of A
+// against itself is within(A[i0, i1)) and between(A[i0, i1), A[i1, n)) (as
+// within() reports a pair, between() does), merged in (a, b) order. Returns
+// the rows written and adds the queries' time to `seconds`.
+size_t write_seg2d_hits_in_ranges(Seg2DBackend& backend, const Seg2DQuery& q, const CommonOptions& o, double& seconds)
+{
+    const Accel accel = accel_of(o.accel);
+    const Precision precision = precision_of(o.precision);
+    auto hits_of = [&](const Seg2DQuery& range) {
+        std::vector<Hit2D> hits;
+        seconds += timed_query(
+            backend.name(), [&](const QueryOptions& qo) { hits = backend.hits(range, qo); }, accel, nullptr, precision);
+        return hits;
+    };
+    std::vector<uint32_t> counts;
+    seconds += timed_query(
+        backend.name(), [&](const QueryOptions& qo) { counts = backend.count(q, qo); }, accel, nullptr, precision);
+    size_t rows = 0;
+    with_output(o, [&](tools::CsvWriter& out) {
+        tools::write_hits(out, {}, true);
+        for (auto [begin, end] : hit_ranges(counts, o.hits_per_chunk)) {
+            const std::span<const Segment2D> a = q.a.subspan(begin, end - begin);
+            std::vector<Hit2D> hits;
+            if (q.self) {
+                std::vector<Hit2D> inside = hits_of(Seg2DQuery::within(a, q.a_rays));
+                std::vector<Hit2D> after;
+                if (end < q.a.size()) {
+                    after = hits_of(Seg2DQuery::between(a, q.a.subspan(end), q.a_rays));
+                }
+                for (Hit2D& h : after) {
+                    h.b += uint32_t(end - begin);
+                }
+                hits.resize(inside.size() + after.size());
+                std::merge(inside.begin(), inside.end(), after.begin(), after.end(), hits.begin(),
+                           [](const Hit2D& x, const Hit2D& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+            } else {
+                hits = hits_of(Seg2DQuery::between(a, q.b, q.a_rays));
+            }
+            for (Hit2D& h : hits) {
+                h.a += uint32_t(begin);
+                h.b += q.self ? uint32_t(begin) : 0u;
+            }
+            tools::write_hits(out, hits, false);
+            rows += hits.size();
+        }
+    });
+    return rows;
+}
+
 int cmd_seg2d(const std::string& a_path, const std::string& b_path, const CommonOptions& options)
 {
     auto t0 = std::chrono::steady_clock::now();
@@ -386,6 +466,18 @@ int cmd_seg2d(const std::string& a_path, const std::string& b_path, const Common
     check_pair_limit(q.pair_count(), options.mode);
     const CommonOptions o = with_backend(options, false, q.pair_count());
     Backends backends(o);
+    if (hits_in_ranges(o, q.pair_count())) {
+        double seconds = 0;
+        t0 = std::chrono::steady_clock::now();
+        const size_t rows = write_seg2d_hits_in_ranges(backends.seg2d(o.backend), q, o, seconds);
+        if (o.timing) {
+            std::fprintf(stderr, "vkisect: read: %zu + %zu segments in %.3f s\n", a.size(), b.size(), read_seconds);
+            report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), seconds,
+                          "hits (count, then ranges)");
+            std::fprintf(stderr, "vkisect: queries and write: %zu rows in %.3f s\n", rows, seconds_since(t0));
+        }
+        return 0;
+    }
     Result r = run_query(backends.seg2d(o.backend), q, o.mode, accel_of(o.accel), precision_of(o.precision));
     if (o.timing) {
         std::fprintf(stderr, "vkisect: read: %zu + %zu segments in %.3f s\n", a.size(), b.size(), read_seconds);
@@ -510,6 +602,46 @@ void write_segtri_result(const SegTriResult& r, const SegTriQuery& q, const Comm
     });
 }
 
+// The 3D write_seg2d_hits_in_ranges, on a backend or a scene: count() first,
+// then hits() of each range of segments, written in turn with global
+// segment indices.
+template <class Queries>
+size_t write_segtri_hits_in_ranges(Queries& queries, std::string_view backend_name, const SegTriQuery& q,
+                                   const CommonOptions& o, Accel accel, double& seconds)
+{
+    const Precision precision = precision_of(o.precision);
+    auto query_of = [&](std::span<const Segment3D> segments) {
+        if constexpr (std::is_base_of_v<SegTriScene, Queries>) {
+            return SceneQuery{segments, q.rays};
+        } else {
+            return SegTriQuery{segments, q.triangles, q.rays};
+        }
+    };
+    std::vector<uint32_t> counts;
+    seconds += timed_query(
+        backend_name, [&](const QueryOptions& qo) { counts = queries.count(query_of(q.segments), qo); }, accel, nullptr,
+        precision);
+    size_t rows = 0;
+    with_output(o, [&](tools::CsvWriter& out) {
+        tools::write_segtri_hits(out, {}, true);
+        for (auto [begin, end] : hit_ranges(counts, o.hits_per_chunk)) {
+            std::vector<SegTriHit> hits;
+            seconds += timed_query(
+                backend_name,
+                [&](const QueryOptions& qo) {
+                    hits = queries.hits(query_of(q.segments.subspan(begin, end - begin)), qo);
+                },
+                accel, nullptr, precision);
+            for (SegTriHit& h : hits) {
+                h.seg += uint32_t(begin);
+            }
+            tools::write_segtri_hits(out, hits, false);
+            rows += hits.size();
+        }
+    });
+    return rows;
+}
+
 // --accel: on builds a scene (a BVH) and queries it, off tests all pairs,
 // auto does what vkisect::bvh_pays_off says. --mode pairs always tests all
 // pairs. --timing reports the build and the query on a line each.
@@ -535,12 +667,23 @@ int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, c
                          static_cast<unsigned long long>(info.triangles), static_cast<unsigned long long>(info.nodes),
                          info.depth, double(info.bytes) / 1e6, build);
         }
-        r = run_segtri(*scene, o.backend, q, o.mode, Accel::bvh, precision_of(o.precision));
+        if (hits_in_ranges(o, q.pair_count())) {
+            r.seconds = 0;
+            write_segtri_hits_in_ranges(*scene, o.backend, q, o, Accel::bvh, r.seconds);
+        } else {
+            r = run_segtri(*scene, o.backend, q, o.mode, Accel::bvh, precision_of(o.precision));
+        }
+    } else if (hits_in_ranges(o, q.pair_count())) {
+        write_segtri_hits_in_ranges(backends.segtri(o.backend), o.backend, q, o, Accel::all_pairs, r.seconds);
     } else {
         r = run_segtri(backends.segtri(o.backend), o.backend, q, o.mode, Accel::all_pairs, precision_of(o.precision));
     }
     if (o.timing) {
-        report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), r.seconds, o.mode);
+        report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), r.seconds,
+                      hits_in_ranges(o, q.pair_count()) ? "hits (count, then ranges)" : o.mode);
+    }
+    if (hits_in_ranges(o, q.pair_count())) {
+        return 0; // written range by range
     }
     write_segtri_result(r, q, o);
     return 0;
