@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <streambuf>
 #include <string>
@@ -74,10 +75,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     argv.push_back(nullptr);
 
     using namespace vkisect::tools::cli;
-    // One app for every input, reset before each parse: constructing it
-    // costs ten times the parse under the sanitizers. A reproduction (one
-    // input, a new process) parses with a new app.
-    static CliApp cli("0.0.0");
+    // One app for many inputs, reset before each parse: constructing it
+    // costs ten times the parse under the sanitizers. A new one every 4096
+    // inputs: CLI11 2.1.2's App::clear leaves App::parse_order_ growing by a
+    // pointer per option parsed (RELIABILITY.md). A reproduction (one input,
+    // a new process) parses with a new app.
+    static std::unique_ptr<CliApp> app;
+    static unsigned inputs_since_new_app = 0;
+    if (!app || ++inputs_since_new_app == 4096) {
+        app = std::make_unique<CliApp>("0.0.0");
+        inputs_since_new_app = 0;
+    }
+    CliApp& cli = *app;
     cli.reset();
     std::optional<int> status = vkisect::tools::parse_command_line(cli.app, int(arguments.size()), argv.data());
     if (status) {
