@@ -655,6 +655,7 @@ int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, c
     Backends backends(o);
     const bool use_bvh =
         o.mode != "pairs" && (o.accel == "on" || (o.accel == "auto" && bvh_pays_off(o.backend, segments.size(), triangles.size())));
+    const bool in_ranges = hits_in_ranges(o, q.pair_count());
     SegTriResult r;
     if (use_bvh) {
         auto t0 = std::chrono::steady_clock::now();
@@ -667,22 +668,21 @@ int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, c
                          static_cast<unsigned long long>(info.triangles), static_cast<unsigned long long>(info.nodes),
                          info.depth, double(info.bytes) / 1e6, build);
         }
-        if (hits_in_ranges(o, q.pair_count())) {
-            r.seconds = 0;
+        if (in_ranges) {
             write_segtri_hits_in_ranges(*scene, o.backend, q, o, Accel::bvh, r.seconds);
         } else {
             r = run_segtri(*scene, o.backend, q, o.mode, Accel::bvh, precision_of(o.precision));
         }
-    } else if (hits_in_ranges(o, q.pair_count())) {
+    } else if (in_ranges) {
         write_segtri_hits_in_ranges(backends.segtri(o.backend), o.backend, q, o, Accel::all_pairs, r.seconds);
     } else {
         r = run_segtri(backends.segtri(o.backend), o.backend, q, o.mode, Accel::all_pairs, precision_of(o.precision));
     }
     if (o.timing) {
         report_timing(o.backend, backends.device_name(o.backend), q.pair_count(), r.seconds,
-                      hits_in_ranges(o, q.pair_count()) ? "hits (count, then ranges)" : o.mode);
+                      in_ranges ? "hits (count, then ranges)" : o.mode);
     }
-    if (hits_in_ranges(o, q.pair_count())) {
+    if (in_ranges) {
         return 0; // written range by range
     }
     write_segtri_result(r, q, o);
