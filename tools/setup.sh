@@ -8,7 +8,7 @@ build_dir="${1:-build}"
 packages=(
   g++ cmake make
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers   # loader, lavapipe, validation layer
-  glslang-tools spirv-tools                                   # shader compiler (build time)
+  glslang-tools spirv-tools                                   # shader compiler and optimizer (build time)
   libglm-dev libcli11-dev libfast-float-dev libgtest-dev
   gnuplot-nox                                                 # vkisect-bench --plot
   libglfw3-dev libstb-dev xvfb xauth                          # vkisect-view: window, PNG screenshots; its window test (xvfb-run needs xauth)

@@ -43,7 +43,7 @@ target_link_libraries(vkisect_view PRIVATE vkisect_view_geometry vkisect_tools_c
 # not know about.
 set(view_shader_dir ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 function(vkisect_view_shader name source)
-  vkisect_embed_shader(vkisect_view SOURCE ${view_shader_dir}/${source} NAME ${name} ${ARGN})
+  vkisect_embed_shader(vkisect_view SOURCE ${view_shader_dir}/${source} NAME ${name} NO_OPTIMIZE ${ARGN})
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/shaders/${name}.h APPEND
                      DEPENDS ${view_shader_dir}/view_common.glsl)
 endfunction()
