@@ -235,14 +235,24 @@ TEST_F(Cli, SegTriPrecisionExactByDefaultFloatOnRequest)
 }
 
 // --backend auto (the default of seg2d and segtri): --timing names the
-// backend it chose and why; the output is that backend's, byte for byte;
-// on a CPU device (lavapipe) small queries go to the CPU backend, and a
-// device named with --device keeps the GPU backend.
+// backend it chose and why; the output is that backend's, byte for byte.
+// Small queries go to the CPU backend on every machine, without Vulkan;
+// larger ones by the device: on a CPU device (lavapipe) to the CPU backend
+// too (below 2e9 pairs in 2D), on others to the GPU backend. A device named
+// with --device keeps the GPU backend.
 TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
 {
     const std::string segs2d = file("a.csv", "0,0,4,0\n1,-1,1,3\n2,2,2,-2\n0,0,0,0\n");
     const std::string segs3d = file("s.csv", "0,0,1,0,0,-1\n0.25,0.25,1,0.25,0.25,-1\n5,5,5,6,6,6\n");
     const std::string mesh = file("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    // 1500 x 1500 pairs of all-pairs 2D, past the small-query bound of 2e6 pairs.
+    std::string grid;
+    for (int i = 0; i < 1500; ++i) {
+        const double x = (i % 40) * 0.025, y = (i / 40) * 0.025;
+        grid += std::to_string(x) + "," + std::to_string(y) + "," + std::to_string(x + 0.03) + "," +
+                std::to_string(y + 0.03 * ((i % 3) - 1)) + "\n";
+    }
+    const std::string segs2d_large = file("large.csv", grid);
     // VKISECT_DEVICE names a device, and auto then takes the GPU backend:
     // this test looks at the choice without one (restored afterwards).
     const char* env_device = std::getenv("VKISECT_DEVICE");
@@ -252,9 +262,14 @@ TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
     const auto chosen = std::find_if(devices.begin(), devices.end(), [](const vkisect::DeviceInfo& d) { return d.chosen; });
     ASSERT_NE(chosen, devices.end()) << "the GPU tests need a device";
     const bool cpu_device = chosen->type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-    for (const std::string& query : {"seg2d " + segs2d, "segtri " + segs3d + " " + mesh}) {
-        SCOPED_TRACE(query);
-        Outcome got = run(query + " --timing");
+    struct Case {
+        std::string query;
+        bool small;
+    };
+    for (const Case& c : {Case{"seg2d " + segs2d, true}, Case{"segtri " + segs3d + " " + mesh, true},
+                          Case{"seg2d " + segs2d_large + " " + segs2d_large + " --accel off", false}}) {
+        SCOPED_TRACE(c.query);
+        Outcome got = run(c.query + " --timing");
         ASSERT_EQ(got.status, 0) << got.err;
         const std::string tag = "vkisect: backend: ";
         const size_t at = got.err.find(tag);
@@ -263,20 +278,24 @@ TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
         ASSERT_TRUE(backend == "cpu" || backend == "gpu") << got.err;
         EXPECT_NE(got.err.find("(auto: "), std::string::npos) << got.err;
         EXPECT_NE(got.err.find("vkisect: " + backend + " ("), std::string::npos) << "the query ran elsewhere: " << got.err;
-        if (cpu_device) {
-            EXPECT_EQ(backend, "cpu") << "a small query on " << chosen->name << ": " << got.err;
+        const bool said_small = got.err.find("(auto: a small query") != std::string::npos;
+        EXPECT_EQ(said_small, c.small) << got.err;
+        if (c.small || cpu_device) {
+            EXPECT_EQ(backend, "cpu") << "on " << chosen->name << ": " << got.err;
+        } else {
+            EXPECT_EQ(backend, "gpu") << "on " << chosen->name << ": " << got.err;
         }
-        Outcome explicit_choice = run(query + " --backend " + backend);
+        if (!c.small) {
+            EXPECT_NE(got.err.find(chosen->name), std::string::npos) << "the choice did not name the device: " << got.err;
+        }
+        Outcome explicit_choice = run(c.query + " --backend " + backend);
         EXPECT_EQ(explicit_choice.status, 0) << explicit_choice.err;
         EXPECT_EQ(got.out, explicit_choice.out);
         EXPECT_GT(std::count(got.out.begin(), got.out.end(), '\n'), 1) << "no hit: the test compares nothing";
 
-        Outcome named = run(query + " --timing --device \"" + chosen->name + "\"");
+        Outcome named = run(c.query + " --timing --device \"" + chosen->name + "\"");
         EXPECT_EQ(named.status, 0) << named.err;
         EXPECT_NE(named.err.find(tag + "gpu (auto: a device was named)"), std::string::npos) << named.err;
-        if (!cpu_device) {
-            EXPECT_EQ(backend, "gpu") << "on " << chosen->name << ": " << got.err;
-        }
     }
     if (!saved_device.empty()) {
         ::setenv("VKISECT_DEVICE", saved_device.c_str(), 1);

@@ -158,22 +158,56 @@ private:
     std::unique_ptr<SegTriBackend> gpu3d_, cpu3d_;
 };
 
-// --backend auto. On a device that is itself a CPU implementation
-// (lavapipe), the CPU backend answers sooner on the same cores: at every 3D
-// size measured (up to 1e10 pairs, all pairs and scenes) and for 2D
-// queries below 2e9 pairs, beyond which the GPU backend's kernels win
-// (BENCHMARKS.md, "Backend choice"). Any other device: gpu. No usable
-// device: cpu, and for 2D in exact precision a device without
-// shaderFloat64. A device named with --device or VKISECT_DEVICE, or
-// --validation: gpu.
+// --backend auto. A query small enough that the CPU backend answers it in
+// about the time creating a Vulkan instance takes (0.10 s here, `vkisect
+// info`; a GPU backend also creates a device and pipelines before its first
+// answer): cpu, without touching Vulkan. Measured with the CPU backend on
+// the 2-core machine of BENCHMARKS.md ("First answers and the backend
+// choice"): through the broad phase, 3D queries of up to 1e5 segments (0.04
+// s of query at 1e5 segments; the BVH is built on the host by either
+// backend) and 2D queries of up to 1e4 elements of A and B together (0.03
+// to 0.06 s); all pairs, up to 2e6 pairs (0.04 s in 3D, 0.08 s in 2D).
+// Otherwise, on a device that is itself a CPU implementation (lavapipe),
+// the CPU backend answers sooner on the same cores: at every 3D size
+// measured (up to 1e10 pairs, all pairs and scenes) and for 2D queries
+// below 2e9 pairs, beyond which the GPU backend's kernels win. Any other
+// device: gpu. No usable device: cpu, and for 2D in exact precision a
+// device without shaderFloat64. A device named with --device or
+// VKISECT_DEVICE, or --validation: gpu.
 constexpr uint64_t cpu_device_gpu_from_pairs_2d = 2000000000ull;
+constexpr uint64_t small_query_segments_3d = 100000;
+constexpr uint64_t small_query_elements_2d = 10000;
+constexpr uint64_t small_query_pairs = 2000000;
+
+// The size of a query, for the choice of backend.
+struct QuerySize {
+    bool three_d = false;
+    uint64_t a = 0; // segments (3D), elements of A (2D)
+    uint64_t b = 0; // triangles (3D), elements of B (2D; A's own for a self query)
+    uint64_t pairs = 0;
+};
+
+// Whether the CPU backend answers the query before a Vulkan device could
+// be ready (the thresholds above), given the pairs --mode and --accel
+// make the CPU backend test.
+bool cpu_answers_before_vulkan_starts(const CommonOptions& o, const QuerySize& q)
+{
+    const bool broad_phase =
+        o.mode != "pairs" &&
+        (o.accel == "on" || (o.accel == "auto" && (q.three_d ? bvh_pays_off("cpu", q.a, q.b)
+                                                             : seg2d_broad_phase_pays_off("cpu", q.a, q.b))));
+    if (!broad_phase) {
+        return q.pairs <= small_query_pairs;
+    }
+    return q.three_d ? q.a <= small_query_segments_3d : q.a + q.b <= small_query_elements_2d;
+}
 
 struct BackendChoice {
     std::string backend; // gpu or cpu
     std::string reason;  // for --timing
 };
 
-BackendChoice choose_backend(const CommonOptions& o, bool three_d, uint64_t pair_count)
+BackendChoice choose_backend(const CommonOptions& o, const QuerySize& q)
 {
     if (o.backend != "auto") {
         return {o.backend, "--backend " + o.backend};
@@ -185,6 +219,9 @@ BackendChoice choose_backend(const CommonOptions& o, bool three_d, uint64_t pair
     if (o.validation) {
         return {"gpu", "auto: --validation asks for the Vulkan device"};
     }
+    if (cpu_answers_before_vulkan_starts(o, q)) {
+        return {"cpu", "auto: a small query, which the CPU backend answers before a Vulkan device is ready"};
+    }
     std::vector<DeviceInfo> devices;
     try {
         devices = Context::list_devices();
@@ -195,23 +232,23 @@ BackendChoice choose_backend(const CommonOptions& o, bool three_d, uint64_t pair
     if (chosen == devices.end()) {
         return {"cpu", "auto: no usable Vulkan device"};
     }
-    if (!three_d && o.precision == "exact" && !chosen->shader_float64) {
+    if (!q.three_d && o.precision == "exact" && !chosen->shader_float64) {
         return {"cpu", "auto: " + chosen->name + " lacks shaderFloat64, which exact 2D precision needs on the GPU"};
     }
     if (chosen->type != VK_PHYSICAL_DEVICE_TYPE_CPU) {
         return {"gpu", "auto: " + chosen->name + " is a " + to_string(chosen->type) + " device"};
     }
-    if (!three_d && pair_count >= cpu_device_gpu_from_pairs_2d) {
+    if (!q.three_d && q.pairs >= cpu_device_gpu_from_pairs_2d) {
         return {"gpu", "auto: " + chosen->name + " is a CPU device, and 2D queries of 2e9 pairs or more answer sooner there"};
     }
     return {"cpu", "auto: " + chosen->name + " is a CPU device, where the CPU backend answers " +
-                       (three_d ? "3D queries" : "2D queries below 2e9 pairs") + " sooner"};
+                       (q.three_d ? "3D queries" : "2D queries below 2e9 pairs") + " sooner"};
 }
 
 // The options with --backend auto resolved; --timing says what was chosen and why.
-CommonOptions with_backend(const CommonOptions& o, bool three_d, uint64_t pair_count)
+CommonOptions with_backend(const CommonOptions& o, const QuerySize& q)
 {
-    const BackendChoice choice = choose_backend(o, three_d, pair_count);
+    const BackendChoice choice = choose_backend(o, q);
     if (o.timing) {
         std::fprintf(stderr, "vkisect: backend: %s (%s)\n", choice.backend.c_str(), choice.reason.c_str());
     }
@@ -464,7 +501,8 @@ int cmd_seg2d(const std::string& a_path, const std::string& b_path, const Common
     const double read_seconds = seconds_since(t0);
     Seg2DQuery q = b_path.empty() ? Seg2DQuery::within(a, options.rays) : Seg2DQuery::between(a, b, options.rays);
     check_pair_limit(q.pair_count(), options.mode);
-    const CommonOptions o = with_backend(options, false, q.pair_count());
+    const CommonOptions o =
+        with_backend(options, QuerySize{false, a.size(), b_path.empty() ? a.size() : b.size(), q.pair_count()});
     Backends backends(o);
     if (hits_in_ranges(o, q.pair_count())) {
         double seconds = 0;
@@ -651,7 +689,7 @@ int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, c
     std::vector<Triangle3D> triangles = tools::read_triangles(mesh_path);
     SegTriQuery q{segments, triangles, options.rays};
     check_pair_limit(q.pair_count(), options.mode);
-    const CommonOptions o = with_backend(options, true, q.pair_count());
+    const CommonOptions o = with_backend(options, QuerySize{true, segments.size(), triangles.size(), q.pair_count()});
     Backends backends(o);
     const bool use_bvh =
         o.mode != "pairs" && (o.accel == "on" || (o.accel == "auto" && bvh_pays_off(o.backend, segments.size(), triangles.size())));

@@ -1,22 +1,26 @@
 // Probe: what creating each kernel's compute pipeline costs on the first
-// Vulkan device (on lavapipe: llvmpipe compiles the shader there), one
-// vkCreateShaderModule + vkCreateComputePipelines per kernel, timed alone,
-// in a fresh process. Quoted by BENCHMARKS.md ("Pipeline creation").
-// Run it twice: with MESA_SHADER_CACHE_DISABLE=true (cold) and after a run
-// that filled Mesa's disk cache (warm). Not built by CMake. Build and run
-// (from the repository root, after a build in build/):
+// Vulkan device: vkCreateShaderModule + vkCreateComputePipelines of the
+// kernels named on the command line (all without arguments), each timed
+// alone, after one untimed pipeline (hit_scan) that pays the process's
+// one-time costs. Quoted by BENCHMARKS.md ("Pipeline creation"), which runs
+// it once per kernel, each in a fresh process (the time of a pipeline
+// depended on which ones a process had created before it), with
+// MESA_SHADER_CACHE_DISABLE=true and without. Not built by CMake. Build and
+// run (from the repository root, after a build in build/):
 //
 //   { for f in build/host/generated/shaders/*_spv.h; do n=$(basename $f _spv.h);
 //       echo "#include <${n}_spv.h>"; echo "KERNEL(${n})"; done; } > /tmp/pipeline_kernels.inc
 //   g++ -std=c++20 -O2 -Ibuild/host/generated/shaders -I/tmp tools/bench/probes/pipeline_compile.cpp \
 //       -lvulkan -o /tmp/pipeline_compile
-//   MESA_SHADER_CACHE_DISABLE=true /tmp/pipeline_compile; /tmp/pipeline_compile; /tmp/pipeline_compile
+//   for k in $(ls build/host/generated/shaders/*_spv.h | xargs -n1 basename | sed 's/_spv.h//'); do
+//       MESA_SHADER_CACHE_DISABLE=true /tmp/pipeline_compile $k; /tmp/pipeline_compile $k; done
 #include <vulkan/vulkan.h>
 
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <span>
+#include <string_view>
 #include <vector>
 
 struct Kernel {
@@ -47,7 +51,7 @@ static std::vector<Kernel> kernels()
         }                                                                                                              \
     } while (0)
 
-int main()
+int main(int argc, char** argv)
 {
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.apiVersion = VK_API_VERSION_1_2;
@@ -91,7 +95,23 @@ int main()
     lci.pPushConstantRanges = &push;
     VkPipelineLayout layout;
     CHECK(vkCreatePipelineLayout(device, &lci, nullptr, &layout));
-    for (const Kernel& k : kernels()) {
+    const std::vector<Kernel> all = kernels();
+    std::vector<Kernel> timed;
+    for (const Kernel& k : all) {
+        bool named = argc == 1;
+        for (int i = 1; i < argc; ++i) {
+            named = named || std::string_view(argv[i]) == k.name;
+        }
+        if (named) {
+            timed.push_back(k);
+        }
+    }
+    if (timed.size() != size_t(argc == 1 ? all.size() : argc - 1)) {
+        std::fprintf(stderr, "pipeline_compile: a kernel named is not in pipeline_kernels.inc\n");
+        return 2;
+    }
+    timed.insert(timed.begin(), Kernel{nullptr, hit_scan_spv}); // the untimed first pipeline
+    for (const Kernel& k : timed) {
         const auto t0 = std::chrono::steady_clock::now();
         VkShaderModuleCreateInfo mci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
         mci.codeSize = k.spirv.size_bytes();
@@ -107,7 +127,9 @@ int main()
         VkPipeline pipeline;
         CHECK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pci, nullptr, &pipeline));
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("| %s | %zu | %.1f |\n", k.name, k.spirv.size(), ms);
+        if (k.name != nullptr) {
+            std::printf("| %s | %zu | %.1f |\n", k.name, k.spirv.size(), ms);
+        }
         vkDestroyPipeline(device, pipeline, nullptr);
         vkDestroyShaderModule(device, module, nullptr);
     }
