@@ -69,9 +69,6 @@ target_compile_definitions(vkisect PRIVATE
 # <FAMILY>_EXACT_DEFINES: what the exact variant adds (the 3D kernels have no
 # 2D exact stage and decide with exact precision's filter:
 # SEG2D_PRECISION_FLOAT SEGTRI_PRECISION_EXACT).
-# <FAMILY>_EXACT_NO_OPTIMIZE: the modes whose exact variant keeps glslang's
-# SPIR-V (cmake/VkisectShaders.cmake): lavapipe created the 2D count and fill
-# pipelines 1.1 and 1.25 times slower from spirv-opt's output.
 function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
   string(TOUPPER ${family} prefix)
   foreach(mode IN LISTS ARGN)
@@ -80,12 +77,8 @@ function(vkisect_embed_kernel_family family count_per_invocation per_invocation)
     if(mode STREQUAL "COUNT")
       set(k ${count_per_invocation})
     endif()
-    set(optimize)
-    if(mode IN_LIST ${prefix}_EXACT_NO_OPTIMIZE)
-      set(optimize NO_OPTIMIZE)
-    endif()
     vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_spv
-                         DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k} ${${prefix}_EXACT_DEFINES} ${optimize})
+                         DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k} ${${prefix}_EXACT_DEFINES})
     vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/${family}.comp NAME ${family}_${lower}_float_spv
                          DEFINES ${prefix}_MODE_${mode} ${prefix}_A_PER_INVOCATION=${k} SEG2D_PRECISION_FLOAT)
   endforeach()
@@ -93,7 +86,6 @@ endfunction()
 
 # The pair kernels in two precisions: exact (the default; the exact stage needs
 # shaderFloat64) and float (*_float_spv).
-set(SEG2D_EXACT_NO_OPTIMIZE COUNT FILL)
 vkisect_embed_kernel_family(seg2d ${VKISECT_SEG2D_COUNT_A_PER_INVOCATION} ${VKISECT_SEG2D_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST)
 set(SEGTRI_EXACT_DEFINES SEG2D_PRECISION_FLOAT SEGTRI_PRECISION_EXACT)

@@ -62,8 +62,9 @@ layout(std430, set = 0, binding = 2) buffer Closest { Hit2DRecord closest[]; };
 // of B (pair_b_row_range), fill's the whole. Loops over k have a constant
 // trip count and are unrolled.
 //
-// Two passes over B, each one loop iteration per B element (the host keeps
-// two passes below llvmpipe's loop-iteration cap, pair_tiling.hpp):
+// Passes over B, one loop iteration per B element (the host keeps 1 + K of
+// them below llvmpipe's loop-iteration cap: pair_tiling.hpp,
+// PairKernel::b_iterations):
 //  1. every pair, without branches in the test: the pairs that certainly
 //     meet (seg2d_crossing_meets: float precision, the lines meet with
 //     d != 0; exact precision, the filter certifies a crossing) are counted,
@@ -71,17 +72,19 @@ layout(std430, set = 0, binding = 2) buffer Closest { Hit2DRecord closest[]; };
 //     of the query (seg2d_crossing_undecided: d == 0, or within the exact
 //     filter's bound) are flagged (in a self query, a segment against itself
 //     is not one);
-//  2. only invocations with a flag (none on general-position input): count
-//     adds the undecided pairs' hits of flagged segments
-//     (seg2d_undecided_meets: the exact stage in exact precision); fill
-//     stores a flagged segment's whole list again, those hits included, over
-//     what pass 1 stored.
+//  2. each flagged segment in turn (none on general-position input): count
+//     adds its undecided pairs' hits (seg2d_undecided_meets: the exact stage
+//     in exact precision); fill stores its whole list again, those hits
+//     included, over what pass 1 stored.
 // Branches with work inside the pass would cost every pair: llvmpipe
 // evaluates a divergent branch under a mask (BENCHMARKS.md). The values
 // tested are the operations seg2d_meets performs, so the counts and the hits
 // equal the C++ reference's.
 #ifndef SEG2D_A_PER_INVOCATION
 #define SEG2D_A_PER_INVOCATION 16
+#endif
+#if SEG2D_A_PER_INVOCATION > 32
+#error "pass 2 flags the K segments in the bits of one uint: K <= 32"
 #endif
 const uint K = SEG2D_A_PER_INVOCATION;
 
@@ -173,34 +176,69 @@ void main()
     SEG2D_FIRST_PASS(!self, true)
     SEG2D_FIRST_PASS(self, j >= j_min[k])
 
-    bool any_undecided = false;
+    // Pass 2: the flagged segments one at a time, in a loop that is not
+    // unrolled, so that the exact stage (seg2d_undecided_meets) is written
+    // out once: up to K passes over B, one iteration per B element
+    // (PairKernel::b_iterations). Unrolled over the K segments, the kernel
+    // held K copies of it, and lavapipe took 0.4 s to create its pipeline in
+    // every process (BENCHMARKS.md, "Pipeline creation"). A segment's values
+    // move between the pass's arrays and scalars with unrolled selects:
+    // indexing the arrays with a variable would move them from registers to
+    // memory.
+    uint flagged = 0u;
     [[unroll]] for (uint k = 0u; k < K; ++k) {
         // Not the elements past the end (NaN: exact precision finds their
         // every pair undecided, and pass 2 would test them for nothing).
-        undecided_seen[k] = undecided_seen[k] && first + k * SEG2D_WORKGROUP_SIZE < a_end;
-        any_undecided = any_undecided || undecided_seen[k];
-#if defined(SEG2D_MODE_FILL)
-        out_index[k] = out_start[k];
-#endif
+        bool in_range = first + k * SEG2D_WORKGROUP_SIZE < a_end;
+        flagged |= (undecided_seen[k] && in_range) ? (1u << k) : 0u;
     }
-    for (uint j = b_begin; any_undecided && j < b_end; ++j) {
-        vec4 b = seg_b[j];
-        precise vec2 s = b.zw - b.xy;
-        precise float ss = seg2d_dot(s, s);
-        [[unroll]] for (uint k = 0u; k < K; ++k) {
-            precise vec2 qp = b.xy - seg[k].xy;
-            bool wanted = undecided_seen[k] && j >= j_min[k];
-            Seg2DCrossing c = seg2d_crossing(r[k], s, qp);
-            bool undecided_hit = wanted && seg2d_crossing_undecided(c, a_ray, SEG2D_EXACT) &&
-                                 seg2d_undecided_meets(seg[k].xy, seg[k].zw, r[k], rr[k], b.xy, b.zw, s, ss, qp, a_ray, SEG2D_EXACT);
+    [[dont_unroll]] for (uint k = 0u; flagged != 0u && k < K; ++k) {
+        if ((flagged & (1u << k)) == 0u) {
+            continue;
+        }
+        vec4 a = vec4(0.0f);
+        vec2 r_k = vec2(0.0f);
+        float rr_k = 0.0f;
+        uint j_min_k = 0u;
 #if defined(SEG2D_MODE_COUNT)
-            n[k] += undecided_hit ? 1u : 0u;
+        uint n_k = 0u;
+#else
+        // The segment's whole list again, over what pass 1 stored.
+        uint out_k = 0u;
+#endif
+        [[unroll]] for (uint m = 0u; m < K; ++m) {
+            a = m == k ? seg[m] : a;
+            r_k = m == k ? r[m] : r_k;
+            rr_k = m == k ? rr[m] : rr_k;
+            j_min_k = m == k ? j_min[m] : j_min_k;
+#if defined(SEG2D_MODE_COUNT)
+            n_k = m == k ? n[m] : n_k;
+#else
+            out_k = m == k ? out_start[m] : out_k;
+#endif
+        }
+        for (uint j = b_begin; j < b_end; ++j) {
+            vec4 b = seg_b[j];
+            precise vec2 s = b.zw - b.xy;
+            precise float ss = seg2d_dot(s, s);
+            precise vec2 qp = b.xy - a.xy;
+            bool wanted = j >= j_min_k;
+            Seg2DCrossing c = seg2d_crossing(r_k, s, qp);
+            bool undecided_hit = wanted && seg2d_crossing_undecided(c, a_ray, SEG2D_EXACT) &&
+                                 seg2d_undecided_meets(a.xy, a.zw, r_k, rr_k, b.xy, b.zw, s, ss, qp, a_ray, SEG2D_EXACT);
+#if defined(SEG2D_MODE_COUNT)
+            n_k += undecided_hit ? 1u : 0u;
 #else
             if (undecided_hit || (wanted && seg2d_crossing_meets(c, a_ray, SEG2D_EXACT))) {
-                store_hit_index(out_index[k], pc.b_first + j);
+                store_hit_index(out_k, pc.b_first + j);
             }
 #endif
         }
+#if defined(SEG2D_MODE_COUNT)
+        [[unroll]] for (uint m = 0u; m < K; ++m) {
+            n[m] = m == k ? n_k : n[m];
+        }
+#endif
     }
 
 #if defined(SEG2D_MODE_COUNT)

@@ -89,16 +89,18 @@ static_assert(below_mesa_22_3_miscompile(segtri_a_per_invocation), "see the Mesa
 // through the stored hits (shaders/common/hit_finish.glsl).
 inline constexpr uint32_t finish_groups = 1024;
 
-// The 3D pass kernels' loop iterations per triangle (PairKernel::b_iterations,
-// shaders/segtri.comp): pass 1, then pass 2 for each of an invocation's K
-// segments.
+// The pass kernels' loop iterations per B element (PairKernel::b_iterations,
+// shaders/seg2d.comp, shaders/segtri.comp): pass 1, then pass 2 for each of
+// an invocation's K segments.
+constexpr uint32_t seg2d_count_passes = 1 + seg2d_count_a_per_invocation;
+constexpr uint32_t seg2d_passes = 1 + seg2d_a_per_invocation;
 constexpr uint32_t segtri_count_passes = 1 + segtri_count_a_per_invocation;
 constexpr uint32_t segtri_passes = 1 + segtri_a_per_invocation;
 constexpr uint32_t segtri_count_group = 64 * segtri_count_a_per_invocation; // segments a workgroup holds
 constexpr uint32_t segtri_group = 64 * segtri_a_per_invocation;
 
-const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation, 0, true};
-const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation};
+const PairKernel seg2d_count_kernel{0, seg2d_count_spv, 64 * seg2d_count_a_per_invocation, 0, true, seg2d_count_passes};
+const PairKernel seg2d_fill_kernel{1, seg2d_fill_spv, 64 * seg2d_a_per_invocation, 0, false, seg2d_passes};
 const PairKernel seg2d_pairs_kernel{2, seg2d_pairs_spv};
 const PairKernel segtri_count_kernel{3, segtri_count_spv, segtri_count_group, 0, true, segtri_count_passes};
 const PairKernel segtri_fill_kernel{4, segtri_fill_spv, segtri_group, 0, false, segtri_passes};
@@ -145,8 +147,9 @@ const HitKernels segtri_hit_kernels{segtri_count_kernel, segtri_fill_kernel, seg
 
 // The 2D kernels in float precision (SEG2D_PRECISION_FLOAT): the same
 // sources without the exact stage.
-const PairKernel seg2d_count_float_kernel{32, seg2d_count_float_spv, 64 * seg2d_count_a_per_invocation, 0, true};
-const PairKernel seg2d_fill_float_kernel{33, seg2d_fill_float_spv, 64 * seg2d_a_per_invocation};
+const PairKernel seg2d_count_float_kernel{32, seg2d_count_float_spv, 64 * seg2d_count_a_per_invocation, 0, true,
+                                           seg2d_count_passes};
+const PairKernel seg2d_fill_float_kernel{33, seg2d_fill_float_spv, 64 * seg2d_a_per_invocation, 0, false, seg2d_passes};
 const PairKernel seg2d_pairs_float_kernel{34, seg2d_pairs_float_spv};
 const PairKernel seg2d_finish_float_kernel{35, seg2d_finish_float_spv, 64, finish_groups};
 const PairKernel seg2d_closest_float_kernel{36, seg2d_closest_float_spv};

@@ -40,8 +40,8 @@ struct PairKernel {
     // atomically: the count kernels and segtri any.
     bool spreads_b = false;
     // Loop iterations of one invocation per B element of a tile, at most
-    // (llvmpipe's cap, pair_tiling.hpp): two passes, or the 3D kernels' pass
-    // 1 and up to K segments' pass 2.
+    // (llvmpipe's cap, pair_tiling.hpp): two passes, or the pass kernels'
+    // pass 1 and up to K segments' pass 2.
     uint32_t b_iterations = 2;
 };
 
