@@ -175,6 +175,13 @@ add_test(NAME bench_smoke_json
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_json.cmake)
 set_tests_properties(bench_smoke_json PROPERTIES FIXTURES_REQUIRED bench_json)
 
+# No kernel fuses a product of computed values into an Fma (spirv-opt may,
+# where the shaders do not say `precise`); the C++ reference never does.
+find_program(VKISECT_SPIRV_DIS spirv-dis HINTS ${_vkisect_spirv_hints} REQUIRED)
+add_test(NAME kernels_no_fused_products
+  COMMAND ${CMAKE_COMMAND} -DSPIRV_DIS=${VKISECT_SPIRV_DIS} -DSHADER_DIR=${PROJECT_BINARY_DIR}/host/generated/shaders
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_fused_products.cmake)
+
 # The same at the 512-bit SIMD width lavapipe compiles for with
 # --lavapipe-bits 512 (the configuration BENCHMARKS.md reports beside the
 # default): the device must say so, and every result equal the reference.

@@ -152,9 +152,12 @@ float seg2d_exact_open_ratio(double n, double d, bool unbounded)
     return float(q);
 }
 
+// precise: as the C++ reference computes it (-ffp-contract=off), without a
+// fused multiply-add (spirv-opt and drivers may fuse an unmarked a * b + c).
 double seg2d_exact_dot(dvec2 v, dvec2 w)
 {
-    return v.x * w.x + v.y * w.y;
+    precise double dot = v.x * w.x + v.y * w.y;
+    return dot;
 }
 
 // The parameter of point X on the line of A0 -> A1 (A0 != A1), X on it:
