@@ -266,8 +266,9 @@ TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
         std::string query;
         bool small;
     };
-    for (const Case& c : {Case{"seg2d " + segs2d, true}, Case{"segtri " + segs3d + " " + mesh, true},
-                          Case{"seg2d " + segs2d_large + " " + segs2d_large + " --accel off", false}}) {
+    for (const Case& c :
+         {Case{"seg2d " + segs2d, true}, Case{"segtri " + segs3d + " " + mesh, true},
+          Case{"seg2d " + segs2d_large + " " + segs2d_large + " --accel off --precision float", false}}) {
         SCOPED_TRACE(c.query);
         Outcome got = run(c.query + " --timing");
         ASSERT_EQ(got.status, 0) << got.err;
@@ -286,7 +287,8 @@ TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
             EXPECT_EQ(backend, "gpu") << "on " << chosen->name << ": " << got.err;
         }
         if (!c.small) {
-            EXPECT_NE(got.err.find(chosen->name), std::string::npos) << "the choice did not name the device: " << got.err;
+            EXPECT_NE(got.err.find(chosen->name), std::string::npos)
+                << "the choice did not name the device: " << got.err;
         }
         Outcome explicit_choice = run(c.query + " --backend " + backend);
         EXPECT_EQ(explicit_choice.status, 0) << explicit_choice.err;
@@ -296,6 +298,31 @@ TEST_F(Cli, BackendAutoNamesItsChoiceAndWritesThatBackendsOutput)
         Outcome named = run(c.query + " --timing --device \"" + chosen->name + "\"");
         EXPECT_EQ(named.status, 0) << named.err;
         EXPECT_NE(named.err.find(tag + "gpu (auto: a device was named)"), std::string::npos) << named.err;
+    }
+
+    // Without a Vulkan driver (the loader pointed at a file that does not
+    // exist): a small query still answers, on the CPU backend, for being
+    // small; a larger one on the CPU backend for want of a device.
+    const char* driver_variables[] = {"VK_ICD_FILENAMES", "VK_DRIVER_FILES"};
+    std::vector<std::pair<std::string, std::string>> saved_drivers;
+    for (const char* name : driver_variables) {
+        const char* value = std::getenv(name);
+        if (value != nullptr) {
+            saved_drivers.emplace_back(name, value);
+        }
+        ::setenv(name, (dir_ / "no-such-driver.json").c_str(), 1);
+    }
+    const Outcome small = run("seg2d " + segs2d + " --timing");
+    EXPECT_EQ(small.status, 0) << small.err;
+    EXPECT_NE(small.err.find("backend: cpu (auto: a small query"), std::string::npos) << small.err;
+    const Outcome larger = run("seg2d " + segs2d_large + " " + segs2d_large + " --accel off --timing");
+    EXPECT_EQ(larger.status, 0) << larger.err;
+    EXPECT_NE(larger.err.find("backend: cpu (auto: no "), std::string::npos) << larger.err;
+    for (const char* name : driver_variables) {
+        ::unsetenv(name);
+    }
+    for (const auto& [name, value] : saved_drivers) {
+        ::setenv(name.c_str(), value.c_str(), 1);
     }
     if (!saved_device.empty()) {
         ::setenv("VKISECT_DEVICE", saved_device.c_str(), 1);

@@ -165,8 +165,9 @@ private:
 // the 2-core machine of BENCHMARKS.md ("First answers and the backend
 // choice"): through the broad phase, 3D queries of up to 1e5 segments (0.04
 // s of query at 1e5 segments; the BVH is built on the host by either
-// backend) and 2D queries of up to 1e4 elements of A and B together (0.03
-// to 0.06 s); all pairs, up to 2e6 pairs (0.04 s in 3D, 0.08 s in 2D).
+// backend) and 2D queries of up to 1e4 segments in all, A and B together or
+// a self query's once (0.06 s for a self query of 1e4); all pairs, up to 2e6
+// pairs (0.04 s in 3D, 0.08 s in 2D).
 // Otherwise, on a device that is itself a CPU implementation (lavapipe),
 // the CPU backend answers sooner on the same cores: at every 3D size
 // measured (up to 1e10 pairs, all pairs and scenes) and for 2D queries
@@ -182,8 +183,9 @@ constexpr uint64_t small_query_pairs = 2000000;
 // The size of a query, for the choice of backend.
 struct QuerySize {
     bool three_d = false;
-    uint64_t a = 0; // segments (3D), elements of A (2D)
-    uint64_t b = 0; // triangles (3D), elements of B (2D; A's own for a self query)
+    uint64_t a = 0;    // segments (3D), elements of A (2D)
+    uint64_t b = 0;    // triangles (3D), elements of B (2D; A's own for a self query)
+    bool self = false; // 2D: A against itself
     uint64_t pairs = 0;
 };
 
@@ -199,7 +201,7 @@ bool cpu_answers_before_vulkan_starts(const CommonOptions& o, const QuerySize& q
     if (!broad_phase) {
         return q.pairs <= small_query_pairs;
     }
-    return q.three_d ? q.a <= small_query_segments_3d : q.a + q.b <= small_query_elements_2d;
+    return q.three_d ? q.a <= small_query_segments_3d : q.a + (q.self ? 0 : q.b) <= small_query_elements_2d;
 }
 
 struct BackendChoice {
@@ -501,8 +503,8 @@ int cmd_seg2d(const std::string& a_path, const std::string& b_path, const Common
     const double read_seconds = seconds_since(t0);
     Seg2DQuery q = b_path.empty() ? Seg2DQuery::within(a, options.rays) : Seg2DQuery::between(a, b, options.rays);
     check_pair_limit(q.pair_count(), options.mode);
-    const CommonOptions o =
-        with_backend(options, QuerySize{false, a.size(), b_path.empty() ? a.size() : b.size(), q.pair_count()});
+    const CommonOptions o = with_backend(
+        options, QuerySize{false, a.size(), b_path.empty() ? a.size() : b.size(), b_path.empty(), q.pair_count()});
     Backends backends(o);
     if (hits_in_ranges(o, q.pair_count())) {
         double seconds = 0;
@@ -689,7 +691,8 @@ int cmd_segtri(const std::string& segments_path, const std::string& mesh_path, c
     std::vector<Triangle3D> triangles = tools::read_triangles(mesh_path);
     SegTriQuery q{segments, triangles, options.rays};
     check_pair_limit(q.pair_count(), options.mode);
-    const CommonOptions o = with_backend(options, QuerySize{true, segments.size(), triangles.size(), q.pair_count()});
+    const CommonOptions o =
+        with_backend(options, QuerySize{true, segments.size(), triangles.size(), false, q.pair_count()});
     Backends backends(o);
     const bool use_bvh =
         o.mode != "pairs" && (o.accel == "on" || (o.accel == "auto" && bvh_pays_off(o.backend, segments.size(), triangles.size())));
