@@ -60,7 +60,7 @@ layout(std430, set = 0, binding = 2) buffer Closest { Hit2DRecord closest[]; };
 // a_begin + g * 64 K + k * 64 + local id, k < K (consecutive invocations read
 // and write consecutive elements); count's workgroup row y covers its share
 // of B (pair_b_row_range), fill's the whole. Loops over k have a constant
-// trip count and are unrolled.
+// trip count and are unrolled, but for pass 2's.
 //
 // Passes over B, one loop iteration per B element (the host keeps 1 + K of
 // them below llvmpipe's loop-iteration cap: pair_tiling.hpp,

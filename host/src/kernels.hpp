@@ -84,6 +84,11 @@ static_assert(below_mesa_22_3_miscompile(seg2d_count_a_per_invocation), "see the
 static_assert(below_mesa_22_3_miscompile(seg2d_a_per_invocation), "see the Mesa 22.3 note above");
 static_assert(below_mesa_22_3_miscompile(segtri_count_a_per_invocation), "see the Mesa 22.3 note above");
 static_assert(below_mesa_22_3_miscompile(segtri_a_per_invocation), "see the Mesa 22.3 note above");
+// The pass kernels' second pass flags an invocation's segments in the bits
+// of one uint (shaders/seg2d.comp, shaders/segtri.comp).
+static_assert(seg2d_count_a_per_invocation <= 32 && seg2d_a_per_invocation <= 32 && segtri_count_a_per_invocation <= 32 &&
+                  segtri_a_per_invocation <= 32,
+              "at most 32 elements per invocation");
 
 // Workgroups of the finish kernels: a grid of 65536 invocations that steps
 // through the stored hits (shaders/common/hit_finish.glsl).
