@@ -19,19 +19,12 @@ cli="$build/bin/vkisect"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 
-awk 'BEGIN { srand(1); for (k = 0; k < 2000; ++k) { x = rand(); y = rand(); a = 6.2831853 * rand();
-       printf "%.6f,%.6f,%.6f,%.6f\n", x, y, x + 0.1 * cos(a), y + 0.1 * sin(a) } }' > "$dir/a.csv"
-awk 'BEGIN { srand(2); for (k = 0; k < 2000; ++k) { x = rand(); y = rand(); a = 6.2831853 * rand();
-       printf "%.6f,%.6f,%.6f,%.6f\n", x, y, x + 0.1 * cos(a), y + 0.1 * sin(a) } }' > "$dir/b.csv"
-awk 'BEGIN { srand(3); for (k = 0; k < 5000; ++k) {
-       x = rand(); y = rand(); z = rand(); u = 2 * rand() - 1; p = 6.2831853 * rand(); s = sqrt(1 - u * u);
-       printf "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", x, y, z, x + 0.5 * s * cos(p), y + 0.5 * s * sin(p), z + 0.5 * u } }' \
-  > "$dir/segs.csv"
-awk 'BEGIN { S = 60; T = 50; pi = 3.14159265358979;
-       for (i = 0; i <= T; ++i) for (j = 0; j < S; ++j) { th = pi * i / T; ph = 2 * pi * j / S;
-         printf "v %.6f %.6f %.6f\n", 0.5 + 0.35 * sin(th) * cos(ph), 0.5 + 0.35 * sin(th) * sin(ph), 0.5 + 0.35 * cos(th) }
-       for (i = 0; i < T; ++i) for (j = 0; j < S; ++j) { a = i * S + j + 1; b = i * S + (j + 1) % S + 1; c = a + S; d = b + S;
-         if (i > 0) printf "f %d %d %d\n", a, b, d; if (i < T - 1) printf "f %d %d %d\n", a, d, c } }' > "$dir/sphere.obj"
+# shellcheck source=bench_inputs.sh
+. "$(dirname "$0")/bench_inputs.sh"
+segments2d 2000 1 0.1 > "$dir/a.csv"
+segments2d 2000 2 0.1 > "$dir/b.csv"
+segments3d 5000 3 0.5 > "$dir/segs.csv"
+uv_sphere 60 50 > "$dir/sphere.obj"
 
 # Median of three wall times of "$@" (output discarded), in seconds.
 median_time() {

@@ -21,23 +21,13 @@ done
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 
-awk 'BEGIN { srand(5); for (k = 0; k < 100000; ++k) {
-       x = rand(); y = rand(); z = rand(); u = 2 * rand() - 1; p = 6.2831853 * rand(); s = sqrt(1 - u * u);
-       printf "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", x, y, z, x + 0.5 * s * cos(p), y + 0.5 * s * sin(p), z + 0.5 * u } }' \
-  > "$dir/segs100k.csv"
+# shellcheck source=bench_inputs.sh
+. "$(dirname "$0")/bench_inputs.sh"
+segments3d 100000 5 0.5 > "$dir/segs100k.csv"
 head -16000 "$dir/segs100k.csv" > "$dir/segs16k.csv"
-sphere() { # slices stacks
-  awk -v S="$1" -v T="$2" 'BEGIN { pi = 3.14159265358979;
-       for (i = 0; i <= T; ++i) for (j = 0; j < S; ++j) { th = pi * i / T; ph = 2 * pi * j / S;
-         printf "v %.6f %.6f %.6f\n", 0.5 + 0.35 * sin(th) * cos(ph), 0.5 + 0.35 * sin(th) * sin(ph), 0.5 + 0.35 * cos(th) }
-       for (i = 0; i < T; ++i) for (j = 0; j < S; ++j) { a = i * S + j + 1; b = i * S + (j + 1) % S + 1; c = a + S; d = b + S;
-         if (i > 0) printf "f %d %d %d\n", a, b, d; if (i < T - 1) printf "f %d %d %d\n", a, d, c } }'
-}
-sphere 60 35 > "$dir/sphere4k.obj"
-sphere 400 200 > "$dir/sphere160k.obj"
-awk 'BEGIN { srand(1); for (k = 0; k < 100000; ++k) { x = rand(); y = rand(); a = 6.2831853 * rand();
-       printf "%.6f,%.6f,%.6f,%.6f\n", x - 0.025 * cos(a), y - 0.025 * sin(a), x + 0.025 * cos(a), y + 0.025 * sin(a) } }' \
-  > "$dir/map100k.csv"
+uv_sphere 60 35 > "$dir/sphere4k.obj"
+uv_sphere 400 200 > "$dir/sphere160k.obj"
+segments2d 100000 1 0.05 centred > "$dir/map100k.csv"
 head -20000 "$dir/map100k.csv" > "$dir/map20k.csv"
 
 # The query seconds of one run: the last "... pairs in S s" line of --timing.
