@@ -1,4 +1,5 @@
 #include "bvh_build.hpp"
+#include "huge_pages.hpp"
 
 #include <glm/glm.hpp>
 
@@ -72,6 +73,16 @@ struct Range {
     size_t begin, end;
     Box bounds, centroids;
 };
+
+// Reserves room for n elements in `v`, backed by huge pages where the
+// system offers them: the build's arrays are written once, front to back,
+// and faulting them in 4 KiB pages took a fifth of the build (BENCHMARKS.md).
+template <class T>
+void reserve_huge(std::vector<T>& v, size_t n)
+{
+    v.reserve(n);
+    advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
 
 Range range_of(const std::vector<Primitive>& prims, size_t begin, size_t end)
 {
@@ -203,6 +214,7 @@ struct Builder {
             // The right subtree on another thread, into nodes of its own,
             // appended after the left one's.
             Subtree right_tree;
+            reserve_huge(right_tree.nodes, 2 * (right.end - right.begin) - 1);
             right_tree.nodes.resize(1);
             const unsigned right_threads = spare_threads / 2;
             auto done = std::async(std::launch::async, [&] { build(right_tree, 0, right, depth + 1, right_threads); });
@@ -243,20 +255,21 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
         return out;
     }
     threads = threads != 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
-    std::vector<Primitive> prims(n);
+    std::vector<Primitive> prims;
+    reserve_huge(prims, n);
     for (size_t i = 0; i < n; ++i) {
-        prims[i] = primitive(box_of(i), static_cast<uint32_t>(i));
+        prims.push_back(primitive(box_of(i), static_cast<uint32_t>(i)));
     }
     Builder builder{prims};
     Builder::Subtree tree;
-    tree.nodes.reserve(n);
+    reserve_huge(tree.nodes, 2 * n - 1); // a binary tree over n leaves or fewer
     tree.nodes.resize(1);
     builder.build(tree, 0, range_of(prims, 0, n), 0, threads - 1);
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
-    out.slot_index.resize(n);
+    reserve_huge(out.slot_index, n);
     for (size_t slot = 0; slot < n; ++slot) {
-        out.slot_index[slot] = prims[slot].id;
+        out.slot_index.push_back(prims[slot].id);
     }
     return out;
 }
@@ -267,9 +280,10 @@ namespace {
 template <class T>
 std::vector<T> in_slot_order(std::span<const T> primitives, const std::vector<uint32_t>& slot_index)
 {
-    std::vector<T> out(primitives.size());
+    std::vector<T> out;
+    reserve_huge(out, primitives.size());
     for (size_t slot = 0; slot < primitives.size(); ++slot) {
-        out[slot] = primitives[slot_index[slot]];
+        out.push_back(primitives[slot_index[slot]]);
     }
     return out;
 }
