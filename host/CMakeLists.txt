@@ -17,6 +17,7 @@ add_library(vkisect
   src/segtri.cpp
   src/segtri_cpu.cpp
   src/segtri_gpu.cpp
+  src/spatial_order.cpp
   src/segtri_scene.cpp
   src/segtri_scene_cpu.cpp
   src/segtri_scene_gpu.cpp

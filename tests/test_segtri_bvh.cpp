@@ -11,6 +11,7 @@
 #include "gpu_fixture.hpp"
 #include "segtri_scene_gpu.hpp"
 #include "segtri_sets.hpp"
+#include "spatial_order.hpp"
 #include "test_support.hpp"
 
 #include <vkisect/scene.hpp>
@@ -99,6 +100,56 @@ TEST(SegTriBvhCpu, SceneEqualsAllPairsOnEverySet)
         auto scene = make_cpu_scene(set.triangles);
         expect_scene_equals_all_pairs(*scene, *cpu, set);
     }
+}
+
+// The scenes query their segments in this order (spatial_order.hpp); the
+// expected orders follow from the definition: x's bit above y's above z's.
+TEST(SpatialOrder, MortonOrderOfPoints)
+{
+    using glm::vec3;
+    // One axis: the order of the coordinate; equal points in index order.
+    const std::vector<vec3> line = {{3, 5, 5}, {1, 5, 5}, {2, 5, 5}, {0, 5, 5}, {2, 5, 5}};
+    EXPECT_EQ(detail::morton_order(line), (std::vector<uint32_t>{3, 1, 2, 4, 0}));
+    // A 2 x 2 grid in the plane z = 0 (2D elements): (0,0) (0,1) (1,0) (1,1).
+    const std::vector<vec3> grid = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    EXPECT_EQ(detail::morton_order(grid), (std::vector<uint32_t>{0, 2, 1, 3}));
+    // A 2 x 2 x 2 cube, given in reverse Morton order.
+    std::vector<vec3> cube;
+    for (int code = 7; code >= 0; --code) {
+        cube.push_back(vec3(code >> 2 & 1, code >> 1 & 1, code & 1));
+    }
+    EXPECT_EQ(detail::morton_order(cube), (std::vector<uint32_t>{7, 6, 5, 4, 3, 2, 1, 0}));
+    // Bounds past FLT_MAX in extent, and a NaN (sorted as the low corner).
+    const float big = 3e38f;
+    const std::vector<vec3> wide = {{big, 0, 0}, {-big, 0, 0}, {std::nanf(""), 0, 0}, {0, 0, 0}};
+    EXPECT_EQ(detail::morton_order(wide), (std::vector<uint32_t>{1, 2, 3, 0}));
+    EXPECT_TRUE(detail::morton_order({}).empty());
+    // Segments by their midpoints: (2,2,2)-(0,0,0) has midpoint (1,1,1).
+    const std::vector<Segment3D> segments = {{2, 2, 2, 0, 0, 0}, {0, 0, 0, 0, 0, 0}, {4, 4, 4, 4, 4, 4}};
+    EXPECT_EQ(detail::spatial_order(segments), (std::vector<uint32_t>{1, 0, 2}));
+}
+
+// Queries run in spatial order and answer in the caller's: segments in
+// random order (far from the spatial one), every mode, against all pairs.
+TEST(SegTriBvhCpu, ResultsComeInTheCallersOrder)
+{
+    const std::vector<Triangle3D> t = tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f);
+    const std::vector<Segment3D> s = tools::sphere_workload_segments(3000, 7, 0.5f);
+    const std::vector<uint32_t> order = detail::spatial_order(s);
+    size_t moved = 0;
+    for (size_t k = 0; k < order.size(); ++k) {
+        moved += order[k] != k ? 1 : 0;
+    }
+    ASSERT_GT(moved, s.size() * 9 / 10);
+    auto cpu = make_cpu_segtri();
+    auto scene = make_cpu_scene(t);
+    const SegTriQuery q{s, t, false};
+    QueryOptions all_pairs;
+    all_pairs.accel = Accel::all_pairs;
+    expect_identical<SegTriHit>(scene->hits({s, false}), cpu->hits(q, all_pairs), "hits");
+    expect_identical<SegTriHit>(scene->closest({s, false}), cpu->closest(q, all_pairs), "closest");
+    expect_identical<uint32_t>(scene->count({s, false}), cpu->count(q, all_pairs), "count");
+    expect_identical<uint32_t>(scene->any({s, false}), cpu->any(q, all_pairs), "any");
 }
 
 TEST(SegTriBvhCpu, BuildKeepsItsContract)

@@ -74,16 +74,6 @@ struct Range {
     Box bounds, centroids;
 };
 
-// Reserves room for n elements in `v`, backed by huge pages where the
-// system offers them: the build's arrays are written once, front to back,
-// and faulting them in 4 KiB pages took a fifth of the build (BENCHMARKS.md).
-template <class T>
-void reserve_huge(std::vector<T>& v, size_t n)
-{
-    v.reserve(n);
-    advise_huge_pages(v.data(), v.capacity() * sizeof(T));
-}
-
 Range range_of(const std::vector<Primitive>& prims, size_t begin, size_t end)
 {
     Range r{begin, end, {}, {}};

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 namespace vkisect::detail {
 
@@ -12,5 +13,25 @@ namespace vkisect::detail {
 // than the copy (BENCHMARKS.md). Used on memory vkisect allocates, and on a
 // CPU device's (lavapipe's) buffer memory, which is ordinary host memory.
 void advise_huge_pages(void* data, size_t bytes);
+
+// Reserves room for n elements in `v`, backed by huge pages as above: for
+// large arrays written once, front to back (the BVH build's, a query's
+// scratch), whose 4 KiB page faults cost a fifth of a build (BENCHMARKS.md).
+template <class T>
+void reserve_huge(std::vector<T>& v, size_t n)
+{
+    v.reserve(n);
+    advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
+// A vector of n value-initialized elements, backed by huge pages.
+template <class T>
+std::vector<T> huge_vector(size_t n)
+{
+    std::vector<T> v;
+    reserve_huge(v, n);
+    v.resize(n);
+    return v;
+}
 
 } // namespace vkisect::detail

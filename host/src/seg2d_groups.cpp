@@ -7,6 +7,7 @@
 #include "parallel_rows.hpp"
 #include "seg2d_broad_phase.hpp"
 #include "shared_types.hpp"
+#include "spatial_order.hpp"
 
 #include <algorithm>
 #include <array>
@@ -28,50 +29,14 @@ constexpr float solo_extent_ratio = 4.0f;
 // Groups or elements handed to a planning thread at a time.
 constexpr size_t plan_chunk = 256;
 
-// Spreads each of the low 16 bits of v to every other bit.
-uint32_t spread_bits(uint32_t v)
+// The elements in the Morton order of their box centres (spatial_order.hpp), ties by index.
+std::vector<uint32_t> box_centre_order(const std::vector<shared::BvhBox>& boxes)
 {
-    v &= 0xffffu;
-    v = (v | (v << 8)) & 0x00ff00ffu;
-    v = (v | (v << 4)) & 0x0f0f0f0fu;
-    v = (v | (v << 2)) & 0x33333333u;
-    v = (v | (v << 1)) & 0x55555555u;
-    return v;
-}
-
-// The elements in the Morton order of their box centres (16 bits per axis
-// over the centres' bounds), ties by index.
-std::vector<uint32_t> morton_order(const std::vector<shared::BvhBox>& boxes)
-{
-    // In double: finite float boxes may span more than FLT_MAX.
-    double lo[2] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-    double hi[2] = {-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
-    auto centre = [&](size_t i, int axis) {
-        return (double(boxes[i].lo[axis]) + double(boxes[i].hi[axis])) * 0.5;
-    };
+    std::vector<glm::vec3> centres(boxes.size());
     for (size_t i = 0; i < boxes.size(); ++i) {
-        for (int axis = 0; axis < 2; ++axis) {
-            lo[axis] = std::min(lo[axis], centre(i, axis));
-            hi[axis] = std::max(hi[axis], centre(i, axis));
-        }
+        centres[i] = glm::vec3(0.5f * boxes[i].lo.x + 0.5f * boxes[i].hi.x, 0.5f * boxes[i].lo.y + 0.5f * boxes[i].hi.y, 0.0f);
     }
-    std::vector<uint64_t> keys(boxes.size());
-    for (size_t i = 0; i < boxes.size(); ++i) {
-        uint32_t q[2];
-        for (int axis = 0; axis < 2; ++axis) {
-            const double extent = hi[axis] - lo[axis];
-            const double f = extent > 0 ? (centre(i, axis) - lo[axis]) / extent : 0.0;
-            q[axis] = static_cast<uint32_t>(std::clamp(f, 0.0, 1.0) * 65535.0);
-        }
-        const uint32_t code = spread_bits(q[0]) | (spread_bits(q[1]) << 1);
-        keys[i] = (uint64_t(code) << 32) | i;
-    }
-    std::sort(keys.begin(), keys.end());
-    std::vector<uint32_t> order(boxes.size());
-    for (size_t i = 0; i < keys.size(); ++i) {
-        order[i] = static_cast<uint32_t>(keys[i]);
-    }
-    return order;
+    return morton_order(centres);
 }
 
 // Collects the slots a walk visits as runs of consecutive slots, and stops
@@ -184,7 +149,7 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
         solo_extent = extents[extents.size() / 2] * solo_extent_ratio;
     }
     const std::vector<uint32_t> order =
-        self ? std::vector<uint32_t>(b.segment_index, b.segment_index + n) : morton_order(boxes);
+        self ? std::vector<uint32_t>(b.segment_index, b.segment_index + n) : box_centre_order(boxes);
 
     std::vector<uint32_t> grouped, solos;
     for (uint32_t i : order) {

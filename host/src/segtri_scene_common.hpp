@@ -37,6 +37,28 @@ inline bool use_bvh(std::string_view backend, const SegTriQuery& query, const Qu
     return bvh_pays_off(backend, query.segments.size(), query.triangles.size());
 }
 
+// The scenes' public queries: each validates the caller's segments, runs
+// the backend's query on them in spatial order (spatial_order.hpp), and
+// answers in the caller's order. A backend implements the ordered_*
+// queries over `ordered`, whose segment k is the caller's segment
+// order[k]: their per-segment results and records' seg fields are positions
+// k, which these map back (records of one segment keep their order).
+// Scratch while a query runs: 32 bytes per segment (its copy and its index),
+// 16 more during the sort.
+class SpatiallyOrderedScene : public SegTriScene {
+public:
+    std::vector<SegTriHit> hits(const SceneQuery& query, const QueryOptions& options) final;
+    std::vector<SegTriHit> closest(const SceneQuery& query, const QueryOptions& options) final;
+    std::vector<uint32_t> any(const SceneQuery& query, const QueryOptions& options) final;
+    std::vector<uint32_t> count(const SceneQuery& query, const QueryOptions& options) final;
+
+protected:
+    virtual std::vector<SegTriHit> ordered_hits(const SceneQuery& ordered, const QueryOptions& options) = 0;
+    virtual std::vector<SegTriHit> ordered_closest(const SceneQuery& ordered, const QueryOptions& options) = 0;
+    virtual std::vector<uint32_t> ordered_any(const SceneQuery& ordered, const QueryOptions& options) = 0;
+    virtual std::vector<uint32_t> ordered_count(const SceneQuery& ordered, const QueryOptions& options) = 0;
+};
+
 struct SceneTimer {
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     double seconds() const

@@ -11,7 +11,7 @@ namespace {
 
 constexpr size_t chunk_rows = 64;
 
-class CpuSegTriScene final : public SegTriScene {
+class CpuSegTriScene final : public detail::SpatiallyOrderedScene {
 public:
     CpuSegTriScene(std::span<const Triangle3D> triangles, unsigned threads) : threads_(detail::cpu_threads(threads))
     {
@@ -25,9 +25,9 @@ public:
     std::string_view backend() const override { return "cpu"; }
     const SceneInfo& info() const override { return info_; }
 
-    std::vector<SegTriHit> hits(const SceneQuery& q, const QueryOptions& options) override
+protected:
+    std::vector<SegTriHit> ordered_hits(const SceneQuery& q, const QueryOptions& options) override
     {
-        detail::validate_segments(q);
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i) {
             detail::bvh_hits(view_, q.segments[i], q.rays, options.precision == Precision::exact,
@@ -36,9 +36,8 @@ public:
         return detail::concatenate(per_chunk);
     }
 
-    std::vector<SegTriHit> closest(const SceneQuery& q, const QueryOptions& options) override
+    std::vector<SegTriHit> ordered_closest(const SceneQuery& q, const QueryOptions& options) override
     {
-        detail::validate_segments(q);
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i) {
             shared::SegTriRecord best = detail::bvh_closest(
@@ -50,9 +49,8 @@ public:
         return detail::concatenate(per_chunk);
     }
 
-    std::vector<uint32_t> any(const SceneQuery& q, const QueryOptions& options) override
+    std::vector<uint32_t> ordered_any(const SceneQuery& q, const QueryOptions& options) override
     {
-        detail::validate_segments(q);
         std::vector<uint32_t> found(q.segments.size(), 0);
         rows(q, options, [&](size_t, size_t i) {
             found[i] = detail::bvh_any(view_, q.segments[i], q.rays, options.precision == Precision::exact) ? 1u : 0u;
@@ -60,9 +58,8 @@ public:
         return found;
     }
 
-    std::vector<uint32_t> count(const SceneQuery& q, const QueryOptions& options) override
+    std::vector<uint32_t> ordered_count(const SceneQuery& q, const QueryOptions& options) override
     {
-        detail::validate_segments(q);
         std::vector<uint32_t> counts(q.segments.size(), 0);
         rows(q, options, [&](size_t, size_t i) {
             counts[i] = detail::bvh_count(view_, q.segments[i], q.rays, options.precision == Precision::exact);
@@ -70,6 +67,7 @@ public:
         return counts;
     }
 
+public:
     void refit(std::span<const Triangle3D> triangles) override
     {
         detail::validate_refit(triangles, bvh_.triangles.size());

@@ -42,7 +42,7 @@ detail::BvhQueryElements elements_of(const SceneQuery& q)
     return {q.segments.data(), q.segments.size(), sizeof(Segment3D), q.rays ? shared::PAIR_FLAG_A_RAYS : 0u};
 }
 
-class GpuSegTriScene final : public SegTriScene {
+class GpuSegTriScene final : public detail::SpatiallyOrderedScene {
 public:
     GpuSegTriScene(Context::Impl& ctx, std::span<const Triangle3D> triangles)
         : GpuSegTriScene(ctx, timed_build(triangles))
@@ -91,9 +91,8 @@ public:
     std::string_view backend() const override { return "gpu"; }
     const SceneInfo& info() const override { return info_; }
 
-    std::vector<SegTriHit> closest(const SceneQuery& q, const QueryOptions& options) override
+    std::vector<SegTriHit> ordered_closest(const SceneQuery& q, const QueryOptions& options) override
     {
-        detail::validate_segments(q);
         std::vector<SegTriHit> out;
         device_.per_element(
             elements_of(q), detail::segtri_kernels(options.precision).bvh_closest, sizeof(shared::SegTriRecord),
@@ -115,14 +114,14 @@ public:
         return out;
     }
 
-    std::vector<uint32_t> any(const SceneQuery& q, const QueryOptions& options) override
+    std::vector<uint32_t> ordered_any(const SceneQuery& q, const QueryOptions& options) override
     {
         return flags(q, options, detail::segtri_kernels(options.precision).bvh_any, [&](uint64_t seg) {
             return detail::bvh_any(view_, q.segments[seg], q.rays, options.precision == Precision::exact) ? 1u : 0u;
         });
     }
 
-    std::vector<uint32_t> count(const SceneQuery& q, const QueryOptions& options) override
+    std::vector<uint32_t> ordered_count(const SceneQuery& q, const QueryOptions& options) override
     {
         return flags(q, options, detail::segtri_kernels(options.precision).bvh_count, [&](uint64_t seg) {
             return detail::bvh_count(view_, q.segments[seg], q.rays, options.precision == Precision::exact);
@@ -132,9 +131,8 @@ public:
     // Counts, then the fill kernel (BvhDeviceQueries::hits); segments left
     // unfinished, or with more hits than a binding holds, are traversed on
     // the host.
-    std::vector<SegTriHit> hits(const SceneQuery& q, const QueryOptions& options) override
+    std::vector<SegTriHit> ordered_hits(const SceneQuery& q, const QueryOptions& options) override
     {
-        detail::validate_segments(q);
         std::vector<SegTriHit> out;
         device_.hits(
             elements_of(q), detail::segtri_kernels(options.precision).bvh_count,
@@ -238,7 +236,6 @@ private:
     std::vector<uint32_t> flags(const SceneQuery& q, const QueryOptions& options, const detail::PairKernel& kernel,
                                 OnHost&& on_host)
     {
-        detail::validate_segments(q);
         std::vector<uint32_t> out(q.segments.size(), 0);
         device_.per_element(
             elements_of(q), kernel, sizeof(uint32_t),

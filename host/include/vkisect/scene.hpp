@@ -67,6 +67,11 @@ public:
     virtual const SceneInfo& info() const = 0;
     // As SegTriBackend::hits, closest, any and count for the scene's
     // triangles. QueryOptions::accel is ignored (the scene is the BVH).
+    // A query traverses its segments in spatial order (the Morton order of
+    // their midpoints: neighbours walk the same nodes, 1.3 to 1.5 times
+    // faster on the sphere workload, BENCHMARKS.md) and answers in the
+    // caller's order; its scratch is about 32 bytes per segment, 16 more
+    // while it sorts. Progress counts segments in the order traversed.
     virtual std::vector<SegTriHit> hits(const SceneQuery& query, const QueryOptions& options = {}) = 0;
     virtual std::vector<SegTriHit> closest(const SceneQuery& query, const QueryOptions& options = {}) = 0;
     virtual std::vector<uint32_t> any(const SceneQuery& query, const QueryOptions& options = {}) = 0;

@@ -1,0 +1,91 @@
+#include "spatial_order.hpp"
+#include "huge_pages.hpp"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+
+namespace vkisect::detail {
+namespace {
+
+// Spreads the 10 low bits of v to every third bit (bit k to bit 3 k).
+uint32_t spread_bits(uint32_t v)
+{
+    v = (v * 0x00010001u) & 0xFF0000FFu;
+    v = (v * 0x00000101u) & 0x0F00F00Fu;
+    v = (v * 0x00000011u) & 0xC30C30C3u;
+    v = (v * 0x00000005u) & 0x49249249u;
+    return v;
+}
+
+// x in [0, 1023] (NaN and below 0: 0).
+uint32_t quantized(double x)
+{
+    return x > 0.0 ? static_cast<uint32_t>(std::min(x, 1023.0)) : 0u;
+}
+
+} // namespace
+
+std::vector<uint32_t> morton_order(std::span<const glm::vec3> points)
+{
+    const size_t n = points.size();
+    // In double: finite floats may span more than FLT_MAX.
+    glm::dvec3 lo(std::numeric_limits<double>::max());
+    glm::dvec3 hi(-std::numeric_limits<double>::max());
+    for (const glm::vec3& p : points) {
+        lo = glm::min(lo, glm::dvec3(p)); // glm's min keeps lo where p is NaN
+        hi = glm::max(hi, glm::dvec3(p));
+    }
+    glm::dvec3 scale(0.0);
+    for (int axis = 0; axis < 3; ++axis) {
+        const double extent = hi[axis] - lo[axis];
+        if (extent > 0.0 && extent < std::numeric_limits<double>::infinity()) {
+            scale[axis] = 1024.0 / extent; // an axis of one value (a 2D set's z) adds zero bits
+        }
+    }
+    // (code << 32 | index), sorted by the code's three 10-bit digits, least
+    // significant first: each pass is stable, so equal codes keep index order.
+    std::vector<uint64_t> keys = huge_vector<uint64_t>(n), sorted = huge_vector<uint64_t>(n);
+    for (size_t i = 0; i < n; ++i) {
+        const glm::dvec3 q = (glm::dvec3(points[i]) - lo) * scale;
+        const uint32_t code =
+            spread_bits(quantized(q.x)) << 2 | spread_bits(quantized(q.y)) << 1 | spread_bits(quantized(q.z));
+        keys[i] = uint64_t(code) << 32 | i;
+    }
+    constexpr int digit_bits = 10;
+    constexpr size_t buckets = size_t(1) << digit_bits;
+    for (int shift = 32; shift < 32 + 3 * digit_bits; shift += digit_bits) {
+        std::array<size_t, buckets> first{};
+        for (uint64_t k : keys) {
+            ++first[(k >> shift) & (buckets - 1)];
+        }
+        size_t sum = 0;
+        for (size_t& f : first) {
+            const size_t count = f;
+            f = sum;
+            sum += count;
+        }
+        for (uint64_t k : keys) {
+            sorted[first[(k >> shift) & (buckets - 1)]++] = k;
+        }
+        keys.swap(sorted);
+    }
+    std::vector<uint32_t> order = huge_vector<uint32_t>(n);
+    for (size_t i = 0; i < n; ++i) {
+        order[i] = static_cast<uint32_t>(keys[i]);
+    }
+    return order;
+}
+
+std::vector<uint32_t> spatial_order(std::span<const Segment3D> segments)
+{
+    std::vector<glm::vec3> midpoints = huge_vector<glm::vec3>(segments.size());
+    for (size_t i = 0; i < segments.size(); ++i) {
+        const Segment3D& s = segments[i];
+        // Halves first: p0 + p1 may overflow where the midpoint does not.
+        midpoints[i] = 0.5f * glm::vec3(s.x0, s.y0, s.z0) + 0.5f * glm::vec3(s.x1, s.y1, s.z1);
+    }
+    return morton_order(midpoints);
+}
+
+} // namespace vkisect::detail
