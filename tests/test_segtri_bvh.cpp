@@ -124,9 +124,13 @@ TEST(SpatialOrder, MortonOrderOfPoints)
     const std::vector<vec3> wide = {{big, 0, 0}, {-big, 0, 0}, {std::nanf(""), 0, 0}, {0, 0, 0}};
     EXPECT_EQ(detail::morton_order(wide), (std::vector<uint32_t>{1, 2, 3, 0}));
     EXPECT_TRUE(detail::morton_order({}).empty());
-    // Segments by their midpoints: (2,2,2)-(0,0,0) has midpoint (1,1,1).
-    const std::vector<Segment3D> segments = {{2, 2, 2, 0, 0, 0}, {0, 0, 0, 0, 0, 0}, {4, 4, 4, 4, 4, 4}};
-    EXPECT_EQ(detail::spatial_order(segments), (std::vector<uint32_t>{1, 0, 2}));
+    // Segments by their midpoints (1,1,1) and (3,3,3), rays by their origins (2,2,2) and (1,1,1).
+    const std::vector<Segment3D> segments = {{2, 2, 2, 0, 0, 0}, {1, 1, 1, 5, 5, 5}};
+    EXPECT_EQ(detail::spatial_order(segments, false), (std::vector<uint32_t>{0, 1}));
+    EXPECT_EQ(detail::spatial_order(segments, true), (std::vector<uint32_t>{1, 0}));
+    const std::vector<Segment2D> segments_2d = {{2, 2, 0, 0}, {1, 1, 5, 5}};
+    EXPECT_EQ(detail::spatial_order(segments_2d, false), (std::vector<uint32_t>{0, 1}));
+    EXPECT_EQ(detail::spatial_order(segments_2d, true), (std::vector<uint32_t>{1, 0}));
 }
 
 // Queries run in spatial order and answer in the caller's: segments in
@@ -135,7 +139,7 @@ TEST(SegTriBvhCpu, ResultsComeInTheCallersOrder)
 {
     const std::vector<Triangle3D> t = tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f);
     const std::vector<Segment3D> s = tools::sphere_workload_segments(3000, 7, 0.5f);
-    const std::vector<uint32_t> order = detail::spatial_order(s);
+    const std::vector<uint32_t> order = detail::spatial_order(s, false);
     size_t moved = 0;
     for (size_t k = 0; k < order.size(); ++k) {
         moved += order[k] != k ? 1 : 0;

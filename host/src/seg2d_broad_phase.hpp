@@ -5,6 +5,7 @@
 
 #include "bvh_build.hpp"
 #include "bvh_traversal.hpp"
+#include "spatial_order.hpp"
 
 #include <vkisect/seg2d.hpp>
 
@@ -59,6 +60,20 @@ inline void report_build(const QueryOptions& options, double seconds)
     if (options.stats != nullptr) {
         options.stats->build_seconds = seconds;
     }
+}
+
+// closest() through the broad phase, `run(q)`, with A in spatial order
+// (spatial_order.hpp: 1M rays against 100k walls 1.2 to 1.5 times faster,
+// BENCHMARKS.md) and the records in the caller's. A self query keeps its
+// order: the kernels leave out the pair (i, i) by an element's position.
+template <class Run>
+std::vector<Hit2D> closest_in_spatial_order(const Seg2DQuery& query, Run&& run)
+{
+    if (query.self) {
+        return run(query);
+    }
+    const SpatiallyOrdered<Segment2D> a(query.a, query.a_rays);
+    return a.records<&Hit2D::a>(run(Seg2DQuery::between(a.elements, query.b, query.a_rays)));
 }
 
 inline Bvh2DView view_of(const Bvh2D& bvh)

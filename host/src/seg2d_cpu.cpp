@@ -80,17 +80,12 @@ public:
     std::vector<Hit2D> closest(const Seg2DQuery& query, const QueryOptions& options) override
     {
         detail::validate(query);
+        if (detail::use_broad_phase(name(), query, options)) {
+            return detail::closest_in_spatial_order(
+                query, [&](const Seg2DQuery& q) { return closest_through_bvh(q, options); });
+        }
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
         std::span<const Segment2D> b = query.self ? query.a : query.b;
-        if (broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t chunk, size_t i) {
-                shared::Hit2DRecord best =
-                    detail::bvh2d_closest(view, query.a[i], query.a_rays, detail::pair_filter(query, options, i, true));
-                if (shared::seg2d_is_hit(best.kind)) {
-                    per_chunk[chunk].push_back(detail::to_public(best));
-                }
-            })) {
-            return detail::concatenate(per_chunk);
-        }
         rows(query, options, [&](size_t chunk, size_t i) {
             shared::Hit2DRecord best{};
             best.kind = shared::SEG2D_KIND_DISJOINT;
@@ -157,6 +152,19 @@ private:
         rows(query, options, [&](size_t chunk, size_t i) { row(view, chunk, i); });
         detail::report_build(options, build.seconds);
         return true;
+    }
+
+    std::vector<Hit2D> closest_through_bvh(const Seg2DQuery& query, const QueryOptions& options)
+    {
+        std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
+        broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t chunk, size_t i) {
+            shared::Hit2DRecord best =
+                detail::bvh2d_closest(view, query.a[i], query.a_rays, detail::pair_filter(query, options, i, true));
+            if (shared::seg2d_is_hit(best.kind)) {
+                per_chunk[chunk].push_back(detail::to_public(best));
+            }
+        });
+        return detail::concatenate(per_chunk);
     }
 
     unsigned threads_;

@@ -170,28 +170,30 @@ public:
     {
         detail::validate(query);
         const detail::Seg2DKernels& kernels = kernels_for(options, "seg2d closest");
-        std::vector<Hit2D> out;
         if (detail::use_broad_phase(name(), query, options)) {
-            BroadPhase bp(gpu_ctx_, query, detail::build_broad_phase(query, 0));
-            bp.device.per_element(
-                bp.elements, kernels.bvh_closest, sizeof(shared::Hit2DRecord),
-                [&](uint64_t first, uint64_t n, const void* results) {
-                    const auto* r = static_cast<const shared::Hit2DRecord*>(results);
-                    for (uint64_t k = 0; k < n; ++k) {
-                        const uint64_t i = first + k;
-                        shared::Hit2DRecord h = r[k];
-                        if (h.kind == shared::BVH_UNFINISHED) {
-                            h = detail::bvh2d_closest(bp.view, query.a[i], query.a_rays,
-                                                      detail::pair_filter(query, options, i, true));
+            return detail::closest_in_spatial_order(query, [&](const Seg2DQuery& q) {
+                std::vector<Hit2D> out;
+                BroadPhase bp(gpu_ctx_, q, detail::build_broad_phase(q, 0));
+                bp.device.per_element(
+                    bp.elements, kernels.bvh_closest, sizeof(shared::Hit2DRecord),
+                    [&](uint64_t first, uint64_t n, const void* results) {
+                        const auto* r = static_cast<const shared::Hit2DRecord*>(results);
+                        for (uint64_t k = 0; k < n; ++k) {
+                            const uint64_t i = first + k;
+                            shared::Hit2DRecord h = r[k];
+                            if (h.kind == shared::BVH_UNFINISHED) {
+                                h = detail::bvh2d_closest(bp.view, q.a[i], q.a_rays,
+                                                          detail::pair_filter(q, options, i, true));
+                            }
+                            if (shared::seg2d_is_hit(h.kind)) {
+                                out.push_back(detail::to_public(h));
+                            }
                         }
-                        if (shared::seg2d_is_hit(h.kind)) {
-                            out.push_back(detail::to_public(h));
-                        }
-                    }
-                },
-                options);
-            detail::report_build(options, bp.build_seconds);
-            return out;
+                    },
+                    options);
+                detail::report_build(options, bp.build_seconds);
+                return out;
+            });
         }
         // Every pair: a within() query runs as between(a, a) without the
         // pairs (i, i) (PAIR_FLAG_SELF in the closest kernel).

@@ -1,6 +1,5 @@
 // Backend-independent parts of the triangle scenes.
 #include "segtri_scene_common.hpp"
-#include "huge_pages.hpp"
 #include "spatial_order.hpp"
 
 #include <vkisect/error.hpp>
@@ -72,79 +71,32 @@ SceneInfo scene_info(const BvhData& bvh, double build_seconds)
     return info;
 }
 
-namespace {
-
-// A query's segments in spatial order, and the way back to the caller's.
-struct OrderedQuery {
-    std::vector<uint32_t> order; // position k -> the caller's index
-    std::vector<Segment3D> segments;
-    SceneQuery query;
-
-    explicit OrderedQuery(const SceneQuery& q)
-        : order(spatial_order(q.segments)), segments(huge_vector<Segment3D>(order.size()))
-    {
-        for (size_t k = 0; k < order.size(); ++k) {
-            segments[k] = q.segments[order[k]];
-        }
-        query = SceneQuery{segments, q.rays};
-    }
-
-    std::vector<uint32_t> per_segment(const std::vector<uint32_t>& by_position) const
-    {
-        std::vector<uint32_t> out = huge_vector<uint32_t>(by_position.size());
-        for (size_t k = 0; k < by_position.size(); ++k) {
-            out[order[k]] = by_position[k];
-        }
-        return out;
-    }
-
-    // Records in the caller's segment order: a stable counting sort on seg.
-    std::vector<SegTriHit> records(const std::vector<SegTriHit>& by_position) const
-    {
-        std::vector<size_t> first = huge_vector<size_t>(order.size() + 1);
-        for (const SegTriHit& h : by_position) {
-            ++first[order[h.seg] + 1];
-        }
-        for (size_t i = 1; i < first.size(); ++i) {
-            first[i] += first[i - 1];
-        }
-        std::vector<SegTriHit> out = huge_vector<SegTriHit>(by_position.size());
-        for (SegTriHit h : by_position) {
-            h.seg = order[h.seg];
-            out[first[h.seg]++] = h;
-        }
-        return out;
-    }
-};
-
-} // namespace
-
 std::vector<SegTriHit> SpatiallyOrderedScene::hits(const SceneQuery& query, const QueryOptions& options)
 {
     validate_segments(query);
-    const OrderedQuery q(query);
-    return q.records(ordered_hits(q.query, options));
+    const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
+    return q.records<&SegTriHit::seg>(ordered_hits({q.elements, query.rays}, options));
 }
 
 std::vector<SegTriHit> SpatiallyOrderedScene::closest(const SceneQuery& query, const QueryOptions& options)
 {
     validate_segments(query);
-    const OrderedQuery q(query);
-    return q.records(ordered_closest(q.query, options));
+    const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
+    return q.records<&SegTriHit::seg>(ordered_closest({q.elements, query.rays}, options));
 }
 
 std::vector<uint32_t> SpatiallyOrderedScene::any(const SceneQuery& query, const QueryOptions& options)
 {
     validate_segments(query);
-    const OrderedQuery q(query);
-    return q.per_segment(ordered_any(q.query, options));
+    const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
+    return q.per_element(ordered_any({q.elements, query.rays}, options));
 }
 
 std::vector<uint32_t> SpatiallyOrderedScene::count(const SceneQuery& query, const QueryOptions& options)
 {
     validate_segments(query);
-    const OrderedQuery q(query);
-    return q.per_segment(ordered_count(q.query, options));
+    const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
+    return q.per_element(ordered_count({q.elements, query.rays}, options));
 }
 
 } // namespace detail

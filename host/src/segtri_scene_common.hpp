@@ -40,11 +40,8 @@ inline bool use_bvh(std::string_view backend, const SegTriQuery& query, const Qu
 // The scenes' public queries: each validates the caller's segments, runs
 // the backend's query on them in spatial order (spatial_order.hpp), and
 // answers in the caller's order. A backend implements the ordered_*
-// queries over `ordered`, whose segment k is the caller's segment
-// order[k]: their per-segment results and records' seg fields are positions
-// k, which these map back (records of one segment keep their order).
-// Scratch while a query runs: 32 bytes per segment (its copy and its index),
-// 16 more during the sort.
+// queries over `ordered`, the segments in that order: their per-segment
+// results and records' seg fields are positions in it, which these map back.
 class SpatiallyOrderedScene : public SegTriScene {
 public:
     std::vector<SegTriHit> hits(const SceneQuery& query, const QueryOptions& options) final;

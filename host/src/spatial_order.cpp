@@ -77,15 +77,27 @@ std::vector<uint32_t> morton_order(std::span<const glm::vec3> points)
     return order;
 }
 
-std::vector<uint32_t> spatial_order(std::span<const Segment3D> segments)
+std::vector<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays)
 {
-    std::vector<glm::vec3> midpoints = huge_vector<glm::vec3>(segments.size());
-    for (size_t i = 0; i < segments.size(); ++i) {
-        const Segment3D& s = segments[i];
+    std::vector<glm::vec3> points = huge_vector<glm::vec3>(elements.size());
+    for (size_t i = 0; i < elements.size(); ++i) {
+        const Segment3D& s = elements[i];
+        const glm::vec3 p0(s.x0, s.y0, s.z0);
         // Halves first: p0 + p1 may overflow where the midpoint does not.
-        midpoints[i] = 0.5f * glm::vec3(s.x0, s.y0, s.z0) + 0.5f * glm::vec3(s.x1, s.y1, s.z1);
+        points[i] = rays ? p0 : 0.5f * p0 + 0.5f * glm::vec3(s.x1, s.y1, s.z1);
     }
-    return morton_order(midpoints);
+    return morton_order(points);
+}
+
+std::vector<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays)
+{
+    std::vector<glm::vec3> points = huge_vector<glm::vec3>(elements.size());
+    for (size_t i = 0; i < elements.size(); ++i) {
+        const Segment2D& s = elements[i];
+        const glm::vec2 p0(s.x0, s.y0);
+        points[i] = glm::vec3(rays ? p0 : 0.5f * p0 + 0.5f * glm::vec2(s.x1, s.y1), 0.0f);
+    }
+    return morton_order(points);
 }
 
 } // namespace vkisect::detail

@@ -7,6 +7,9 @@
 // (seg2d_groups.hpp) take their elements in this order too.
 #pragma once
 
+#include "huge_pages.hpp"
+
+#include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
 
 #include <glm/glm.hpp>
@@ -24,8 +27,62 @@ namespace vkisect::detail {
 // corner. O(n) time, 16 bytes per point of scratch.
 std::vector<uint32_t> morton_order(std::span<const glm::vec3> points);
 
-// The segments' indices in the Morton order of their midpoints (a ray's
-// midpoint is that of p0 and p1, the point it passes through).
-std::vector<uint32_t> spatial_order(std::span<const Segment3D> segments);
+// The elements' indices in the Morton order of a point of each: a
+// segment's midpoint, a ray's origin (rays from nearby origins share the
+// top of the tree whatever their directions: 1M rays against 100k 2D walls,
+// origins 1.1 times faster than midpoints; BENCHMARKS.md).
+std::vector<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays);
+std::vector<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays);
+
+// A query's elements in spatial order, and the way back to the caller's
+// order: a query runs on `elements`, whose element k is the caller's
+// order[k], and its results, per element or records naming elements by
+// position, are mapped back here. Scratch: the copy and 4 bytes per
+// element, 16 more while the order is sorted.
+template <class Element>
+struct SpatiallyOrdered {
+    std::vector<uint32_t> order; // position k -> the caller's index
+    std::vector<Element> elements;
+
+    SpatiallyOrdered(std::span<const Element> in, bool rays)
+        : order(spatial_order(in, rays)), elements(huge_vector<Element>(in.size()))
+    {
+        for (size_t k = 0; k < order.size(); ++k) {
+            elements[k] = in[order[k]];
+        }
+    }
+
+    // One value per element, in the caller's order.
+    template <class T>
+    std::vector<T> per_element(const std::vector<T>& by_position) const
+    {
+        std::vector<T> out = huge_vector<T>(by_position.size());
+        for (size_t k = 0; k < by_position.size(); ++k) {
+            out[order[k]] = by_position[k];
+        }
+        return out;
+    }
+
+    // Records whose field `Index` names an element by position, renamed and
+    // in the caller's element order; one element's records keep their order
+    // (a stable counting sort).
+    template <auto Index, class Record>
+    std::vector<Record> records(const std::vector<Record>& by_position) const
+    {
+        std::vector<size_t> first = huge_vector<size_t>(order.size() + 1);
+        for (const Record& h : by_position) {
+            ++first[order[h.*Index] + 1];
+        }
+        for (size_t i = 1; i < first.size(); ++i) {
+            first[i] += first[i - 1];
+        }
+        std::vector<Record> out = huge_vector<Record>(by_position.size());
+        for (Record h : by_position) {
+            h.*Index = order[h.*Index];
+            out[first[h.*Index]++] = h;
+        }
+        return out;
+    }
+};
 
 } // namespace vkisect::detail
