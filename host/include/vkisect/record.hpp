@@ -195,7 +195,10 @@ public:
     void scene_build(VkCommandBuffer cb, SegTriScene& scene, const IndexedMeshBuffers& mesh);
     // Per-segment results of the scene, as its host API's, into `out`
     // (closest: SegTriHit per segment, kind disjoint for no hit; any, count:
-    // uint32 per segment); see scene_unfinished.
+    // uint32 per segment); see scene_unfinished. Segments are traversed in
+    // the buffer's order (the host API sorts them spatially first, 1.3 to
+    // 1.45 times faster on random input: an engine whose segments are in
+    // no spatial order gains from sorting them, BENCHMARKS.md).
     void scene_closest(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan closest);
     void scene_any(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan any);
     void scene_count(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan counts);
