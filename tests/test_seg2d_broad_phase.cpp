@@ -28,6 +28,9 @@ std::vector<Set> broad_phase_sets()
     sets.push_back({"mixed lengths, clusters, points", tools::mixed_length_segments(3000, 41), {}, false});
     sets.push_back({"rays x mixed lengths", tools::uniform_rays(400, 42), tools::mixed_length_segments(3000, 43), true});
     sets.push_back({"map, length 0.05", tools::fixed_length_segments(3000, 44), {}, false});
+    // B past spatial_order_min_primitives: closest runs A in spatial order.
+    sets.push_back({"rays x a 40,000-segment map", tools::uniform_rays(500, 47), tools::fixed_length_segments(40000, 48),
+                    true});
     // A lattice of axis-parallel segments meeting end to end and crossing
     // on grid lines: zero-width boxes, pairs meeting exactly at a box edge,
     // collinear overlaps and touches; and points on the grid.

@@ -124,36 +124,14 @@ TEST(SpatialOrder, MortonOrderOfPoints)
     const std::vector<vec3> wide = {{big, 0, 0}, {-big, 0, 0}, {std::nanf(""), 0, 0}, {0, 0, 0}};
     EXPECT_EQ(detail::morton_order(wide), (std::vector<uint32_t>{1, 2, 3, 0}));
     EXPECT_TRUE(detail::morton_order({}).empty());
-    // Segments by their midpoints (1,1,1) and (3,3,3), rays by their origins (2,2,2) and (1,1,1).
-    const std::vector<Segment3D> segments = {{2, 2, 2, 0, 0, 0}, {1, 1, 1, 5, 5, 5}};
-    EXPECT_EQ(detail::spatial_order(segments, false), (std::vector<uint32_t>{0, 1}));
-    EXPECT_EQ(detail::spatial_order(segments, true), (std::vector<uint32_t>{1, 0}));
-    const std::vector<Segment2D> segments_2d = {{2, 2, 0, 0}, {1, 1, 5, 5}};
-    EXPECT_EQ(detail::spatial_order(segments_2d, false), (std::vector<uint32_t>{0, 1}));
-    EXPECT_EQ(detail::spatial_order(segments_2d, true), (std::vector<uint32_t>{1, 0}));
-}
-
-// Queries run in spatial order and answer in the caller's: segments in
-// random order (far from the spatial one), every mode, against all pairs.
-TEST(SegTriBvhCpu, ResultsComeInTheCallersOrder)
-{
-    const std::vector<Triangle3D> t = tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f);
-    const std::vector<Segment3D> s = tools::sphere_workload_segments(3000, 7, 0.5f);
-    const std::vector<uint32_t> order = detail::spatial_order(s, false);
-    size_t moved = 0;
-    for (size_t k = 0; k < order.size(); ++k) {
-        moved += order[k] != k ? 1 : 0;
-    }
-    ASSERT_GT(moved, s.size() * 9 / 10);
-    auto cpu = make_cpu_segtri();
-    auto scene = make_cpu_scene(t);
-    const SegTriQuery q{s, t, false};
-    QueryOptions all_pairs;
-    all_pairs.accel = Accel::all_pairs;
-    expect_identical<SegTriHit>(scene->hits({s, false}), cpu->hits(q, all_pairs), "hits");
-    expect_identical<SegTriHit>(scene->closest({s, false}), cpu->closest(q, all_pairs), "closest");
-    expect_identical<uint32_t>(scene->count({s, false}), cpu->count(q, all_pairs), "count");
-    expect_identical<uint32_t>(scene->any({s, false}), cpu->any(q, all_pairs), "any");
+    // Segments along x by their midpoints 3, 5, 1, rays by their origins
+    // 6, 0, 2: neither is the index order, nor the order of p1 (0, 10, 0).
+    const std::vector<Segment3D> segments = {{6, 0, 0, 0, 0, 0}, {0, 0, 0, 10, 0, 0}, {2, 0, 0, 0, 0, 0}};
+    EXPECT_EQ(detail::spatial_order(segments, false), (std::vector<uint32_t>{2, 0, 1}));
+    EXPECT_EQ(detail::spatial_order(segments, true), (std::vector<uint32_t>{1, 2, 0}));
+    const std::vector<Segment2D> segments_2d = {{6, 0, 0, 0}, {0, 0, 10, 0}, {2, 0, 0, 0}};
+    EXPECT_EQ(detail::spatial_order(segments_2d, false), (std::vector<uint32_t>{2, 0, 1}));
+    EXPECT_EQ(detail::spatial_order(segments_2d, true), (std::vector<uint32_t>{1, 2, 0}));
 }
 
 TEST(SegTriBvhCpu, BuildKeepsItsContract)
@@ -316,6 +294,38 @@ void expect_refit_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs,
     }
 }
 
+// On a scene of spatial_order_min_primitives triangles or more, queries
+// run in spatial order and answer in the caller's: segments in random
+// order (far from the spatial one), segments and rays, every mode, against
+// all pairs.
+void expect_spatially_ordered_scene_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs,
+                                                      const std::vector<Triangle3D>& mesh)
+{
+    ASSERT_GE(mesh.size(), detail::spatial_order_min_primitives);
+    const std::vector<Segment3D> s = tools::sphere_workload_segments(600, 7, 0.5f);
+    const std::vector<uint32_t> order = detail::spatial_order(s, false);
+    size_t moved = 0;
+    for (size_t k = 0; k < order.size(); ++k) {
+        moved += order[k] != k ? 1 : 0;
+    }
+    ASSERT_GT(moved, s.size() * 9 / 10);
+    expect_scene_equals_all_pairs(scene, all_pairs, Set{"spatial order", s, mesh, false});
+    expect_scene_equals_all_pairs(scene, all_pairs, Set{"spatial order, rays", s, mesh, true});
+}
+
+const std::vector<Triangle3D>& big_sphere()
+{
+    static const std::vector<Triangle3D> mesh = tools::uv_sphere(200, 100, 0.5f, 0.5f, 0.5f, 0.35f); // 39,600
+    return mesh;
+}
+
+TEST(SegTriBvhCpu, ResultsComeInTheCallersOrder)
+{
+    auto cpu = make_cpu_segtri();
+    auto scene = make_cpu_scene(big_sphere());
+    expect_spatially_ordered_scene_equals_all_pairs(*scene, *cpu, big_sphere());
+}
+
 TEST(SegTriBvhCpu, RefitFollowsTheMovedMesh)
 {
     const std::vector<Triangle3D> mesh = tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f);
@@ -335,6 +345,13 @@ TEST_F(SegTriBvhGpu, RefitFollowsTheMovedMesh)
         auto scene = make_gpu_scene(context(), mesh, builder);
         expect_refit_equals_all_pairs(*scene, *gpu, mesh);
     }
+}
+
+TEST_F(SegTriBvhGpu, ResultsComeInTheCallersOrder)
+{
+    auto gpu = make_gpu_segtri(context());
+    auto scene = make_gpu_scene(context(), big_sphere());
+    expect_spatially_ordered_scene_equals_all_pairs(*scene, *gpu, big_sphere());
 }
 
 TEST_F(SegTriBvhGpu, SceneEqualsAllPairsOnEverySet)

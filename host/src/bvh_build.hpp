@@ -54,8 +54,11 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
 // A built BVH over triangles: nodes depth first (root 0, children adjacent), the triangles
 // in slot order, and each slot's index in the caller's array.
 // Memory: 36 + 4 bytes per triangle, and 32 per node: fewer than 2 n nodes
-// for n triangles (a leaf holds 1 to BVH_MAX_LEAF of them). The build's
-// working set is one 40-byte Primitive per triangle.
+// for n triangles (a leaf holds 1 to BVH_MAX_LEAF of them); the node array
+// keeps its reservation of 2n - 1 nodes of address space, of which only
+// the nodes written are resident. The build's working set is one 40-byte
+// Primitive per triangle, and the nodes of a subtree built on another
+// thread until they are appended (about half the tree's on two threads).
 struct BvhData {
     std::vector<shared::BvhNode> nodes;
     std::vector<Triangle3D> triangles; // slot order

@@ -15,8 +15,10 @@ namespace vkisect::detail {
 void advise_huge_pages(void* data, size_t bytes);
 
 // Reserves room for n elements in `v`, backed by huge pages as above: for
-// large arrays written once, front to back (the BVH build's, a query's
+// large arrays that are filled at once (the BVH build's, a query's
 // scratch), whose 4 KiB page faults cost a fifth of a build (BENCHMARKS.md).
+// The advice stays on the address range after the vector frees it, so
+// later allocations there may get huge pages too.
 template <class T>
 void reserve_huge(std::vector<T>& v, size_t n)
 {

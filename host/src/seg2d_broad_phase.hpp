@@ -63,13 +63,14 @@ inline void report_build(const QueryOptions& options, double seconds)
 }
 
 // closest() through the broad phase, `run(q)`, with A in spatial order
-// (spatial_order.hpp: 1M rays against 100k walls 1.2 to 1.5 times faster,
+// (spatial_order.hpp: 1M rays against 100k walls 1.2 to 1.45 times faster,
 // BENCHMARKS.md) and the records in the caller's. A self query keeps its
-// order: the kernels leave out the pair (i, i) by an element's position.
+// order (the kernels leave out the pair (i, i) by an element's position),
+// and so does a query against a small B (spatial_order_min_primitives).
 template <class Run>
 std::vector<Hit2D> closest_in_spatial_order(const Seg2DQuery& query, Run&& run)
 {
-    if (query.self) {
+    if (query.self || query.b.size() < spatial_order_min_primitives) {
         return run(query);
     }
     const SpatiallyOrdered<Segment2D> a(query.a, query.a_rays);

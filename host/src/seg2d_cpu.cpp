@@ -147,17 +147,24 @@ private:
         if (!detail::use_broad_phase(name(), query, options)) {
             return false;
         }
+        traverse_rows(query, options, row);
+        return true;
+    }
+
+    // The broad phase's rows, whatever options.accel says.
+    template <class RowFn>
+    void traverse_rows(const Seg2DQuery& query, const QueryOptions& options, RowFn&& row)
+    {
         const detail::BroadPhaseBuild build = detail::build_broad_phase(query, threads_);
         const detail::Bvh2DView view = detail::view_of(build.bvh);
         rows(query, options, [&](size_t chunk, size_t i) { row(view, chunk, i); });
         detail::report_build(options, build.seconds);
-        return true;
     }
 
     std::vector<Hit2D> closest_through_bvh(const Seg2DQuery& query, const QueryOptions& options)
     {
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
-        broad_phase_rows(query, options, [&](const detail::Bvh2DView& view, size_t chunk, size_t i) {
+        traverse_rows(query, options, [&](const detail::Bvh2DView& view, size_t chunk, size_t i) {
             shared::Hit2DRecord best =
                 detail::bvh2d_closest(view, query.a[i], query.a_rays, detail::pair_filter(query, options, i, true));
             if (shared::seg2d_is_hit(best.kind)) {

@@ -74,6 +74,9 @@ SceneInfo scene_info(const BvhData& bvh, double build_seconds)
 std::vector<SegTriHit> SpatiallyOrderedScene::hits(const SceneQuery& query, const QueryOptions& options)
 {
     validate_segments(query);
+    if (info().triangles < spatial_order_min_primitives) {
+        return ordered_hits(query, options);
+    }
     const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
     return q.records<&SegTriHit::seg>(ordered_hits({q.elements, query.rays}, options));
 }
@@ -81,6 +84,9 @@ std::vector<SegTriHit> SpatiallyOrderedScene::hits(const SceneQuery& query, cons
 std::vector<SegTriHit> SpatiallyOrderedScene::closest(const SceneQuery& query, const QueryOptions& options)
 {
     validate_segments(query);
+    if (info().triangles < spatial_order_min_primitives) {
+        return ordered_closest(query, options);
+    }
     const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
     return q.records<&SegTriHit::seg>(ordered_closest({q.elements, query.rays}, options));
 }
@@ -88,6 +94,9 @@ std::vector<SegTriHit> SpatiallyOrderedScene::closest(const SceneQuery& query, c
 std::vector<uint32_t> SpatiallyOrderedScene::any(const SceneQuery& query, const QueryOptions& options)
 {
     validate_segments(query);
+    if (info().triangles < spatial_order_min_primitives) {
+        return ordered_any(query, options);
+    }
     const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
     return q.per_element(ordered_any({q.elements, query.rays}, options));
 }
@@ -95,6 +104,9 @@ std::vector<uint32_t> SpatiallyOrderedScene::any(const SceneQuery& query, const 
 std::vector<uint32_t> SpatiallyOrderedScene::count(const SceneQuery& query, const QueryOptions& options)
 {
     validate_segments(query);
+    if (info().triangles < spatial_order_min_primitives) {
+        return ordered_count(query, options);
+    }
     const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
     return q.per_element(ordered_count({q.elements, query.rays}, options));
 }

@@ -39,7 +39,8 @@ inline bool use_bvh(std::string_view backend, const SegTriQuery& query, const Qu
 
 // The scenes' public queries: each validates the caller's segments, runs
 // the backend's query on them in spatial order (spatial_order.hpp), and
-// answers in the caller's order. A backend implements the ordered_*
+// answers in the caller's order (scenes of spatial_order_min_primitives
+// triangles or more; smaller ones keep the caller's order). A backend implements the ordered_*
 // queries over `ordered`, the segments in that order: their per-segment
 // results and records' seg fields are positions in it, which these map back.
 class SpatiallyOrderedScene : public SegTriScene {

@@ -91,6 +91,7 @@ public:
     std::string_view backend() const override { return "gpu"; }
     const SceneInfo& info() const override { return info_; }
 
+protected:
     std::vector<SegTriHit> ordered_closest(const SceneQuery& q, const QueryOptions& options) override
     {
         std::vector<SegTriHit> out;
@@ -155,6 +156,7 @@ public:
         return out;
     }
 
+public:
     // The device buffers are host-visible and mapped, and no query runs
     // while the query mutex is held: refit writes them in place.
     void refit(std::span<const Triangle3D> triangles) override

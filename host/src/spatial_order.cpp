@@ -3,13 +3,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 
 namespace vkisect::detail {
 namespace {
 
 // Spreads the 10 low bits of v to every third bit (bit k to bit 3 k).
-uint32_t spread_bits(uint32_t v)
+uint32_t spread_by_3(uint32_t v)
 {
     v = (v * 0x00010001u) & 0xFF0000FFu;
     v = (v * 0x00000101u) & 0x0F00F00Fu;
@@ -18,10 +19,21 @@ uint32_t spread_bits(uint32_t v)
     return v;
 }
 
-// x in [0, 1023] (NaN and below 0: 0).
-uint32_t quantized(double x)
+// Spreads the 15 low bits of v to every other bit (bit k to bit 2 k).
+uint32_t spread_by_2(uint32_t v)
 {
-    return x > 0.0 ? static_cast<uint32_t>(std::min(x, 1023.0)) : 0u;
+    v &= 0x7fffu;
+    v = (v | (v << 8)) & 0x00ff00ffu;
+    v = (v | (v << 4)) & 0x0f0f0f0fu;
+    v = (v | (v << 2)) & 0x33333333u;
+    v = (v | (v << 1)) & 0x55555555u;
+    return v;
+}
+
+// x in [0, top] (NaN and below 0: 0).
+uint32_t quantized(double x, double top)
+{
+    return x > 0.0 ? static_cast<uint32_t>(std::min(x, top)) : 0u;
 }
 
 } // namespace
@@ -36,21 +48,39 @@ std::vector<uint32_t> morton_order(std::span<const glm::vec3> points)
         lo = glm::min(lo, glm::dvec3(p)); // glm's min keeps lo where p is NaN
         hi = glm::max(hi, glm::dvec3(p));
     }
-    glm::dvec3 scale(0.0);
+    // The axes along which the points differ share the code's 30 bits: 10
+    // each in 3D, 15 each in a plane (a 2D set's z = 0), 30 on a line.
+    int axes[3];
+    int active = 0;
     for (int axis = 0; axis < 3; ++axis) {
         const double extent = hi[axis] - lo[axis];
         if (extent > 0.0 && extent < std::numeric_limits<double>::infinity()) {
-            scale[axis] = 1024.0 / extent; // an axis of one value (a 2D set's z) adds zero bits
+            axes[active++] = axis;
         }
     }
+    const int bits = active == 0 ? 0 : 30 / active;
+    const double cells = std::ldexp(1.0, bits);
+    glm::dvec3 scale(0.0);
+    for (int k = 0; k < active; ++k) {
+        scale[axes[k]] = cells / (hi[axes[k]] - lo[axes[k]]);
+    }
+    auto code_of = [&](const glm::vec3& p) -> uint32_t {
+        const glm::dvec3 q = (glm::dvec3(p) - lo) * scale;
+        uint32_t c[3] = {0, 0, 0};
+        for (int k = 0; k < active; ++k) {
+            c[k] = quantized(q[axes[k]], cells - 1.0);
+        }
+        switch (active) {
+        case 3: return spread_by_3(c[0]) << 2 | spread_by_3(c[1]) << 1 | spread_by_3(c[2]);
+        case 2: return spread_by_2(c[0]) << 1 | spread_by_2(c[1]);
+        default: return c[0];
+        }
+    };
     // (code << 32 | index), sorted by the code's three 10-bit digits, least
     // significant first: each pass is stable, so equal codes keep index order.
     std::vector<uint64_t> keys = huge_vector<uint64_t>(n), sorted = huge_vector<uint64_t>(n);
     for (size_t i = 0; i < n; ++i) {
-        const glm::dvec3 q = (glm::dvec3(points[i]) - lo) * scale;
-        const uint32_t code =
-            spread_bits(quantized(q.x)) << 2 | spread_bits(quantized(q.y)) << 1 | spread_bits(quantized(q.z));
-        keys[i] = uint64_t(code) << 32 | i;
+        keys[i] = uint64_t(code_of(points[i])) << 32 | i;
     }
     constexpr int digit_bits = 10;
     constexpr size_t buckets = size_t(1) << digit_bits;

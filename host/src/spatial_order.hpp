@@ -2,9 +2,10 @@
 // elements then walk the same parts of the tree, which keeps the CPU's
 // caches warm (the C++ traversal waits on node loads) and the lanes of a
 // SIMD group (lavapipe's 8 per vector, a GPU's subgroup) on the same nodes.
-// On the 1M-segment sphere workload this made the closest query 1.5 times
-// faster on both backends (BENCHMARKS.md, "3D scenes"). The 2D groups
-// (seg2d_groups.hpp) take their elements in this order too.
+// On the 1M-segment sphere workload this made the queries 1.2 to 1.5
+// times faster on both backends (closest 1.2 to 1.4; BENCHMARKS.md, "3D
+// scenes"). The 2D groups (seg2d_groups.hpp) take their elements in this
+// order too.
 #pragma once
 
 #include "huge_pages.hpp"
@@ -20,11 +21,19 @@
 
 namespace vkisect::detail {
 
+// Queries through a tree of fewer primitives keep their order: the tree
+// stays in cache, and sorting costs more than it gains. 1M sphere-workload
+// segments, closest on the CPU scene (BENCHMARKS.md): ordered 0.27 -> 0.31 s
+// at 80 triangles, 0.39 -> 0.48 s at 9,800, 0.42 -> 0.42 s at 39,600 (the
+// GPU scene 0.63 -> 0.59 s there), 0.51 -> 0.47 s at 159,600.
+constexpr uint64_t spatial_order_min_primitives = 32768;
+
 // The indices 0 .. n - 1 of `points` in the order of their Morton codes
-// (10 bits per axis, interleaved, over the points' bounds; Morton 1966),
-// ties in index order (a stable radix sort). Points in a plane z = 0 (2D
-// elements) get the 2D order. NaN coordinates sort as the bounds' low
-// corner. O(n) time, 16 bytes per point of scratch.
+// (Morton 1966: 30 bits over the points' bounds, interleaved over the axes
+// along which they differ, x's bit above y's above z's: 10 bits per axis
+// in 3D, 15 for points in a plane z = 0, a 2D set's), ties in index order
+// (a stable radix sort). NaN coordinates sort as the bounds' low corner.
+// O(n) time, 16 bytes per point of scratch.
 std::vector<uint32_t> morton_order(std::span<const glm::vec3> points);
 
 // The elements' indices in the Morton order of a point of each: a
@@ -37,8 +46,10 @@ std::vector<uint32_t> spatial_order(std::span<const Segment2D> elements, bool ra
 // A query's elements in spatial order, and the way back to the caller's
 // order: a query runs on `elements`, whose element k is the caller's
 // order[k], and its results, per element or records naming elements by
-// position, are mapped back here. Scratch: the copy and 4 bytes per
-// element, 16 more while the order is sorted.
+// position, are mapped back here. Scratch while the query runs: the copy
+// and 4 bytes per element (28 in all for a 3D segment, 20 in 2D); 28 more
+// while the order is sorted; while records are put back in order, 8 per
+// element and a second copy of the records.
 template <class Element>
 struct SpatiallyOrdered {
     std::vector<uint32_t> order; // position k -> the caller's index

@@ -196,8 +196,8 @@ public:
     // Per-segment results of the scene, as its host API's, into `out`
     // (closest: SegTriHit per segment, kind disjoint for no hit; any, count:
     // uint32 per segment); see scene_unfinished. Segments are traversed in
-    // the buffer's order (the host API sorts them spatially first, 1.3 to
-    // 1.45 times faster on random input: an engine whose segments are in
+    // the buffer's order (the host API sorts them spatially first, 1.2 to
+    // 1.5 times faster on random input: an engine whose segments are in
     // no spatial order gains from sorting them, BENCHMARKS.md).
     void scene_closest(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan closest);
     void scene_any(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan any);

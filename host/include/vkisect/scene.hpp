@@ -28,7 +28,9 @@ class Context;
 // two nodes per triangle (measured: 1.12 per triangle on the 998,000-triangle
 // sphere, 76 bytes per triangle in all; BENCHMARKS.md). A GPU scene keeps
 // them in device buffers (host-visible), a CPU scene in host memory; the
-// build needs about 44 bytes per triangle more, on the host, while it runs.
+// build needs about 60 bytes per triangle more, on the host, while it runs
+// (a 40-byte record each, and the nodes of the part of the tree built on
+// a second thread until they are appended).
 struct SceneInfo {
     uint64_t triangles = 0;
     uint64_t nodes = 0;
@@ -67,11 +69,14 @@ public:
     virtual const SceneInfo& info() const = 0;
     // As SegTriBackend::hits, closest, any and count for the scene's
     // triangles. QueryOptions::accel is ignored (the scene is the BVH).
-    // A query traverses its segments in spatial order (the Morton order of
-    // their midpoints: neighbours walk the same nodes, 1.3 to 1.5 times
-    // faster on the sphere workload, BENCHMARKS.md) and answers in the
-    // caller's order; its scratch is about 32 bytes per segment, 16 more
-    // while it sorts. Progress counts segments in the order traversed.
+    // On a scene of 32,768 triangles or more, a query traverses its
+    // segments in spatial order (the Morton order of their midpoints, of
+    // rays' origins: neighbours walk the same nodes, 1.2 to 1.5 times faster
+    // on the sphere workload, BENCHMARKS.md) and answers in the caller's
+    // order. Its scratch while it runs: 28 bytes per segment
+    // (a copy and an index), 28 more while it sorts, and for hits and
+    // closest 8 per segment and a second copy of the records while they are
+    // put back in order. Progress counts segments in the order traversed.
     virtual std::vector<SegTriHit> hits(const SceneQuery& query, const QueryOptions& options = {}) = 0;
     virtual std::vector<SegTriHit> closest(const SceneQuery& query, const QueryOptions& options = {}) = 0;
     virtual std::vector<uint32_t> any(const SceneQuery& query, const QueryOptions& options = {}) = 0;
