@@ -5,6 +5,7 @@
 #include <vkisect/error.hpp>
 
 #include <string>
+#include <type_traits>
 
 namespace vkisect {
 
@@ -71,44 +72,47 @@ SceneInfo scene_info(const BvhData& bvh, double build_seconds)
     return info;
 }
 
-std::vector<SegTriHit> SpatiallyOrderedScene::hits(const SceneQuery& query, const QueryOptions& options)
+namespace {
+
+// validate, then run(query) on the segments in spatial order (on scenes of
+// spatial_order_min_primitives triangles or more) with the answer mapped
+// back to the caller's order: records by their seg, else one per segment.
+template <class Run>
+auto in_spatial_order(const SceneInfo& info, const SceneQuery& query, Run&& run)
 {
     validate_segments(query);
-    if (info().triangles < spatial_order_min_primitives) {
-        return ordered_hits(query, options);
+    if (info.triangles < spatial_order_min_primitives) {
+        return run(query);
     }
-    const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
-    return q.records<&SegTriHit::seg>(ordered_hits({q.elements, query.rays}, options));
+    const SpatiallyOrdered<Segment3D> ordered(query.segments, query.rays);
+    const auto answer = run(SceneQuery{ordered.elements, query.rays});
+    if constexpr (std::is_same_v<std::decay_t<decltype(answer)>, std::vector<SegTriHit>>) {
+        return ordered.records<&SegTriHit::seg>(answer);
+    } else {
+        return ordered.per_element(answer);
+    }
+}
+
+} // namespace
+
+std::vector<SegTriHit> SpatiallyOrderedScene::hits(const SceneQuery& query, const QueryOptions& options)
+{
+    return in_spatial_order(info(), query, [&](const SceneQuery& q) { return ordered_hits(q, options); });
 }
 
 std::vector<SegTriHit> SpatiallyOrderedScene::closest(const SceneQuery& query, const QueryOptions& options)
 {
-    validate_segments(query);
-    if (info().triangles < spatial_order_min_primitives) {
-        return ordered_closest(query, options);
-    }
-    const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
-    return q.records<&SegTriHit::seg>(ordered_closest({q.elements, query.rays}, options));
+    return in_spatial_order(info(), query, [&](const SceneQuery& q) { return ordered_closest(q, options); });
 }
 
 std::vector<uint32_t> SpatiallyOrderedScene::any(const SceneQuery& query, const QueryOptions& options)
 {
-    validate_segments(query);
-    if (info().triangles < spatial_order_min_primitives) {
-        return ordered_any(query, options);
-    }
-    const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
-    return q.per_element(ordered_any({q.elements, query.rays}, options));
+    return in_spatial_order(info(), query, [&](const SceneQuery& q) { return ordered_any(q, options); });
 }
 
 std::vector<uint32_t> SpatiallyOrderedScene::count(const SceneQuery& query, const QueryOptions& options)
 {
-    validate_segments(query);
-    if (info().triangles < spatial_order_min_primitives) {
-        return ordered_count(query, options);
-    }
-    const SpatiallyOrdered<Segment3D> q(query.segments, query.rays);
-    return q.per_element(ordered_count({q.elements, query.rays}, options));
+    return in_spatial_order(info(), query, [&](const SceneQuery& q) { return ordered_count(q, options); });
 }
 
 } // namespace detail
