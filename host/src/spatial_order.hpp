@@ -47,9 +47,9 @@ std::vector<uint32_t> spatial_order(std::span<const Segment2D> elements, bool ra
 // order: a query runs on `elements`, whose element k is the caller's
 // order[k], and its results, per element or records naming elements by
 // position, are mapped back here. Scratch while the query runs: the copy
-// and 4 bytes per element (28 in all for a 3D segment, 20 in 2D); 28 more
-// while the order is sorted; while records are put back in order, 8 per
-// element and a second copy of the records.
+// and 4 bytes per element (28 in all for a 3D segment, 20 in 2D); before
+// the copy, 32 per element while the order is sorted; while records are
+// put back in order, 8 per element and a second copy of the records.
 template <class Element>
 struct SpatiallyOrdered {
     std::vector<uint32_t> order; // position k -> the caller's index

@@ -74,7 +74,7 @@ public:
     // rays' origins: neighbours walk the same nodes, 1.2 to 1.5 times faster
     // on the sphere workload, BENCHMARKS.md) and answers in the caller's
     // order. Its scratch while it runs: 28 bytes per segment
-    // (a copy and an index), 28 more while it sorts, and for hits and
+    // (a copy and an index; 32 while it sorts, before the copy), and for hits and
     // closest 8 per segment and a second copy of the records while they are
     // put back in order. Progress counts segments in the order traversed.
     virtual std::vector<SegTriHit> hits(const SceneQuery& query, const QueryOptions& options = {}) = 0;
