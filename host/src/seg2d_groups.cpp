@@ -29,16 +29,6 @@ constexpr float solo_extent_ratio = 4.0f;
 // Groups or elements handed to a planning thread at a time.
 constexpr size_t plan_chunk = 256;
 
-// The elements in the Morton order of their box centres (spatial_order.hpp), ties by index.
-std::vector<uint32_t> box_centre_order(const std::vector<shared::BvhBox>& boxes)
-{
-    std::vector<glm::vec3> centres(boxes.size());
-    for (size_t i = 0; i < boxes.size(); ++i) {
-        centres[i] = glm::vec3(0.5f * boxes[i].lo.x + 0.5f * boxes[i].hi.x, 0.5f * boxes[i].lo.y + 0.5f * boxes[i].hi.y, 0.0f);
-    }
-    return morton_order(centres);
-}
-
 // Collects the slots a walk visits as runs of consecutive slots, and stops
 // the walk once runs + slots pass `budget` (the list is then too long).
 struct RunCollector {
@@ -148,8 +138,10 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
         std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
         solo_extent = extents[extents.size() / 2] * solo_extent_ratio;
     }
+    // A self query's BVH slot order, else the Morton order of the midpoints
+    // (the boxes' centres).
     const std::vector<uint32_t> order =
-        self ? std::vector<uint32_t>(b.segment_index, b.segment_index + n) : box_centre_order(boxes);
+        self ? std::vector<uint32_t>(b.segment_index, b.segment_index + n) : spatial_order(a, false);
 
     std::vector<uint32_t> grouped, solos;
     for (uint32_t i : order) {

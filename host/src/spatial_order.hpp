@@ -38,8 +38,9 @@ std::vector<uint32_t> morton_order(std::span<const glm::vec3> points);
 
 // The elements' indices in the Morton order of a point of each: a
 // segment's midpoint, a ray's origin (rays from nearby origins share the
-// top of the tree whatever their directions: 1M rays against 100k 2D walls,
-// origins 1.1 times faster than midpoints; BENCHMARKS.md).
+// top of the tree whatever their directions: 200,000 rays against 100k 2D
+// walls, closest, 1.07 times faster by origin than by midpoint on the CPU
+// backend and 1.10 times on the GPU backend; BENCHMARKS.md).
 std::vector<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays);
 std::vector<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays);
 
