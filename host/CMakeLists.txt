@@ -93,6 +93,12 @@ set(SEGTRI_EXACT_DEFINES SEG2D_PRECISION_FLOAT SEGTRI_PRECISION_EXACT)
 vkisect_embed_kernel_family(segtri ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION} ${VKISECT_SEGTRI_A_PER_INVOCATION}
   COUNT FILL FINISH PAIRS CLOSEST ANY)
 
+# The 2D finish that leaves the records it cannot settle without a branch to
+# the host (the broad phase by groups, host/src/seg2d_groups.cpp).
+vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp NAME seg2d_finish_settled_spv
+                     DEFINES SEG2D_MODE_FINISH SEG2D_FINISH_SETTLED)
+vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp NAME seg2d_finish_settled_float_spv
+                     DEFINES SEG2D_MODE_FINISH SEG2D_FINISH_SETTLED SEG2D_PRECISION_FLOAT)
 vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/hit_scan.comp NAME hit_scan_spv)
 # The scene kernels: BVH traversal, one segment per invocation.
 foreach(mode IN ITEMS CLOSEST ANY COUNT FILL)

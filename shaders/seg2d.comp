@@ -4,7 +4,10 @@
 //   SEG2D_MODE_COUNT  counts[i]  = hits of A element i (plus counts[i] with PAIR_FLAG_ACCUMULATE)
 //   SEG2D_MODE_FILL   hits[counts[i] - out_base + k].b = B index of the k-th hit of A element i, in B order
 //   SEG2D_MODE_FINISH the whole record of each hit stored by fill (common/hit_finish.glsl); with
-//                     PAIR_FLAG_OWNER_IN_RECORD each record's A index is read from it, not searched for
+//                     PAIR_FLAG_OWNER_IN_RECORD each record's A index is read from it, not searched for;
+//                     with SEG2D_FINISH_SETTLED only the records one branch-free computation settles
+//                     (seg2d_intersect_settled), the rest left kind SEG2D_KIND_UNSETTLED for the host
+//                     (llvmpipe pays for the exact stage's branch in every record, taken or not)
 //   SEG2D_MODE_PAIRS  kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 //   SEG2D_MODE_CLOSEST closest[i] = the hit of A element i with the smallest t, ties to the smaller
 //                     B index (kind disjoint if none); with PAIR_FLAG_ACCUMULATE the existing record
@@ -273,7 +276,13 @@ void main()
         uint j = hits[index].b - pc.b_first;
         vec4 a = seg_a[i];
         vec4 b = seg_b[j];
+#if defined(SEG2D_FINISH_SETTLED)
+        Seg2DSettled settled = seg2d_intersect_settled(a.xy, a.zw, b.xy, b.zw, a_ray, SEG2D_EXACT);
+        Hit2DRecord h = settled.h;
+        h.kind = settled.settled ? h.kind : SEG2D_KIND_UNSETTLED;
+#else
         Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray, SEG2D_EXACT);
+#endif
         h.a = pc.a_first + i;
         h.b = pc.b_first + j;
         hits[index] = h;

@@ -35,6 +35,8 @@
 #include <seg2d_fill_float_spv.h>
 #include <seg2d_fill_spv.h>
 #include <seg2d_finish_float_spv.h>
+#include <seg2d_finish_settled_float_spv.h>
+#include <seg2d_finish_settled_spv.h>
 #include <seg2d_finish_spv.h>
 #include <seg2d_groups_count_float_spv.h>
 #include <seg2d_groups_count_spv.h>
@@ -163,6 +165,10 @@ const PairKernel seg2d_bvh_count_float_kernel{38, seg2d_bvh_count_float_spv};
 const PairKernel seg2d_bvh_fill_float_kernel{39, seg2d_bvh_fill_float_spv};
 const PairKernel seg2d_groups_count_float_kernel{40, seg2d_groups_count_float_spv};
 const PairKernel seg2d_groups_mask_float_kernel{41, seg2d_groups_mask_float_spv};
+// The 2D finish of the broad phase by groups (SEG2D_FINISH_SETTLED): records
+// it cannot settle without a branch are left for the host.
+const PairKernel seg2d_finish_settled_kernel{52, seg2d_finish_settled_spv, 64, finish_groups};
+const PairKernel seg2d_finish_settled_float_kernel{53, seg2d_finish_settled_float_spv, 64, finish_groups};
 
 // Every 2D kernel of one precision (QueryOptions::precision).
 struct Seg2DKernels {
@@ -176,31 +182,24 @@ struct Seg2DKernels {
     const PairKernel& bvh_fill;
     const PairKernel& groups_count;
     const PairKernel& groups_mask;
+    const PairKernel& finish_settled;
     HitKernels hits;
 };
 
-const Seg2DKernels seg2d_exact_kernels{seg2d_count_kernel,
-                                       seg2d_fill_kernel,
-                                       seg2d_finish_kernel,
-                                       seg2d_pairs_kernel,
-                                       seg2d_closest_kernel,
-                                       seg2d_bvh_closest_kernel,
-                                       seg2d_bvh_count_kernel,
-                                       seg2d_bvh_fill_kernel,
-                                       seg2d_groups_count_kernel,
-                                       seg2d_groups_mask_kernel,
-                                       {seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel}};
-const Seg2DKernels seg2d_float_kernels{seg2d_count_float_kernel,
-                                       seg2d_fill_float_kernel,
-                                       seg2d_finish_float_kernel,
-                                       seg2d_pairs_float_kernel,
-                                       seg2d_closest_float_kernel,
-                                       seg2d_bvh_closest_float_kernel,
-                                       seg2d_bvh_count_float_kernel,
-                                       seg2d_bvh_fill_float_kernel,
-                                       seg2d_groups_count_float_kernel,
-                                       seg2d_groups_mask_float_kernel,
-                                       {seg2d_count_float_kernel, seg2d_fill_float_kernel, seg2d_finish_float_kernel}};
+const Seg2DKernels seg2d_exact_kernels{
+    seg2d_count_kernel,          seg2d_fill_kernel,
+    seg2d_finish_kernel,         seg2d_pairs_kernel,
+    seg2d_closest_kernel,        seg2d_bvh_closest_kernel,
+    seg2d_bvh_count_kernel,      seg2d_bvh_fill_kernel,
+    seg2d_groups_count_kernel,   seg2d_groups_mask_kernel,
+    seg2d_finish_settled_kernel, {seg2d_count_kernel, seg2d_fill_kernel, seg2d_finish_kernel}};
+const Seg2DKernels seg2d_float_kernels{
+    seg2d_count_float_kernel,          seg2d_fill_float_kernel,
+    seg2d_finish_float_kernel,         seg2d_pairs_float_kernel,
+    seg2d_closest_float_kernel,        seg2d_bvh_closest_float_kernel,
+    seg2d_bvh_count_float_kernel,      seg2d_bvh_fill_float_kernel,
+    seg2d_groups_count_float_kernel,   seg2d_groups_mask_float_kernel,
+    seg2d_finish_settled_float_kernel, {seg2d_count_float_kernel, seg2d_fill_float_kernel, seg2d_finish_float_kernel}};
 
 // Exact precision needs shaderFloat64 (enabled on the VkDevice): without it
 // a query is refused with ErrorCode::unsupported_feature. `what` names it.

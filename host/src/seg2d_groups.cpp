@@ -473,6 +473,38 @@ PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b,
     return out;
 }
 
+// Completes the records of out[first, end) that the finish kernel left
+// unsettled (SEG2D_KIND_UNSETTLED: touches, overlaps and the pairs exact
+// precision's filter leaves open) with the same formula on the host.
+void complete_unsettled(std::vector<Hit2D>& out, size_t first, std::span<const Segment2D> a,
+                        std::span<const Segment2D> b, bool exact)
+{
+    for (size_t k = first; k < out.size(); ++k) {
+        if (static_cast<uint32_t>(out[k].kind) == shared::SEG2D_KIND_UNSETTLED) {
+            const Segment2D& p = a[out[k].a];
+            const Segment2D& q = b[out[k].b];
+            shared::Hit2DRecord h = shared::seg2d_intersect(glm::vec2(p.x0, p.y0), glm::vec2(p.x1, p.y1),
+                                                            glm::vec2(q.x0, q.y0), glm::vec2(q.x1, q.y1), false, exact);
+            h.a = out[k].a;
+            h.b = out[k].b;
+            out[k] = to_public(h);
+        }
+    }
+}
+
+// Appends the finish kernel's `n` records to `out`, completed.
+void append_completed(const shared::Hit2DRecord* records, uint64_t n, std::span<const Segment2D> a,
+                      std::span<const Segment2D> b, bool exact, std::vector<Hit2D>& out)
+{
+    const auto* done = reinterpret_cast<const Hit2D*>(records); // the same layout (shared_types.hpp)
+    constexpr uint64_t chunk = 1024;                            // scanned while in cache
+    for (uint64_t begin = 0; begin < n; begin += chunk) {
+        const size_t first = out.size();
+        out.insert(out.end(), done + begin, done + std::min(n, begin + chunk));
+        complete_unsettled(out, first, a, b, exact);
+    }
+}
+
 } // namespace
 
 std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const Seg2DGroupPlan& plan,
@@ -569,10 +601,9 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
             bindings[bind_a_count] = a_total.range(0, sizeof(uint32_t));
             bindings[bind_b_count] = b_total.range(0, sizeof(uint32_t));
             bindings[bind_counter] = unused_counter.range(0, unused_counter.size());
-            submit_dispatch(ctx, arena, seg2d_kernels(options.precision, ctx.float64, "seg2d hits").finish, bindings,
-                            &pc, sizeof pc, finish_groups, options.stats);
-            const auto* done = records.as<Hit2D>(); // the same layout (shared_types.hpp)
-            out.insert(out.end(), done, done + run_hits);
+            submit_dispatch(ctx, arena, seg2d_kernels(options.precision, ctx.float64, "seg2d hits").finish_settled,
+                            bindings, &pc, sizeof pc, finish_groups, options.stats);
+            append_completed(rec, run_hits, query.a, b_elements, options.precision == Precision::exact, out);
         }
         if (options.progress) {
             options.progress(query.pair_count() / n * end, query.pair_count());

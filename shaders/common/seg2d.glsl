@@ -216,6 +216,23 @@ Hit2DRecord seg2d_meeting_record(vec2 p0, vec2 p1, vec2 q0, vec2 q1, vec2 r, flo
     return h;
 }
 
+// Seed cases 3 and 4 in float precision: the record of a pair whose lines
+// meet in one point (d != 0, either sign), or no hit if that point is
+// outside A or B.
+Hit2DRecord seg2d_float_meeting(vec2 p0, vec2 p1, vec2 q0, vec2 q1, vec2 r, float d, float tn, float un, bool a_ray)
+{
+    if (d < 0.0f) {
+        d = -d;
+        tn = -tn;
+        un = -un;
+    }
+    Hit2DRecord h = seg2d_no_hit();
+    if (seg2d_meet_inside(d, tn, un, a_ray)) {
+        h = seg2d_meeting_record(p0, p1, q0, q1, r, d, tn, un, a_ray);
+    }
+    return h;
+}
+
 // seg2d_intersect in float precision.
 Hit2DRecord seg2d_intersect_float(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray)
 {
@@ -230,15 +247,7 @@ Hit2DRecord seg2d_intersect_float(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray
     precise float un = seg2d_cross(qp, r); // u = un / d
 
     if (d != 0.0f) {
-        // Seed cases 3 and 4: the lines meet in one point.
-        if (d < 0.0f) {
-            d = -d;
-            tn = -tn;
-            un = -un;
-        }
-        if (seg2d_meet_inside(d, tn, un, a_ray)) {
-            h = seg2d_meeting_record(p0, p1, q0, q1, r, d, tn, un, a_ray);
-        }
+        h = seg2d_float_meeting(p0, p1, q0, q1, r, d, tn, un, a_ray);
     } else if (a_point && b_point) {
         if (p0.x == q0.x && p0.y == q0.y) {
             h.kind = SEG2D_KIND_TOUCH;
@@ -334,6 +343,19 @@ Hit2DRecord seg2d_intersect_float(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray
 }
 
 #if defined(SEG2D_HAS_EXACT_STAGE)
+// The record of a pair that seg2d_crossing_certainly_crosses: a cross (no
+// numerator is 0 or d), the float record, its t and u kept strictly inside
+// where the quotient rounds to an end.
+Hit2DRecord seg2d_certain_crossing_record(vec2 p0, vec2 p1, vec2 q0, vec2 q1, vec2 r, Seg2DCrossing c, bool a_ray)
+{
+    Hit2DRecord h = seg2d_meeting_record(p0, p1, q0, q1, r, c.d, c.tn, c.un, a_ray);
+    h.t = a_ray ? max(h.t, 1.17549435e-38f) : clamp(h.t, 1.17549435e-38f, 0.99999994f);
+    h.u = clamp(h.u, 1.17549435e-38f, 0.99999994f);
+    h.t_end = h.t;
+    h.u_end = h.u;
+    return h;
+}
+
 // seg2d_intersect in exact precision: the filter decides a certain crossing
 // and a certain miss; the exact stage the rest. A certain miss is disjoint
 // where d is certainly not 0, and where A or B is a point (off the other's
@@ -347,13 +369,7 @@ Hit2DRecord seg2d_intersect_filtered(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_
     precise vec2 qp = q0 - p0;
     Seg2DCrossing c = seg2d_crossing(r, s, qp);
     if (seg2d_crossing_certainly_crosses(c, a_ray)) {
-        // A cross (no numerator is 0 or d): the float record, its t and u
-        // kept strictly inside where the quotient rounds to an end.
-        h = seg2d_meeting_record(p0, p1, q0, q1, r, c.d, c.tn, c.un, a_ray);
-        h.t = a_ray ? max(h.t, 1.17549435e-38f) : clamp(h.t, 1.17549435e-38f, 0.99999994f);
-        h.u = clamp(h.u, 1.17549435e-38f, 0.99999994f);
-        h.t_end = h.t;
-        h.u_end = h.u;
+        h = seg2d_certain_crossing_record(p0, p1, q0, q1, r, c, a_ray);
     } else if (seg2d_crossing_certainly_misses(c, a_ray)) {
         bool point = seg2d_exact_point(p0) == seg2d_exact_point(p1) || seg2d_exact_point(q0) == seg2d_exact_point(q1);
         if (!(c.d > c.err) && !point && seg2d_exact_sign(seg2d_exact_cross(p0, p1, q0, q1)) == 0) {
@@ -383,6 +399,40 @@ Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray, bool
     h = seg2d_intersect_float(p0, p1, q0, q1, a_ray);
 #endif
     return h;
+}
+
+// seg2d_intersect where one branch-free computation settles the pair, for
+// kernels that leave the other pairs to the host (seg2d.comp's finish with
+// SEG2D_FINISH_SETTLED): in exact precision a pair that certainly crosses,
+// in float precision a pair with d != 0. `settled` says whether `h` is
+// seg2d_intersect's record; the two agree wherever it is set, bit for bit,
+// as they compute it by the same functions.
+struct Seg2DSettled {
+    Hit2DRecord h;
+    bool settled;
+};
+
+Seg2DSettled seg2d_intersect_settled(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray, bool exact)
+{
+    precise vec2 r = p1 - p0;
+    precise vec2 s = q1 - q0;
+    precise vec2 qp = q0 - p0;
+    Seg2DCrossing c = seg2d_crossing(r, s, qp);
+    Seg2DSettled out_;
+#if defined(SEG2D_HAS_EXACT_STAGE)
+    if (exact) {
+        out_.settled = seg2d_crossing_certainly_crosses(c, a_ray);
+        out_.h = seg2d_certain_crossing_record(p0, p1, q0, q1, r, c, a_ray);
+        return out_;
+    }
+#endif
+    // seg2d_intersect_float's d, tn and un, with its sign.
+    precise float d = seg2d_cross(r, s);
+    precise float tn = seg2d_cross(qp, s);
+    precise float un = seg2d_cross(qp, r);
+    out_.settled = d != 0.0f;
+    out_.h = seg2d_float_meeting(p0, p1, q0, q1, r, d, tn, un, a_ray);
+    return out_;
 }
 
 bool seg2d_is_hit(uint kind)
