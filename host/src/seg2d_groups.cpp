@@ -28,6 +28,8 @@ constexpr uint32_t binding_count = 8;
 constexpr float solo_extent_ratio = 4.0f;
 // Groups or elements handed to a planning thread at a time.
 constexpr size_t plan_chunk = 256;
+// The most bytes of records one finish dispatch of a hits query completes.
+constexpr uint64_t finish_staging_bytes = uint64_t(32) << 20;
 
 // Collects the slots a walk visits as runs of consecutive slots, and stops
 // the walk once runs + slots pass `budget` (the list is then too long).
@@ -560,7 +562,11 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
     GpuBuffer records;
     DescriptorArena arena(ctx);
     const TilingLimits limits = device_tiling_limits(ctx, options);
-    const uint64_t capacity = std::max<uint64_t>(1, limits.max_binding_bytes / sizeof(shared::Hit2DRecord));
+    // Records per finish dispatch: one binding's worth, at most
+    // finish_staging_bytes, whose buffer every run reuses (a buffer of the
+    // whole result would be faulted in besides the result itself).
+    const uint64_t capacity = std::max<uint64_t>(
+        1, std::min(limits.max_binding_bytes, finish_staging_bytes) / sizeof(shared::Hit2DRecord));
     std::vector<Hit2D> out;
     out.reserve(first[n]);
     advise_huge_pages(out.data(), out.capacity() * sizeof(Hit2D)); // faulting 4 KiB pages costs more than the copy

@@ -28,7 +28,8 @@
 // run of slots (the 100,000-segment map: 1.2 million runs, 9.4 MB); a hits
 // query adds one bit per candidate pair, on the device and on the host
 // (the map's 78 million: 10 MB), 4 bytes per hit for the B indices, and
-// 44 per record in runs of one storage binding, besides the result.
+// 44 per record in runs of at most 32 MB (one buffer reused), besides the
+// result.
 #pragma once
 
 #include "bvh_traversal.hpp"
