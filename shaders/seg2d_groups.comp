@@ -23,7 +23,12 @@
 //                            step). The host turns the bits into B indices
 //                            in B order, and seg2d.comp's finish kernel
 //                            completes each record.
-// With PAIR_FLAG_SELF, B is A itself and the pairs are a < b (each once, at a).
+// With PAIR_FLAG_SELF, B is A itself and the pairs are a < b (each once, at a);
+// with PAIR_FLAG_LOWER_SLOT too, each pair is tested once at the element in
+// the lower BVH slot (the host's lists hold only later slots), with the
+// smaller index as A: the operands swapped where the other element's index
+// is the smaller (B's qp is then -qp, exactly), so that the pair is decided
+// by the same operations as all pairs decide (a, b) with a < b.
 //
 // Loops: a lane runs two passes of one iteration per slot of its list (one
 // flat loop each, ListCursor); the host keeps each list within half of
@@ -33,7 +38,8 @@
 // Bindings: 0 A elements by position (x0, y0, x1, y1), 1 B in slot order,
 // 2 count: counts per position; mask: each position's first word in the
 // mask binding, 3 the mask words (mask), 4 each group's first run (groups + 1 entries), 5 the runs
-// (first slot, slots), 6 each slot's B index, 7 each position's A index.
+// (first slot, slots), 6 each slot's B index, 7 each position's A index (its
+// slot with PAIR_FLAG_LOWER_SLOT).
 #extension GL_GOOGLE_include_directive : require
 
 #include "common/seg2d.glsl"
@@ -121,8 +127,10 @@ void main()
     uint p = pc.position_first + local;
     uint group = p < pc.solo_first ? p / pc.group_size
                                    : (pc.solo_first + pc.group_size - 1u) / pc.group_size + (p - pc.solo_first);
-    uint a_index = position_index[p];
     bool self = (pc.flags & PAIR_FLAG_SELF) != 0u;
+    bool lower_slot = (pc.flags & PAIR_FLAG_LOWER_SLOT) != 0u;
+    uint a_slot = position_index[p]; // with PAIR_FLAG_LOWER_SLOT
+    uint a_index = lower_slot ? segment_index[a_slot] : position_index[p];
 #if defined(SEG2D_GROUPS_MODE_COUNT)
     uint n = 0u;
 #else
@@ -146,10 +154,11 @@ void main()
         list_next(c1, run_end);
         vec4 b = seg_b[slot];
         uint b_index = segment_index[slot];
-        bool wanted = !self || b_index > a_index;
+        bool wanted = !self || (lower_slot ? slot > a_slot : b_index > a_index);
+        bool swap = lower_slot && b_index < a_index;
         precise vec2 s = b.zw - b.xy;
         precise vec2 qp = b.xy - a.xy;
-        Seg2DCrossing c = seg2d_crossing(r, s, qp);
+        Seg2DCrossing c = seg2d_crossing(swap ? s : r, swap ? r : s, swap ? -qp : qp);
         RECORD_PAIR(wanted && seg2d_crossing_meets(c, false, SEG2D_EXACT));
         undecided_seen = undecided_seen || (wanted && seg2d_crossing_undecided(c, false, SEG2D_EXACT));
     }
@@ -172,13 +181,18 @@ void main()
         list_next(c2, run_end);
         vec4 b = seg_b[slot];
         uint b_index = segment_index[slot];
-        bool wanted = !self || b_index > a_index;
+        bool wanted = !self || (lower_slot ? slot > a_slot : b_index > a_index);
+        bool swap = lower_slot && b_index < a_index;
         precise vec2 s = b.zw - b.xy;
         precise float ss = seg2d_dot(s, s);
         precise vec2 qp = b.xy - a.xy;
-        Seg2DCrossing c = seg2d_crossing(r, s, qp);
-        bool undecided_hit = wanted && seg2d_crossing_undecided(c, false, SEG2D_EXACT) &&
-                             seg2d_undecided_meets(a.xy, a.zw, r, rr, b.xy, b.zw, s, ss, qp, false, SEG2D_EXACT);
+        vec4 first = swap ? b : a;
+        vec4 second = swap ? a : b;
+        Seg2DCrossing c = seg2d_crossing(swap ? s : r, swap ? r : s, swap ? -qp : qp);
+        bool undecided_hit =
+            wanted && seg2d_crossing_undecided(c, false, SEG2D_EXACT) &&
+            seg2d_undecided_meets(first.xy, first.zw, swap ? s : r, swap ? ss : rr, second.xy, second.zw, swap ? r : s,
+                                  swap ? rr : ss, swap ? -qp : qp, false, SEG2D_EXACT);
 #if defined(SEG2D_GROUPS_MODE_COUNT)
         RECORD_PAIR(undecided_hit);
 #else

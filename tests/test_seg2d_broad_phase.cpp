@@ -113,7 +113,9 @@ TEST(Seg2DBroadPhaseCpu, EqualsAllPairsOnEverySet)
 // The plan of the GPU's groups (seg2d_groups.hpp): every A element at one
 // position, and every pair all pairs call a hit among the candidates of its
 // position's list (conservative lists), for groups, elements of their own
-// and under a budget that sends elements to the host.
+// and under a budget that sends elements to the host; in a self query's
+// hits plan (lower_slot_pairs) among those of the element in the lower
+// slot, whose list holds no slot before its group's first member.
 TEST(Seg2DBroadPhaseCpu, GroupListsHoldEveryHit)
 {
     auto cpu = make_cpu_seg2d();
@@ -133,34 +135,51 @@ TEST(Seg2DBroadPhaseCpu, GroupListsHoldEveryHit)
         for (const Hit2D& h : cpu->hits(q, accel(Accel::all_pairs))) {
             expected[{h.a, h.b}] = true;
         }
-        for (uint64_t budget : {uint64_t(1) << 20, uint64_t(40)}) {
-            const detail::Seg2DGroupPlan plan =
-                detail::plan_seg2d_groups(detail::view_of(bvh), set.a, q.self, 8, budget, 2);
-            ASSERT_EQ(plan.position_index.size(), set.a.size());
-            EXPECT_EQ(std::set<uint32_t>(plan.position_index.begin(), plan.position_index.end()).size(), set.a.size());
-            ASSERT_LE(plan.solo_first, plan.device_end);
-            const uint32_t groups = (plan.solo_first + 7) / 8;
-            ASSERT_EQ(plan.group_first_run.size(), groups + (plan.device_end - plan.solo_first) + 1);
-            for (uint32_t p = 0; p < plan.device_end; ++p) {
-                const uint32_t a = plan.position_index[p];
-                EXPECT_EQ(std::memcmp(&plan.segments[p], &set.a[a], sizeof(Segment2D)), 0);
-                const uint32_t g = p < plan.solo_first ? p / 8 : groups + (p - plan.solo_first);
-                std::set<uint32_t> slots;
-                uint64_t iterations = 0;
-                for (uint32_t r = plan.group_first_run[g]; r < plan.group_first_run[g + 1]; ++r) {
-                    for (uint32_t k = 0; k < plan.runs[r].count; ++k) {
-                        slots.insert(plan.runs[r].first + k);
+        for (uint64_t budget : {uint64_t(1) << 20, uint64_t(40)})
+            for (bool lower_slot : {false, true}) {
+                SCOPED_TRACE(lower_slot ? "lower slot pairs" : "pairs at a");
+                const detail::Seg2DGroupPlan plan =
+                    detail::plan_seg2d_groups(detail::view_of(bvh), set.a, q.self, 8, budget, 2, lower_slot);
+                EXPECT_EQ(plan.lower_slot_pairs, lower_slot && q.self);
+                ASSERT_EQ(plan.position_index.size(), set.a.size());
+                EXPECT_EQ(std::set<uint32_t>(plan.position_index.begin(), plan.position_index.end()).size(),
+                          set.a.size());
+                ASSERT_LE(plan.solo_first, plan.device_end);
+                const uint32_t groups = (plan.solo_first + 7) / 8;
+                ASSERT_EQ(plan.group_first_run.size(), groups + (plan.device_end - plan.solo_first) + 1);
+                for (uint32_t p = 0; p < plan.device_end; ++p) {
+                    const uint32_t a = plan.position_index[p];
+                    EXPECT_EQ(std::memcmp(&plan.segments[p], &set.a[a], sizeof(Segment2D)), 0);
+                    const uint32_t g = p < plan.solo_first ? p / 8 : groups + (p - plan.solo_first);
+                    std::set<uint32_t> slots;
+                    uint64_t iterations = 0;
+                    for (uint32_t r = plan.group_first_run[g]; r < plan.group_first_run[g + 1]; ++r) {
+                        for (uint32_t k = 0; k < plan.runs[r].count; ++k) {
+                            slots.insert(plan.runs[r].first + k);
+                        }
+                        iterations += 1 + plan.runs[r].count;
                     }
-                    iterations += 1 + plan.runs[r].count;
-                }
-                EXPECT_LE(iterations, budget);
-                for (uint32_t b = 0; b < b_elements.size(); ++b) {
-                    if (expected.count({a, b}) != 0) {
-                        EXPECT_EQ(slots.count(slot_of[b]), 1u) << "position " << p << ": A " << a << " misses B " << b;
+                    EXPECT_LE(iterations, budget);
+                    if (!plan.lower_slot_pairs) {
+                        for (uint32_t b = 0; b < b_elements.size(); ++b) {
+                            if (expected.count({a, b}) != 0) {
+                                EXPECT_EQ(slots.count(slot_of[b]), 1u)
+                                    << "position " << p << ": A " << a << " misses B " << b;
+                            }
+                        }
+                        continue;
+                    }
+                    const uint32_t list_first = p < plan.solo_first ? slot_of[plan.position_index[g * 8]] : slot_of[a];
+                    EXPECT_TRUE(slots.empty() || *slots.begin() > list_first)
+                        << "position " << p << ": an earlier slot";
+                    for (uint32_t b = 0; b < b_elements.size(); ++b) {
+                        if (expected.count({std::min(a, b), std::max(a, b)}) != 0 && slot_of[b] > slot_of[a]) {
+                            EXPECT_EQ(slots.count(slot_of[b]), 1u)
+                                << "position " << p << ": " << a << " misses " << b << " in a later slot";
+                        }
                     }
                 }
             }
-        }
     }
 }
 TEST(Seg2DBroadPhaseCpu, ClosestIsTheMinimumOfHits)
@@ -257,15 +276,17 @@ TEST_F(Seg2DBroadPhaseGpu, GroupsEqualAllPairsInRunsAndOnTheHost)
     budget.max_traversal_steps = 60;
     for (const QueryOptions& o : {QueryOptions{}, runs, budget}) {
         const uint64_t loop_budget = o.max_traversal_steps != 0 ? o.max_traversal_steps : 24576;
-        const detail::Seg2DGroupPlan plan =
-            detail::plan_seg2d_groups(detail::view_of(bvh), set.a, true, 8, loop_budget, 2);
-        EXPECT_LT(plan.solo_first, plan.device_end) << "no element of its own";
-        if (o.max_traversal_steps != 0) {
-            EXPECT_LT(plan.device_end, plan.position_index.size()) << "no element decided on the host";
+        for (bool lower_slot : {false, true}) { // the count's plan and the hits'
+            const detail::Seg2DGroupPlan plan =
+                detail::plan_seg2d_groups(detail::view_of(bvh), set.a, true, 8, loop_budget, 2, lower_slot);
+            EXPECT_LT(plan.solo_first, plan.device_end) << "no element of its own";
+            if (o.max_traversal_steps != 0) {
+                EXPECT_LT(plan.device_end, plan.position_index.size()) << "no element decided on the host";
+            }
         }
         // The plan the backend makes on this device (its subgroup size) fits:
         // the groups, not the traversal, answer below.
-        ASSERT_TRUE(detail::plan_seg2d_groups_for(context().impl(), detail::view_of(bvh), q, o).has_value())
+        ASSERT_TRUE(detail::plan_seg2d_groups_for(context().impl(), detail::view_of(bvh), q, o, true).has_value())
             << "the groups would not run";
         expect_identical<Hit2D>(gpu->hits(q, accel(Accel::bvh, o)), want, "hits");
         expect_identical<uint32_t>(gpu->count(q, accel(Accel::bvh, o)), want_counts, "count");
@@ -274,7 +295,7 @@ TEST_F(Seg2DBroadPhaseGpu, GroupsEqualAllPairsInRunsAndOnTheHost)
 
     QueryOptions too_small;
     too_small.max_binding_bytes = 4096; // A does not fit: the traversal answers
-    EXPECT_FALSE(detail::plan_seg2d_groups_for(context().impl(), detail::view_of(bvh), q, too_small).has_value());
+    EXPECT_FALSE(detail::plan_seg2d_groups_for(context().impl(), detail::view_of(bvh), q, too_small, true).has_value());
     expect_identical<Hit2D>(gpu->hits(q, accel(Accel::bvh, too_small)), want, "hits");
 }
 TEST_F(Seg2DBroadPhaseGpu, ClosestAllPairsTiledEqualsTheMinimumOfHits)

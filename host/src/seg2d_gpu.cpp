@@ -70,14 +70,15 @@ struct GroupedBroadPhase {
 };
 
 std::optional<GroupedBroadPhase> grouped_broad_phase(Context::Impl& ctx, const Seg2DQuery& query,
-                                                     detail::BroadPhaseBuild& built, const QueryOptions& options)
+                                                     detail::BroadPhaseBuild& built, const QueryOptions& options,
+                                                     bool for_hits)
 {
     if (query.a_rays) {
         return std::nullopt;
     }
     const auto start = std::chrono::steady_clock::now();
     std::optional<detail::Seg2DGroupPlan> plan =
-        detail::plan_seg2d_groups_for(ctx, detail::view_of(built.bvh), query, options);
+        detail::plan_seg2d_groups_for(ctx, detail::view_of(built.bvh), query, options, for_hits);
     if (!plan) {
         return std::nullopt;
     }
@@ -98,7 +99,7 @@ public:
         std::vector<Hit2D> out;
         if (detail::use_broad_phase(name(), query, options)) {
             detail::BroadPhaseBuild built = detail::build_broad_phase(query, 0);
-            if (std::optional<GroupedBroadPhase> g = grouped_broad_phase(gpu_ctx_, query, built, options)) {
+            if (std::optional<GroupedBroadPhase> g = grouped_broad_phase(gpu_ctx_, query, built, options, true)) {
                 out = detail::seg2d_groups_hits(gpu_ctx_, g->bvh, g->plan, query, options);
                 detail::report_build(options, g->build_seconds);
                 return out;
@@ -140,7 +141,7 @@ public:
         std::vector<uint32_t> counts(query.a.size(), 0);
         if (detail::use_broad_phase(name(), query, options)) {
             detail::BroadPhaseBuild built = detail::build_broad_phase(query, 0);
-            if (std::optional<GroupedBroadPhase> g = grouped_broad_phase(gpu_ctx_, query, built, options)) {
+            if (std::optional<GroupedBroadPhase> g = grouped_broad_phase(gpu_ctx_, query, built, options, false)) {
                 counts = detail::seg2d_groups_count(gpu_ctx_, g->bvh, g->plan, query, options);
                 detail::report_build(options, g->build_seconds);
                 return counts;

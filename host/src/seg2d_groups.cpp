@@ -36,12 +36,16 @@ constexpr uint64_t finish_staging_bytes = uint64_t(32) << 20;
 struct RunCollector {
     std::vector<SlotRun>& runs;
     uint64_t budget;
+    uint32_t min_slot; // slots below it are left out
     uint64_t slots = 0;
     size_t first_run;
     bool over = false;
 
     bool visit(shared::uint slot)
     {
+        if (slot < min_slot) {
+            return false;
+        }
         if (runs.size() > first_run && runs.back().first + runs.back().count == slot) {
             ++runs.back().count;
         } else {
@@ -54,14 +58,14 @@ struct RunCollector {
     float end() const { return shared::BVH_FAR; }
 };
 
-// The candidate list of one list: every slot of every leaf overlapping the
-// box (a group), or every slot the segment's slab traversal visits (an
-// element of its own). Appends to `runs`; returns the slots, or nothing if
-// the list passes the budget (then `runs` is as it was).
+// The candidate list of one list: every slot from `min_slot` on of every
+// leaf overlapping the box (a group), or that the segment's slab traversal
+// visits (an element of its own). Appends to `runs`; returns the slots, or
+// nothing if the list passes the budget (then `runs` is as it was).
 std::optional<uint64_t> collect_runs(const Bvh2DView& b, const shared::BvhBox* box, const Segment2D* solo,
-                                     uint64_t budget, std::vector<SlotRun>& runs)
+                                     uint32_t min_slot, uint64_t budget, std::vector<SlotRun>& runs)
 {
-    RunCollector c{runs, budget, 0, runs.size()};
+    RunCollector c{runs, budget, min_slot, 0, runs.size()};
     bvh_cpu::Walk<RunCollector> walk{b.nodes, c};
     if (box != nullptr) {
         walk.bvh_overlap_traverse(box->lo, box->hi, b.node_count, std::numeric_limits<uint32_t>::max());
@@ -119,12 +123,53 @@ void plan_lists(size_t count, unsigned threads, ListFn&& list, std::vector<Plann
     }
 }
 
+// Each B index's slot: the inverse of a BVH's segment_index.
+std::vector<uint32_t> slots_of(std::span<const uint32_t> segment_index)
+{
+    std::vector<uint32_t> slot_of(segment_index.size());
+    for (uint32_t slot = 0; slot < segment_index.size(); ++slot) {
+        slot_of[segment_index[slot]] = slot;
+    }
+    return slot_of;
+}
+
+// fn(t) on threads t = 0 .. threads - 1 (0 on the calling thread).
+template <class Fn> void run_threads(unsigned threads, Fn&& fn)
+{
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) {
+        pool.emplace_back([&fn, t] { fn(t); });
+    }
+    fn(0u);
+    for (std::thread& t : pool) {
+        t.join();
+    }
+}
+
+// fn(k) for k in [0, count), in steps of `step` handed to every core.
+template <class Fn> void parallel_steps(size_t count, size_t step, Fn&& fn)
+{
+    std::atomic<size_t> next{0};
+    run_threads(cpu_threads(0), [&](unsigned) {
+        for (size_t k; (k = next.fetch_add(step)) < count;) {
+            for (size_t i = k; i < std::min(count, k + step); ++i) {
+                fn(i);
+            }
+        }
+    });
+}
+
 } // namespace
 
 Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> a, bool self, uint32_t group_size,
-                                 uint64_t loop_budget, unsigned threads)
+                                 uint64_t loop_budget, unsigned threads, bool lower_slot_pairs)
 {
+    lower_slot_pairs = lower_slot_pairs && self;
     const size_t n = a.size();
+    // A self query's pairs at the lower slot: each list from its first
+    // member's slot on (the members are in slot order); else every slot.
+    const std::vector<uint32_t> slot_of = lower_slot_pairs ? slots_of({b.segment_index, n}) : std::vector<uint32_t>{};
+    auto min_slot = [&](uint32_t i) { return lower_slot_pairs ? slot_of[i] + 1 : 0u; };
     std::vector<shared::BvhBox> boxes(n);
     std::vector<float> extents;
     extents.reserve(n);
@@ -162,12 +207,13 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
                 box.lo = glm::min(box.lo, boxes[grouped[k]].lo);
                 box.hi = glm::max(box.hi, boxes[grouped[k]].hi);
             }
-            return collect_runs(b, &box, nullptr, loop_budget, runs);
+            return collect_runs(b, &box, nullptr, min_slot(grouped[g * group_size]), loop_budget, runs);
         },
         group_lists, group_runs);
 
     Seg2DGroupPlan plan;
     plan.group_size = group_size;
+    plan.lower_slot_pairs = lower_slot_pairs;
     plan.position_index.reserve(n);
     plan.group_first_run.reserve(group_count + solos.size() + 1);
     for (size_t g = 0; g < group_count; ++g) {
@@ -191,7 +237,9 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
     std::vector<std::vector<SlotRun>> solo_runs;
     plan_lists(
         solos.size(), threads,
-        [&](size_t k, std::vector<SlotRun>& runs) { return collect_runs(b, nullptr, &a[solos[k]], loop_budget, runs); },
+        [&](size_t k, std::vector<SlotRun>& runs) {
+            return collect_runs(b, nullptr, &a[solos[k]], min_slot(solos[k]), loop_budget, runs);
+        },
         solo_lists, solo_runs);
     std::vector<uint32_t> on_host;
     for (size_t k = 0; k < solos.size(); ++k) {
@@ -218,7 +266,7 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
 }
 
 std::optional<Seg2DGroupPlan> plan_seg2d_groups_for(const Context::Impl& ctx, const Bvh2DView& b,
-                                                    const Seg2DQuery& query, const QueryOptions& options)
+                                                    const Seg2DQuery& query, const QueryOptions& options, bool for_hits)
 {
     const TilingLimits limits = device_tiling_limits(ctx, options);
     const uint64_t n_a = query.a.size();
@@ -236,7 +284,7 @@ std::optional<Seg2DGroupPlan> plan_seg2d_groups_for(const Context::Impl& ctx, co
         return std::nullopt;
     }
     const uint32_t group_size = std::clamp<uint32_t>(ctx.subgroup_size, 1, workgroup_size);
-    Seg2DGroupPlan plan = plan_seg2d_groups(b, query.a, query.self, group_size, budget);
+    Seg2DGroupPlan plan = plan_seg2d_groups(b, query.a, query.self, group_size, budget, 0, for_hits);
     if (plan.runs.size() * sizeof(SlotRun) > limits.max_binding_bytes ||
         plan.group_first_run.size() * sizeof(uint32_t) > limits.max_binding_bytes) {
         return std::nullopt;
@@ -255,19 +303,31 @@ GpuBuffer upload(Context::Impl& ctx, const void* data, uint64_t bytes)
     return buffer;
 }
 
+// What the kernel's binding 7 holds per device position: its A index, or
+// with lower_slot_pairs its slot.
+std::vector<uint32_t> position_keys(const Bvh2D& b, const Seg2DGroupPlan& plan)
+{
+    std::vector<uint32_t> keys(plan.position_index.begin(), plan.position_index.begin() + plan.device_end);
+    if (plan.lower_slot_pairs) {
+        const std::vector<uint32_t> slot_of = slots_of(b.segment_index);
+        for (uint32_t& k : keys) {
+            k = slot_of[k];
+        }
+    }
+    return keys;
+}
+
 // The plan's buffers on the device and its dispatches.
 class DeviceGroups {
 public:
     DeviceGroups(Context::Impl& ctx, const Bvh2D& b, const Seg2DGroupPlan& plan)
-        : ctx_(ctx),
-          arena_(ctx),
-          plan_(plan),
+        : ctx_(ctx), arena_(ctx), plan_(plan),
           a_(upload(ctx, plan.segments.data(), uint64_t(plan.device_end) * sizeof(Segment2D))),
           b_(upload(ctx, b.segments.data(), b.segments.size() * sizeof(Segment2D))),
           group_first_run_(upload(ctx, plan.group_first_run.data(), plan.group_first_run.size() * sizeof(uint32_t))),
           runs_(upload(ctx, plan.runs.data(), plan.runs.size() * sizeof(SlotRun))),
           slot_index_(upload(ctx, b.segment_index.data(), b.segment_index.size() * sizeof(uint32_t))),
-          position_index_(upload(ctx, plan.position_index.data(), uint64_t(plan.device_end) * sizeof(uint32_t)))
+          position_index_(upload(ctx, position_keys(b, plan).data(), uint64_t(plan.device_end) * sizeof(uint32_t)))
     {}
 
     // Runs `kernel` over device positions [first, last) with `per_position`
@@ -306,9 +366,9 @@ private:
     GpuBuffer a_, b_, group_first_run_, runs_, slot_index_, position_index_;
 };
 
-uint32_t query_flags(const Seg2DQuery& query)
+uint32_t query_flags(const Seg2DQuery& query, const Seg2DGroupPlan& plan)
 {
-    return query.self ? shared::PAIR_FLAG_SELF : 0u;
+    return (query.self ? shared::PAIR_FLAG_SELF : 0u) | (plan.lower_slot_pairs ? shared::PAIR_FLAG_LOWER_SLOT : 0u);
 }
 
 void begin_stats(const Context::Impl& ctx, const QueryOptions& options)
@@ -325,8 +385,8 @@ std::vector<uint32_t> counts_by_a(Context::Impl& ctx, DeviceGroups& device, cons
 {
     GpuBuffer counts(ctx, std::max<uint64_t>(16, uint64_t(plan.device_end) * sizeof(uint32_t)));
     const PairKernel& kernel = seg2d_kernels(options.precision, ctx.float64, "seg2d count").groups_count;
-    device.run(kernel, 0, plan.device_end, counts.range(0, counts.size()), VkDescriptorBufferInfo{}, query_flags(query),
-               options);
+    device.run(kernel, 0, plan.device_end, counts.range(0, counts.size()), VkDescriptorBufferInfo{},
+               query_flags(query, plan), options);
     std::vector<uint32_t> by_a(query.a.size(), 0);
     const auto* c = counts.as<uint32_t>();
     for (uint32_t p = 0; p < plan.device_end; ++p) {
@@ -431,7 +491,7 @@ PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b,
     for (uint32_t p = 0; p < positions; ++p) {
         out.first[p + 1] = out.first[p] + counts[p];
     }
-    out.hit_b.resize(out.first[positions]);
+    out.hit_b = huge_vector<uint32_t>(out.first[positions]);
     // Bits to B indices, in list order, then sorted: on every core.
     const auto* word_first_of = mask_first.as<uint32_t>();
     auto decode = [&](size_t chunk_index, uint32_t p) {
@@ -451,26 +511,148 @@ PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b,
                 *to++ = b.segment_index[plan.runs[r].first + (c - run_base)];
             }
         }
-        std::sort(out.hit_b.data() + out.first[p], to);
-    };
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-        constexpr uint32_t step = 1024;
-        for (size_t k; (k = next.fetch_add(step)) < positions;) {
-            for (uint32_t p = static_cast<uint32_t>(k); p < std::min<size_t>(positions, k + step); ++p) {
-                const size_t chunk_index =
-                    std::upper_bound(chunks.begin(), chunks.end(), std::make_pair(p, UINT32_MAX)) - chunks.begin() - 1;
-                decode(chunk_index, p);
-            }
+        if (!plan.lower_slot_pairs) {
+            std::sort(out.hit_b.data() + out.first[p], to);
         }
     };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < cpu_threads(0); ++t) {
-        pool.emplace_back(worker);
+    parallel_steps(positions, 1024, [&](size_t k) {
+        const uint32_t p = static_cast<uint32_t>(k);
+        const size_t chunk_index =
+            std::upper_bound(chunks.begin(), chunks.end(), std::make_pair(p, UINT32_MAX)) - chunks.begin() - 1;
+        decode(chunk_index, p);
+    });
+    return out;
+}
+
+// The partners of A element i, which the host decides (past the device's
+// loop budget), as the device would give them: its B indices in B order, or
+// with lower_slot_pairs the elements in later slots that meet it, decided
+// with the smaller index as A.
+std::vector<uint32_t> host_partners(const Bvh2DView& view, const Seg2DGroupPlan& plan, const Seg2DQuery& query,
+                                    const QueryOptions& options, uint32_t i, uint32_t slot)
+{
+    std::vector<uint32_t> partners;
+    if (!plan.lower_slot_pairs) {
+        std::vector<Hit2D> hits;
+        bvh2d_hits(view, query.a[i], false, pair_filter(query, options, i, false), hits);
+        for (const Hit2D& h : hits) {
+            partners.push_back(h.b);
+        }
+        return partners;
     }
-    worker();
-    for (std::thread& t : pool) {
-        t.join();
+    struct LaterSlots {
+        const Bvh2DView& view;
+        std::span<const Segment2D> a;
+        uint32_t i, slot;
+        bool exact;
+        std::vector<uint32_t>& partners;
+        bool visit(shared::uint s)
+        {
+            const uint32_t j = view.segment_index[s];
+            const Segment2D& p = a[std::min(i, j)];
+            const Segment2D& q = a[std::max(i, j)];
+            if (s > slot && shared::seg2d_meets(glm::vec2(p.x0, p.y0), glm::vec2(p.x1, p.y1), glm::vec2(q.x0, q.y0),
+                                                glm::vec2(q.x1, q.y1), false, exact)) {
+                partners.push_back(j);
+            }
+            return false;
+        }
+        float end() const { return shared::BVH_FAR; }
+    };
+    LaterSlots visitor{view, query.a, i, slot, options.precision == Precision::exact, partners};
+    bvh_cpu::Walk<LaterSlots> walk{view.nodes, visitor};
+    const Segment2D& s = query.a[i];
+    const shared::BvhBox box = shared::bvh_segment2d_box(glm::vec2(s.x0, s.y0), glm::vec2(s.x1, s.y1));
+    walk.bvh_overlap_traverse(box.lo, box.hi, view.node_count, std::numeric_limits<uint32_t>::max());
+    return partners;
+}
+
+// Every A element's hits as B indices in B order, in lists by key: A i's
+// are hit_b[first[k], first[k + 1]) for k = key_of(i), its index, or with
+// lower_slot_pairs its slot. From each position's partners: the pair of
+// position p's element i and partner j is A i's hit j, or with
+// lower_slot_pairs the smaller index's hit with the larger, kept in the
+// list of that element's slot: a position's partners lie in nearby slots,
+// so that the lists being filled stay few (by index they would be all over
+// the array).
+struct ElementHits {
+    std::vector<uint64_t> first;
+    std::vector<uint32_t> hit_b;
+    std::vector<uint32_t> slot_of; // lower_slot_pairs: each A index's slot
+
+    std::span<const uint32_t> of(size_t i) const
+    {
+        const size_t k = slot_of.empty() ? i : slot_of[i];
+        return {hit_b.data() + first[k], hit_b.data() + first[k + 1]};
+    }
+};
+
+ElementHits element_hits(const Bvh2D& b, const Seg2DGroupPlan& plan, const PositionHits& device_hits,
+                         const Seg2DQuery& query, const QueryOptions& options)
+{
+    const size_t n = query.a.size();
+    const Bvh2DView view = view_of(b);
+    ElementHits out;
+    if (plan.lower_slot_pairs) {
+        out.slot_of = slots_of(b.segment_index);
+    }
+    std::vector<std::vector<uint32_t>> on_host(plan.position_index.size() - plan.device_end);
+    for (size_t p = plan.device_end; p < plan.position_index.size(); ++p) {
+        const uint32_t i = plan.position_index[p];
+        on_host[p - plan.device_end] =
+            host_partners(view, plan, query, options, i, out.slot_of.empty() ? 0 : out.slot_of[i]);
+    }
+    auto partners_of = [&](size_t p) -> std::span<const uint32_t> {
+        if (p >= plan.device_end) {
+            return on_host[p - plan.device_end];
+        }
+        return {device_hits.hit_b.data() + device_hits.first[p], device_hits.hit_b.data() + device_hits.first[p + 1]};
+    };
+    // The list that holds the pair of i and its partner j, and the B index it holds.
+    auto list_of_pair = [&](uint32_t i, uint32_t j) -> uint32_t {
+        return plan.lower_slot_pairs ? out.slot_of[std::min(i, j)] : i;
+    };
+    auto b_of_pair = [&](uint32_t i, uint32_t j) { return plan.lower_slot_pairs ? std::max(i, j) : j; };
+
+    // Each thread counts and fills the lists from its share of the positions:
+    // thread t's entries of list k follow those of threads before it.
+    const unsigned threads = std::max(1u, std::min<unsigned>(cpu_threads(0), static_cast<unsigned>(n / 4096 + 1)));
+    const size_t positions = plan.position_index.size();
+    auto share = [&](unsigned t) { return std::make_pair(positions * t / threads, positions * (t + 1) / threads); };
+    std::vector<std::vector<uint64_t>> next(threads, std::vector<uint64_t>(n, 0));
+    run_threads(threads, [&](unsigned t) {
+        const auto [begin, end] = share(t);
+        for (size_t p = begin; p < end; ++p) {
+            const uint32_t i = plan.position_index[p];
+            for (uint32_t j : partners_of(p)) {
+                ++next[t][list_of_pair(i, j)];
+            }
+        }
+    });
+    out.first.assign(n + 1, 0);
+    for (size_t k = 0; k < n; ++k) {
+        uint64_t at = out.first[k];
+        for (unsigned t = 0; t < threads; ++t) {
+            const uint64_t count = next[t][k];
+            next[t][k] = at;
+            at += count;
+        }
+        out.first[k + 1] = at;
+    }
+    out.hit_b = huge_vector<uint32_t>(out.first[n]);
+    run_threads(threads, [&](unsigned t) {
+        const auto [begin, end] = share(t);
+        for (size_t p = begin; p < end; ++p) {
+            const uint32_t i = plan.position_index[p];
+            for (uint32_t j : partners_of(p)) {
+                out.hit_b[next[t][list_of_pair(i, j)]++] = b_of_pair(i, j);
+            }
+        }
+    });
+    if (plan.lower_slot_pairs) { // else each position's partners came in B order
+        parallel_steps(n, 1024, [&](size_t k) {
+            std::sort(out.hit_b.begin() + out.first[k], out.hit_b.begin() + out.first[k + 1]);
+        });
     }
     return out;
 }
@@ -516,33 +698,13 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
     std::lock_guard lock(ctx.query_mutex);
     const size_t messages_before = ctx.message_count();
     DeviceGroups device(ctx, b, plan);
-    const PositionHits device_hits = mask_hits(ctx, device, b, plan, query_flags(query), options);
+    const PositionHits device_hits = mask_hits(ctx, device, b, plan, query_flags(query, plan), options);
 
-    // The hits of the elements the host decides, and every element's range
-    // of the result: A i's hits are out[first[i], first[i + 1]).
+    // Every element's range of the result: A i's hits are out[first[i], first[i + 1]).
     const size_t n = query.a.size();
     const Bvh2DView view = view_of(b);
-    std::vector<std::vector<uint32_t>> host_hit_b(plan.position_index.size() - plan.device_end);
-    std::vector<Hit2D> host_hits;
-    std::vector<uint32_t> position_of(n);
-    for (uint32_t p = 0; p < plan.position_index.size(); ++p) {
-        const uint32_t i = plan.position_index[p];
-        position_of[i] = p;
-        if (p >= plan.device_end) {
-            host_hits.clear();
-            bvh2d_hits(view, query.a[i], false, pair_filter(query, options, i, false), host_hits);
-            for (const Hit2D& h : host_hits) {
-                host_hit_b[p - plan.device_end].push_back(h.b);
-            }
-        }
-    }
-    auto hits_of = [&](size_t i) -> std::span<const uint32_t> {
-        const uint32_t p = position_of[i];
-        if (p >= plan.device_end) {
-            return host_hit_b[p - plan.device_end];
-        }
-        return {device_hits.hit_b.data() + device_hits.first[p], device_hits.hit_b.data() + device_hits.first[p + 1]};
-    };
+    const ElementHits element = element_hits(b, plan, device_hits, query, options);
+    auto hits_of = [&](size_t i) { return element.of(i); };
     std::vector<uint64_t> first(n + 1, 0);
     for (size_t i = 0; i < n; ++i) {
         first[i + 1] = first[i] + hits_of(i).size();

@@ -27,7 +27,8 @@
 // Memory: the plan holds A by position (20 bytes an element) and 8 bytes a
 // run of slots (the 100,000-segment map: 1.2 million runs, 9.4 MB); a hits
 // query adds one bit per candidate pair, on the device and on the host
-// (the map's 78 million: 10 MB), 4 bytes per hit for the B indices, and
+// (the map's 39 million: 5 MB), 8 bytes per hit for the B indices (by
+// position, then by element), and
 // 44 per record in runs of at most 32 MB (one buffer reused), besides the
 // result.
 #pragma once
@@ -60,22 +61,31 @@ struct Seg2DGroupPlan {
     uint32_t solo_first = 0;
     uint32_t device_end = 0;
     uint64_t candidate_pairs = 0; // pairs the device tests: each position times its list's slots
+    // A self query's pairs each tested once, by the element in the lower BVH
+    // slot (lists hold only the slots after their first member's), decided
+    // with the smaller index as A, so that the record is all pairs'; the
+    // host then hands each hit to its smaller index. Hits only: a count
+    // would have to add to the other element's.
+    bool lower_slot_pairs = false;
 };
 
 // The plan of a query of segments (not rays) `a` against the BVH `b` of B
 // (for a self query B is A and `b` its BVH). Groups hold `group_size`
 // positions; a list may take at most `loop_budget` loop iterations (runs +
-// slots) of the kernel.
+// slots) of the kernel. `lower_slot_pairs`: a self query's hits plan
+// (Seg2DGroupPlan::lower_slot_pairs; ignored for other queries).
 Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> a, bool self, uint32_t group_size,
-                                 uint64_t loop_budget, unsigned threads = 0);
+                                 uint64_t loop_budget, unsigned threads = 0, bool lower_slot_pairs = false);
 
 // The plan of `query` on the GPU context: its group size (the device's
 // subgroup size) and loop budget (options.max_traversal_steps if set, else
 // what llvmpipe's loop cap allows, on every device), or nothing if the
 // plan's buffers would not fit the device's bindings (then the caller uses
-// the per-element traversal).
+// the per-element traversal). `for_hits`: the plan of a hits query (a self
+// query's pairs then at the lower slot), else of a count.
 std::optional<Seg2DGroupPlan> plan_seg2d_groups_for(const Context::Impl& ctx, const Bvh2DView& b,
-                                                    const Seg2DQuery& query, const QueryOptions& options);
+                                                    const Seg2DQuery& query, const QueryOptions& options,
+                                                    bool for_hits);
 
 // Seg2DBackend::count and ::hits of `query` (segments, not rays) through
 // `plan` and the BVH of B; the results are the all-pairs ones.

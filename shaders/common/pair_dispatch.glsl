@@ -23,6 +23,9 @@ const uint PAIR_FLAG_OWNER_IN_RECORD = 128u;   // 2D finish: each stored record 
                                                // `a` beside `b` (the 2D broad phase's groups): no search
 const uint PAIR_FLAG_MARK_UNDECIDED = 256u;    // 3D count in exact precision: count decided hits only, and set
                                                // bit 31 of a segment's count if it met a pair left undecided
+const uint PAIR_FLAG_LOWER_SLOT = 512u;        // 2D groups, self query: each pair once, at the element in the
+                                               // lower BVH slot, decided with the smaller index as A; binding 7
+                                               // holds each position's slot (host/src/seg2d_groups.hpp)
 
 // Push constants of every pair kernel (std430, 32 bytes).
 struct PairDispatch {
