@@ -747,14 +747,16 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
             }
             auto* rec = records.as<shared::Hit2DRecord>();
             auto* offset = offsets.as<uint32_t>();
-            for (size_t i = begin; i < end; ++i) {
+            // Each record's A and B for the finish, on every core.
+            parallel_steps(end - begin, 1024, [&](size_t k) {
+                const size_t i = begin + k;
                 offset[i] = static_cast<uint32_t>(first[i] - first[begin]);
                 const std::span<const uint32_t> hit_b = hits_of(i);
-                for (size_t k = 0; k < hit_b.size(); ++k) {
-                    rec[offset[i] + k].a = static_cast<uint32_t>(i);
-                    rec[offset[i] + k].b = hit_b[k];
+                for (size_t h = 0; h < hit_b.size(); ++h) {
+                    rec[offset[i] + h].a = static_cast<uint32_t>(i);
+                    rec[offset[i] + h].b = hit_b[h];
                 }
-            }
+            });
             shared::PairDispatch pc{};
             pc.a_begin = static_cast<uint32_t>(begin);
             pc.a_count = static_cast<uint32_t>(end);
