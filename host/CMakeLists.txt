@@ -94,7 +94,8 @@ vkisect_embed_kernel_family(segtri ${VKISECT_SEGTRI_COUNT_A_PER_INVOCATION} ${VK
   COUNT FILL FINISH PAIRS CLOSEST ANY)
 
 # The 2D finish that leaves the records it cannot settle without a branch to
-# the host (the broad phase by groups, host/src/seg2d_groups.cpp).
+# a second dispatch of the whole finish (the broad phase by groups,
+# host/src/seg2d_groups.cpp).
 vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp NAME seg2d_finish_settled_spv
                      DEFINES SEG2D_MODE_FINISH SEG2D_FINISH_SETTLED)
 vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d.comp NAME seg2d_finish_settled_float_spv

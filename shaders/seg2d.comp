@@ -6,8 +6,9 @@
 //   SEG2D_MODE_FINISH the whole record of each hit stored by fill (common/hit_finish.glsl); with
 //                     PAIR_FLAG_OWNER_IN_RECORD each record's A index is read from it, not searched for;
 //                     with SEG2D_FINISH_SETTLED only the records one branch-free computation settles
-//                     (seg2d_intersect_settled), the rest left kind SEG2D_KIND_UNSETTLED for the host
-//                     (llvmpipe pays for the exact stage's branch in every record, taken or not)
+//                     (seg2d_intersect_settled), the rest left kind SEG2D_KIND_UNSETTLED, which the host
+//                     gathers for a second dispatch of the whole finish (llvmpipe pays for the exact
+//                     stage's branch in every record, taken or not)
 //   SEG2D_MODE_PAIRS  kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 //   SEG2D_MODE_CLOSEST closest[i] = the hit of A element i with the smallest t, ties to the smaller
 //                     B index (kind disjoint if none); with PAIR_FLAG_ACCUMULATE the existing record

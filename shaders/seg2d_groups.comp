@@ -9,8 +9,8 @@
 // box would widen its neighbours') is a group of its own, whose candidates
 // are those of its slab traversal. Every candidate pair is decided by the
 // operations of seg2d_meets in the two passes of seg2d.comp's count and
-// fill, and its record by seg2d.comp's finish (seg2d_intersect_settled, the
-// host's seg2d_intersect for the records it leaves unsettled), so the
+// fill, and its record by seg2d.comp's finish (seg2d_intersect_settled, then
+// seg2d_intersect for the records that leaves unsettled), so the
 // results are all pairs', record for record. One source, two variants chosen at build time
 // with -D (host/CMakeLists.txt):
 //   SEG2D_GROUPS_MODE_COUNT  counts[p] = hits of the A element at position p

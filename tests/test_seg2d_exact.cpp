@@ -11,6 +11,7 @@
 #include "gpu_fixture.hpp"
 #include "scenes.hpp"
 #include "seg2d_sets.hpp"
+#include "shared_formulas.hpp"
 #include "test_support.hpp"
 
 #include <vkisect/vkisect.hpp>
@@ -18,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include <map>
 #include <set>
@@ -180,6 +182,47 @@ std::vector<Set> extreme_scale_sets()
     sets.push_back({"rays 2^-120 x 2^-120", scaled(tools::adversarial_float_segments(200, 62), -120),
                     scaled(tools::adversarial_float_segments(300, 63), -120), true});
     return sets;
+}
+
+// The settled finish (seg2d.comp with SEG2D_FINISH_SETTLED, the GPU groups'
+// hits) keeps a record only where seg2d_intersect_settled says it settled
+// the pair: there it must be seg2d_intersect's record bit for bit, in both
+// precisions, for segments and rays; the other pairs go to the whole
+// finish. Both kinds of pair occur in these sets.
+TEST(Seg2DExact, SettledRecordsAreTheWholeFormulas)
+{
+    std::vector<Set> sets = adversarial_float_sets();
+    for (Set& s : float_and_integer_sets()) {
+        sets.push_back(std::move(s));
+    }
+    for (Set& s : extreme_scale_sets()) {
+        sets.push_back(std::move(s));
+    }
+    size_t settled = 0, unsettled = 0, differing = 0;
+    for (const Set& set : sets) {
+        const std::vector<Segment2D>& b_side = set.b.empty() ? set.a : set.b;
+        for (bool exact : {true, false}) {
+            for (const Segment2D& p : set.a) {
+                for (const Segment2D& q : b_side) {
+                    const glm::vec2 p0(p.x0, p.y0), p1(p.x1, p.y1), q0(q.x0, q.y0), q1(q.x1, q.y1);
+                    const shared::Seg2DSettled got = shared::seg2d_intersect_settled(p0, p1, q0, q1, set.rays, exact);
+                    if (!got.settled) {
+                        ++unsettled;
+                        continue;
+                    }
+                    ++settled;
+                    const shared::Hit2DRecord want = shared::seg2d_intersect(p0, p1, q0, q1, set.rays, exact);
+                    if (std::memcmp(&got.h, &want, sizeof want) != 0 && ++differing <= 5) {
+                        ADD_FAILURE() << set.name << (exact ? ", exact" : ", float") << ": a settled record differs";
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_EQ(differing, 0u);
+    EXPECT_GT(settled, 0u);
+    EXPECT_GT(unsettled, 0u);
+    std::printf("settled %zu pairs, left %zu to the whole finish\n", settled, unsettled);
 }
 
 TEST(Seg2DExact, ExtremeScalesEqualTheExactOracle)

@@ -616,7 +616,8 @@ ElementHits element_hits(const Bvh2D& b, const Seg2DGroupPlan& plan, const Posit
 
     // Each thread counts and fills the lists from its share of the positions:
     // thread t's entries of list k follow those of threads before it.
-    const unsigned threads = std::max(1u, std::min<unsigned>(cpu_threads(0), static_cast<unsigned>(n / 4096 + 1)));
+    // (At most 4 threads: each keeps 8 bytes per list.)
+    const unsigned threads = std::max(1u, std::min({cpu_threads(0), 4u, static_cast<unsigned>(n / 4096 + 1)}));
     const size_t positions = plan.position_index.size();
     auto share = [&](unsigned t) { return std::make_pair(positions * t / threads, positions * (t + 1) / threads); };
     std::vector<std::vector<uint64_t>> next(threads, std::vector<uint64_t>(n, 0));
@@ -657,36 +658,23 @@ ElementHits element_hits(const Bvh2D& b, const Seg2DGroupPlan& plan, const Posit
     return out;
 }
 
-// Completes the records of out[first, end) that the finish kernel left
-// unsettled (SEG2D_KIND_UNSETTLED: touches, overlaps and the pairs exact
-// precision's filter leaves open) with the same formula on the host.
-void complete_unsettled(std::vector<Hit2D>& out, size_t first, std::span<const Segment2D> a,
-                        std::span<const Segment2D> b, bool exact)
+// Appends the settled finish's `n` records to `out` and returns the
+// positions in `out` of those it left unsettled (SEG2D_KIND_UNSETTLED).
+std::vector<size_t> append_settled(const shared::Hit2DRecord* records, uint64_t n, std::vector<Hit2D>& out)
 {
-    for (size_t k = first; k < out.size(); ++k) {
-        if (static_cast<uint32_t>(out[k].kind) == shared::SEG2D_KIND_UNSETTLED) {
-            const Segment2D& p = a[out[k].a];
-            const Segment2D& q = b[out[k].b];
-            shared::Hit2DRecord h = shared::seg2d_intersect(glm::vec2(p.x0, p.y0), glm::vec2(p.x1, p.y1),
-                                                            glm::vec2(q.x0, q.y0), glm::vec2(q.x1, q.y1), false, exact);
-            h.a = out[k].a;
-            h.b = out[k].b;
-            out[k] = to_public(h);
-        }
-    }
-}
-
-// Appends the finish kernel's `n` records to `out`, completed.
-void append_completed(const shared::Hit2DRecord* records, uint64_t n, std::span<const Segment2D> a,
-                      std::span<const Segment2D> b, bool exact, std::vector<Hit2D>& out)
-{
+    std::vector<size_t> unsettled;
     const auto* done = reinterpret_cast<const Hit2D*>(records); // the same layout (shared_types.hpp)
     constexpr uint64_t chunk = 1024;                            // scanned while in cache
     for (uint64_t begin = 0; begin < n; begin += chunk) {
         const size_t first = out.size();
         out.insert(out.end(), done + begin, done + std::min(n, begin + chunk));
-        complete_unsettled(out, first, a, b, exact);
+        for (size_t k = first; k < out.size(); ++k) {
+            if (static_cast<uint32_t>(out[k].kind) == shared::SEG2D_KIND_UNSETTLED) {
+                unsettled.push_back(k);
+            }
+        }
     }
+    return unsettled;
 }
 
 } // namespace
@@ -757,23 +745,42 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
                     rec[offset[i] + h].b = hit_b[h];
                 }
             });
-            shared::PairDispatch pc{};
-            pc.a_begin = static_cast<uint32_t>(begin);
-            pc.a_count = static_cast<uint32_t>(end);
-            pc.b_count = b_count;
-            pc.out_capacity = static_cast<uint32_t>(run_hits);
-            pc.flags = shared::PAIR_FLAG_OWNER_IN_RECORD;
-            std::array<VkDescriptorBufferInfo, pair_binding_count> bindings{};
-            bindings[bind_a] = a_all.range(0, a_all.size());
-            bindings[bind_b] = b_all.range(0, b_all.size());
-            bindings[bind_per_a] = offsets.range(0, offsets.size());
-            bindings[bind_out] = records.range(0, run_hits * sizeof(shared::Hit2DRecord));
-            bindings[bind_a_count] = a_total.range(0, sizeof(uint32_t));
-            bindings[bind_b_count] = b_total.range(0, sizeof(uint32_t));
-            bindings[bind_counter] = unused_counter.range(0, unused_counter.size());
-            submit_dispatch(ctx, arena, seg2d_kernels(options.precision, ctx.float64, "seg2d hits").finish_settled,
-                            bindings, &pc, sizeof pc, finish_groups, options.stats);
-            append_completed(rec, run_hits, query.a, b_elements, options.precision == Precision::exact, out);
+            // The finish of records[0, count) (their A and B in place), with
+            // `kernel`: every record's A index is read from it.
+            auto finish = [&](const PairKernel& kernel, uint64_t count) {
+                shared::PairDispatch pc{};
+                pc.a_begin = static_cast<uint32_t>(begin); // offset[begin] == 0
+                pc.a_count = static_cast<uint32_t>(end);
+                pc.b_count = b_count;
+                pc.out_capacity = static_cast<uint32_t>(count);
+                pc.flags = shared::PAIR_FLAG_OWNER_IN_RECORD;
+                std::array<VkDescriptorBufferInfo, pair_binding_count> bindings{};
+                bindings[bind_a] = a_all.range(0, a_all.size());
+                bindings[bind_b] = b_all.range(0, b_all.size());
+                bindings[bind_per_a] = offsets.range(0, offsets.size());
+                bindings[bind_out] = records.range(0, count * sizeof(shared::Hit2DRecord));
+                bindings[bind_a_count] = a_total.range(0, sizeof(uint32_t));
+                bindings[bind_b_count] = b_total.range(0, sizeof(uint32_t));
+                bindings[bind_counter] = unused_counter.range(0, unused_counter.size());
+                submit_dispatch(ctx, arena, kernel, bindings, &pc, sizeof pc, finish_groups, options.stats);
+            };
+            const Seg2DKernels& kernels = seg2d_kernels(options.precision, ctx.float64, "seg2d hits");
+            finish(kernels.finish_settled, run_hits);
+            // The records the settled finish left (touches, overlaps, pairs
+            // within exact precision's filter bound), gathered to the
+            // buffer's front and completed by the whole finish, on the
+            // device as every other record.
+            const std::vector<size_t> unsettled = append_settled(rec, run_hits, out);
+            if (!unsettled.empty()) {
+                for (size_t k = 0; k < unsettled.size(); ++k) {
+                    rec[k].a = out[unsettled[k]].a;
+                    rec[k].b = out[unsettled[k]].b;
+                }
+                finish(kernels.finish, unsettled.size());
+                for (size_t k = 0; k < unsettled.size(); ++k) {
+                    out[unsettled[k]] = to_public(rec[k]);
+                }
+            }
         }
         if (options.progress) {
             options.progress(query.pair_count() / n * end, query.pair_count());

@@ -25,12 +25,13 @@
 // (bvh_traverse.glsl), as the C++ broad phase and seg2d_bvh.comp do.
 //
 // Memory: the plan holds A by position (20 bytes an element) and 8 bytes a
-// run of slots (the 100,000-segment map: 1.2 million runs, 9.4 MB); a hits
-// query adds one bit per candidate pair, on the device and on the host
-// (the map's 39 million: 5 MB), 8 bytes per hit for the B indices (by
-// position, then by element), and
-// 44 per record in runs of at most 32 MB (one buffer reused), besides the
-// result.
+// run of slots (the 100,000-segment map: 1.2 million runs for a count,
+// 0.6 million for hits, at most 9.4 MB); a hits query adds one bit per
+// candidate pair, on the device and on the host (the map's 39 million:
+// 5 MB), 8 bytes per hit for the B indices (by position, then by element),
+// 8 bytes per element for each of up to 4 threads that hand hits to their
+// elements, and 44 per record in runs of at most 32 MB (one buffer reused),
+// besides the result.
 #pragma once
 
 #include "bvh_traversal.hpp"

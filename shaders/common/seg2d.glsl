@@ -402,8 +402,8 @@ Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray, bool
 }
 
 // seg2d_intersect where one branch-free computation settles the pair, for
-// kernels that leave the other pairs to the host (seg2d.comp's finish with
-// SEG2D_FINISH_SETTLED): in exact precision a pair that certainly crosses,
+// kernels that leave the other pairs to a second pass (seg2d.comp's finish
+// with SEG2D_FINISH_SETTLED): in exact precision a pair that certainly crosses,
 // in float precision a pair with d != 0. `settled` says whether `h` is
 // seg2d_intersect's record; the two agree wherever it is set, bit for bit,
 // as they compute it by the same functions.

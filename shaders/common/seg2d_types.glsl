@@ -22,7 +22,7 @@ const uint SEG2D_KIND_TOUCH = 4u;     // one point that is an endpoint of A or o
 const uint SEG2D_KIND_OVERLAP = 5u;   // collinear, shared part of positive length
 const uint SEG2D_KIND_FIRST_HIT = 3u;
 // Not a kind: a record seg2d.comp's finish with SEG2D_FINISH_SETTLED left
-// for the host to complete (seg2d_intersect_settled); never returned.
+// for the whole finish to complete (seg2d_intersect_settled); never returned.
 const uint SEG2D_KIND_UNSETTLED = 0xffffffffu;
 
 // One intersecting pair as written by the fill kernel (std430, 44 bytes).
