@@ -123,18 +123,9 @@ void plan_lists(size_t count, unsigned threads, ListFn&& list, std::vector<Plann
     }
 }
 
-// Each B index's slot: the inverse of a BVH's segment_index.
-std::vector<uint32_t> slots_of(std::span<const uint32_t> segment_index)
-{
-    std::vector<uint32_t> slot_of(segment_index.size());
-    for (uint32_t slot = 0; slot < segment_index.size(); ++slot) {
-        slot_of[segment_index[slot]] = slot;
-    }
-    return slot_of;
-}
-
 // fn(t) on threads t = 0 .. threads - 1 (0 on the calling thread).
-template <class Fn> void run_threads(unsigned threads, Fn&& fn)
+template <class Fn>
+void run_threads(unsigned threads, Fn&& fn)
 {
     std::vector<std::thread> pool;
     for (unsigned t = 1; t < threads; ++t) {
@@ -147,7 +138,8 @@ template <class Fn> void run_threads(unsigned threads, Fn&& fn)
 }
 
 // fn(k) for k in [0, count), in steps of `step` handed to every core.
-template <class Fn> void parallel_steps(size_t count, size_t step, Fn&& fn)
+template <class Fn>
+void parallel_steps(size_t count, size_t step, Fn&& fn)
 {
     std::atomic<size_t> next{0};
     run_threads(cpu_threads(0), [&](unsigned) {
@@ -168,8 +160,15 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
     const size_t n = a.size();
     // A self query's pairs at the lower slot: each list from its first
     // member's slot on (the members are in slot order); else every slot.
-    const std::vector<uint32_t> slot_of = lower_slot_pairs ? slots_of({b.segment_index, n}) : std::vector<uint32_t>{};
-    auto min_slot = [&](uint32_t i) { return lower_slot_pairs ? slot_of[i] + 1 : 0u; };
+    Seg2DGroupPlan plan;
+    plan.lower_slot_pairs = lower_slot_pairs;
+    if (lower_slot_pairs) {
+        plan.slot_of.resize(n); // the inverse of segment_index
+        for (uint32_t slot = 0; slot < n; ++slot) {
+            plan.slot_of[b.segment_index[slot]] = slot;
+        }
+    }
+    auto min_slot = [&](uint32_t i) { return lower_slot_pairs ? plan.slot_of[i] + 1 : 0u; };
     std::vector<shared::BvhBox> boxes(n);
     std::vector<float> extents;
     extents.reserve(n);
@@ -211,9 +210,7 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
         },
         group_lists, group_runs);
 
-    Seg2DGroupPlan plan;
     plan.group_size = group_size;
-    plan.lower_slot_pairs = lower_slot_pairs;
     plan.position_index.reserve(n);
     plan.group_first_run.reserve(group_count + solos.size() + 1);
     for (size_t g = 0; g < group_count; ++g) {
@@ -305,13 +302,12 @@ GpuBuffer upload(Context::Impl& ctx, const void* data, uint64_t bytes)
 
 // What the kernel's binding 7 holds per device position: its A index, or
 // with lower_slot_pairs its slot.
-std::vector<uint32_t> position_keys(const Bvh2D& b, const Seg2DGroupPlan& plan)
+std::vector<uint32_t> position_keys(const Seg2DGroupPlan& plan)
 {
     std::vector<uint32_t> keys(plan.position_index.begin(), plan.position_index.begin() + plan.device_end);
     if (plan.lower_slot_pairs) {
-        const std::vector<uint32_t> slot_of = slots_of(b.segment_index);
         for (uint32_t& k : keys) {
-            k = slot_of[k];
+            k = plan.slot_of[k];
         }
     }
     return keys;
@@ -321,13 +317,15 @@ std::vector<uint32_t> position_keys(const Bvh2D& b, const Seg2DGroupPlan& plan)
 class DeviceGroups {
 public:
     DeviceGroups(Context::Impl& ctx, const Bvh2D& b, const Seg2DGroupPlan& plan)
-        : ctx_(ctx), arena_(ctx), plan_(plan),
+        : ctx_(ctx),
+          arena_(ctx),
+          plan_(plan),
           a_(upload(ctx, plan.segments.data(), uint64_t(plan.device_end) * sizeof(Segment2D))),
           b_(upload(ctx, b.segments.data(), b.segments.size() * sizeof(Segment2D))),
           group_first_run_(upload(ctx, plan.group_first_run.data(), plan.group_first_run.size() * sizeof(uint32_t))),
           runs_(upload(ctx, plan.runs.data(), plan.runs.size() * sizeof(SlotRun))),
           slot_index_(upload(ctx, b.segment_index.data(), b.segment_index.size() * sizeof(uint32_t))),
-          position_index_(upload(ctx, position_keys(b, plan).data(), uint64_t(plan.device_end) * sizeof(uint32_t)))
+          position_index_(upload(ctx, position_keys(plan).data(), uint64_t(plan.device_end) * sizeof(uint32_t)))
     {}
 
     // Runs `kernel` over device positions [first, last) with `per_position`
@@ -578,7 +576,7 @@ std::vector<uint32_t> host_partners(const Bvh2DView& view, const Seg2DGroupPlan&
 struct ElementHits {
     std::vector<uint64_t> first;
     std::vector<uint32_t> hit_b;
-    std::vector<uint32_t> slot_of; // lower_slot_pairs: each A index's slot
+    std::span<const uint32_t> slot_of; // lower_slot_pairs: the plan's
 
     std::span<const uint32_t> of(size_t i) const
     {
@@ -593,9 +591,7 @@ ElementHits element_hits(const Bvh2D& b, const Seg2DGroupPlan& plan, const Posit
     const size_t n = query.a.size();
     const Bvh2DView view = view_of(b);
     ElementHits out;
-    if (plan.lower_slot_pairs) {
-        out.slot_of = slots_of(b.segment_index);
-    }
+    out.slot_of = plan.slot_of;
     std::vector<std::vector<uint32_t>> on_host(plan.position_index.size() - plan.device_end);
     for (size_t p = plan.device_end; p < plan.position_index.size(); ++p) {
         const uint32_t i = plan.position_index[p];

@@ -30,7 +30,7 @@
 // candidate pair, on the device and on the host (the map's 39 million:
 // 5 MB), 8 bytes per hit for the B indices (by position, then by element),
 // 8 bytes per element for each of up to 4 threads that hand hits to their
-// elements, and 44 per record in runs of at most 32 MB (one buffer reused),
+// elements and 4 for the plan's slot_of, and 44 per record in runs of at most 32 MB (one buffer reused),
 // besides the result.
 #pragma once
 
@@ -68,6 +68,7 @@ struct Seg2DGroupPlan {
     // host then hands each hit to its smaller index. Hits only: a count
     // would have to add to the other element's.
     bool lower_slot_pairs = false;
+    std::vector<uint32_t> slot_of; // with lower_slot_pairs: each A index's BVH slot
 };
 
 // The plan of a query of segments (not rays) `a` against the BVH `b` of B
