@@ -565,38 +565,70 @@ std::vector<uint32_t> host_partners(const Bvh2DView& view, const Seg2DGroupPlan&
     return partners;
 }
 
-// Every A element's hits as B indices in B order, in lists by key: A i's
-// are hit_b[first[k], first[k + 1]) for k = key_of(i), its index, or with
-// lower_slot_pairs its slot. From each position's partners: the pair of
-// position p's element i and partner j is A i's hit j, or with
-// lower_slot_pairs the smaller index's hit with the larger, kept in the
-// list of that element's slot: a position's partners lie in nearby slots,
-// so that the lists being filled stay few (by index they would be all over
-// the array).
-struct ElementHits {
+// Lists of values by key, filled from sources 0 .. count - 1, where
+// pairs(s, emit) calls emit(key, value) for each pair of source s. Each
+// list holds its values in source order (and in emit order within a
+// source): the threads take consecutive shares of the sources, and thread
+// t's entries of list k follow those of the threads before it.
+struct KeyedLists {
     std::vector<uint64_t> first;
-    std::vector<uint32_t> hit_b;
-    std::span<const uint32_t> slot_of; // lower_slot_pairs: the plan's
+    std::vector<uint32_t> values;
 
-    std::span<const uint32_t> of(size_t i) const
-    {
-        const size_t k = slot_of.empty() ? i : slot_of[i];
-        return {hit_b.data() + first[k], hit_b.data() + first[k + 1]};
-    }
+    std::span<const uint32_t> of(size_t k) const { return {values.data() + first[k], values.data() + first[k + 1]}; }
 };
 
-ElementHits element_hits(const Bvh2D& b, const Seg2DGroupPlan& plan, const PositionHits& device_hits,
-                         const Seg2DQuery& query, const QueryOptions& options)
+template <class Pairs>
+KeyedLists keyed_lists(size_t count, size_t keys, Pairs&& pairs)
+{
+    // At most 4 threads: each keeps 8 bytes per list.
+    const unsigned threads = std::max(1u, std::min({cpu_threads(0), 4u, static_cast<unsigned>(count / 4096 + 1)}));
+    auto share = [&](unsigned t) { return std::make_pair(count * t / threads, count * (t + 1) / threads); };
+    std::vector<std::vector<uint64_t>> next(threads, std::vector<uint64_t>(keys, 0));
+    run_threads(threads, [&](unsigned t) {
+        const auto [begin, end] = share(t);
+        for (size_t s = begin; s < end; ++s) {
+            pairs(s, [&](uint32_t k, uint32_t) { ++next[t][k]; });
+        }
+    });
+    KeyedLists out;
+    out.first.assign(keys + 1, 0);
+    for (size_t k = 0; k < keys; ++k) {
+        uint64_t at = out.first[k];
+        for (unsigned t = 0; t < threads; ++t) {
+            const uint64_t n = next[t][k];
+            next[t][k] = at;
+            at += n;
+        }
+        out.first[k + 1] = at;
+    }
+    out.values = huge_vector<uint32_t>(out.first[keys]);
+    run_threads(threads, [&](unsigned t) {
+        const auto [begin, end] = share(t);
+        for (size_t s = begin; s < end; ++s) {
+            pairs(s, [&](uint32_t k, uint32_t v) { out.values[next[t][k]++] = v; });
+        }
+    });
+    return out;
+}
+
+// Every A element's hits as B indices in B order: A i's are of(i). From
+// each position's partners: the pair of position p's element i and partner
+// j is A i's hit j, or with lower_slot_pairs the smaller index's hit with
+// the larger. The latter come in no order; two stable passes (a radix sort)
+// put them in B order without sorting each list: into lists by the larger
+// index, holding the smaller, then, in the larger index's order, into lists
+// by the smaller. (Lists by slot, whose writes stay near each other within
+// a position, took longer in both passes: BENCHMARKS.md.)
+KeyedLists element_hits(const Bvh2D& b, const Seg2DGroupPlan& plan, const PositionHits& device_hits,
+                        const Seg2DQuery& query, const QueryOptions& options)
 {
     const size_t n = query.a.size();
     const Bvh2DView view = view_of(b);
-    ElementHits out;
-    out.slot_of = plan.slot_of;
     std::vector<std::vector<uint32_t>> on_host(plan.position_index.size() - plan.device_end);
     for (size_t p = plan.device_end; p < plan.position_index.size(); ++p) {
         const uint32_t i = plan.position_index[p];
         on_host[p - plan.device_end] =
-            host_partners(view, plan, query, options, i, out.slot_of.empty() ? 0 : out.slot_of[i]);
+            host_partners(view, plan, query, options, i, plan.lower_slot_pairs ? plan.slot_of[i] : 0);
     }
     auto partners_of = [&](size_t p) -> std::span<const uint32_t> {
         if (p >= plan.device_end) {
@@ -604,54 +636,26 @@ ElementHits element_hits(const Bvh2D& b, const Seg2DGroupPlan& plan, const Posit
         }
         return {device_hits.hit_b.data() + device_hits.first[p], device_hits.hit_b.data() + device_hits.first[p + 1]};
     };
-    // The list that holds the pair of i and its partner j, and the B index it holds.
-    auto list_of_pair = [&](uint32_t i, uint32_t j) -> uint32_t {
-        return plan.lower_slot_pairs ? out.slot_of[std::min(i, j)] : i;
-    };
-    auto b_of_pair = [&](uint32_t i, uint32_t j) { return plan.lower_slot_pairs ? std::max(i, j) : j; };
-
-    // Each thread counts and fills the lists from its share of the positions:
-    // thread t's entries of list k follow those of threads before it.
-    // (At most 4 threads: each keeps 8 bytes per list.)
-    const unsigned threads = std::max(1u, std::min({cpu_threads(0), 4u, static_cast<unsigned>(n / 4096 + 1)}));
     const size_t positions = plan.position_index.size();
-    auto share = [&](unsigned t) { return std::make_pair(positions * t / threads, positions * (t + 1) / threads); };
-    std::vector<std::vector<uint64_t>> next(threads, std::vector<uint64_t>(n, 0));
-    run_threads(threads, [&](unsigned t) {
-        const auto [begin, end] = share(t);
-        for (size_t p = begin; p < end; ++p) {
+    if (!plan.lower_slot_pairs) { // each position's partners came in B order
+        return keyed_lists(positions, n, [&](size_t p, auto&& emit) {
             const uint32_t i = plan.position_index[p];
             for (uint32_t j : partners_of(p)) {
-                ++next[t][list_of_pair(i, j)];
+                emit(i, j);
             }
-        }
-    });
-    out.first.assign(n + 1, 0);
-    for (size_t k = 0; k < n; ++k) {
-        uint64_t at = out.first[k];
-        for (unsigned t = 0; t < threads; ++t) {
-            const uint64_t count = next[t][k];
-            next[t][k] = at;
-            at += count;
-        }
-        out.first[k + 1] = at;
-    }
-    out.hit_b = huge_vector<uint32_t>(out.first[n]);
-    run_threads(threads, [&](unsigned t) {
-        const auto [begin, end] = share(t);
-        for (size_t p = begin; p < end; ++p) {
-            const uint32_t i = plan.position_index[p];
-            for (uint32_t j : partners_of(p)) {
-                out.hit_b[next[t][list_of_pair(i, j)]++] = b_of_pair(i, j);
-            }
-        }
-    });
-    if (plan.lower_slot_pairs) { // else each position's partners came in B order
-        parallel_steps(n, 1024, [&](size_t k) {
-            std::sort(out.hit_b.begin() + out.first[k], out.hit_b.begin() + out.first[k + 1]);
         });
     }
-    return out;
+    const KeyedLists by_larger = keyed_lists(positions, n, [&](size_t p, auto&& emit) {
+        const uint32_t i = plan.position_index[p];
+        for (uint32_t j : partners_of(p)) {
+            emit(std::max(i, j), std::min(i, j));
+        }
+    });
+    return keyed_lists(n, n, [&](size_t larger, auto&& emit) {
+        for (uint32_t smaller : by_larger.of(larger)) {
+            emit(smaller, static_cast<uint32_t>(larger));
+        }
+    });
 }
 
 // Appends the settled finish's `n` records to `out` and returns the
@@ -687,7 +691,7 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
     // Every element's range of the result: A i's hits are out[first[i], first[i + 1]).
     const size_t n = query.a.size();
     const Bvh2DView view = view_of(b);
-    const ElementHits element = element_hits(b, plan, device_hits, query, options);
+    const KeyedLists element = element_hits(b, plan, device_hits, query, options);
     auto hits_of = [&](size_t i) { return element.of(i); };
     std::vector<uint64_t> first(n + 1, 0);
     for (size_t i = 0; i < n; ++i) {
