@@ -8,7 +8,10 @@
 //                     with SEG2D_FINISH_SETTLED only the records one branch-free computation settles
 //                     (seg2d_intersect_settled), the rest left kind SEG2D_KIND_UNSETTLED, which the host
 //                     gathers for a second dispatch of the whole finish (llvmpipe pays for the exact
-//                     stage's branch in every record, taken or not)
+//                     stage's branch in every record, taken or not); this variant stores only each
+//                     record's kind, t, u, x and y: a settled record is a point (its end is its start),
+//                     whose end the host copies, and its a and b are the host's (dispatched with
+//                     PAIR_FLAG_OWNER_IN_RECORD; llvmpipe stores each field of each lane on its own)
 //   SEG2D_MODE_PAIRS  kinds[i * out_base + j (+ b_first)] = kind of pair (i, j), every pair of the tile
 //   SEG2D_MODE_CLOSEST closest[i] = the hit of A element i with the smallest t, ties to the smaller
 //                     B index (kind disjoint if none); with PAIR_FLAG_ACCUMULATE the existing record
@@ -279,14 +282,17 @@ void main()
         vec4 b = seg_b[j];
 #if defined(SEG2D_FINISH_SETTLED)
         Seg2DSettled settled = seg2d_intersect_settled(a.xy, a.zw, b.xy, b.zw, a_ray, SEG2D_EXACT);
-        Hit2DRecord h = settled.h;
-        h.kind = settled.settled ? h.kind : SEG2D_KIND_UNSETTLED;
+        hits[index].kind = settled.settled ? settled.h.kind : SEG2D_KIND_UNSETTLED;
+        hits[index].t = settled.h.t;
+        hits[index].u = settled.h.u;
+        hits[index].x = settled.h.x;
+        hits[index].y = settled.h.y;
 #else
         Hit2DRecord h = seg2d_intersect(a.xy, a.zw, b.xy, b.zw, a_ray, SEG2D_EXACT);
-#endif
         h.a = pc.a_first + i;
         h.b = pc.b_first + j;
         hits[index] = h;
+#endif
     }
 }
 #elif defined(SEG2D_MODE_CLOSEST)

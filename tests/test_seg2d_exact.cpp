@@ -188,7 +188,8 @@ std::vector<Set> extreme_scale_sets()
 // hits) keeps a record only where seg2d_intersect_settled says it settled
 // the pair: there it must be seg2d_intersect's record bit for bit, in both
 // precisions, for segments and rays; the other pairs go to the whole
-// finish. Both kinds of pair occur in these sets.
+// finish. Both kinds of pair occur in these sets. A settled record is also
+// a point, its end its start: the settled finish stores only the start.
 TEST(Seg2DExact, SettledRecordsAreTheWholeFormulas)
 {
     std::vector<Set> sets = adversarial_float_sets();
@@ -198,7 +199,7 @@ TEST(Seg2DExact, SettledRecordsAreTheWholeFormulas)
     for (Set& s : extreme_scale_sets()) {
         sets.push_back(std::move(s));
     }
-    size_t settled = 0, unsettled = 0, differing = 0;
+    size_t settled = 0, unsettled = 0, differing = 0, not_points = 0;
     for (const Set& set : sets) {
         const std::vector<Segment2D>& b_side = set.b.empty() ? set.a : set.b;
         for (bool exact : {true, false}) {
@@ -215,11 +216,18 @@ TEST(Seg2DExact, SettledRecordsAreTheWholeFormulas)
                     if (std::memcmp(&got.h, &want, sizeof want) != 0 && ++differing <= 5) {
                         ADD_FAILURE() << set.name << (exact ? ", exact" : ", float") << ": a settled record differs";
                     }
+                    const shared::Hit2DRecord& h = got.h;
+                    const float start[4] = {h.t, h.u, h.x, h.y}, end[4] = {h.t_end, h.u_end, h.x_end, h.y_end};
+                    if (std::memcmp(start, end, sizeof start) != 0 && ++not_points <= 5) {
+                        ADD_FAILURE() << set.name << (exact ? ", exact" : ", float")
+                                      << ": a settled record's end is not its start";
+                    }
                 }
             }
         }
     }
     EXPECT_EQ(differing, 0u);
+    EXPECT_EQ(not_points, 0u);
     EXPECT_GT(settled, 0u);
     EXPECT_GT(unsettled, 0u);
     std::printf("settled %zu pairs, left %zu to the whole finish\n", settled, unsettled);

@@ -166,7 +166,8 @@ const PairKernel seg2d_bvh_fill_float_kernel{39, seg2d_bvh_fill_float_spv};
 const PairKernel seg2d_groups_count_float_kernel{40, seg2d_groups_count_float_spv};
 const PairKernel seg2d_groups_mask_float_kernel{41, seg2d_groups_mask_float_spv};
 // The 2D finish of the broad phase by groups (SEG2D_FINISH_SETTLED): records
-// it cannot settle without a branch are left for a second dispatch of `finish`.
+// it cannot settle without a branch are left for a second dispatch of `finish`;
+// it stores only each record's kind and start, the host the rest.
 const PairKernel seg2d_finish_settled_kernel{52, seg2d_finish_settled_spv, 64, finish_groups};
 const PairKernel seg2d_finish_settled_float_kernel{53, seg2d_finish_settled_float_spv, 64, finish_groups};
 

@@ -660,6 +660,8 @@ KeyedLists element_hits(const Bvh2D& b, const Seg2DGroupPlan& plan, const Positi
 
 // Appends the settled finish's `n` records to `out` and returns the
 // positions in `out` of those it left unsettled (SEG2D_KIND_UNSETTLED).
+// The settled finish stores each record's start only: a settled record is
+// a point, whose end is its start (seg2d_intersect_settled).
 std::vector<size_t> append_settled(const shared::Hit2DRecord* records, uint64_t n, std::vector<Hit2D>& out)
 {
     std::vector<size_t> unsettled;
@@ -669,9 +671,14 @@ std::vector<size_t> append_settled(const shared::Hit2DRecord* records, uint64_t 
         const size_t first = out.size();
         out.insert(out.end(), done + begin, done + std::min(n, begin + chunk));
         for (size_t k = first; k < out.size(); ++k) {
-            if (static_cast<uint32_t>(out[k].kind) == shared::SEG2D_KIND_UNSETTLED) {
+            Hit2D& h = out[k];
+            if (static_cast<uint32_t>(h.kind) == shared::SEG2D_KIND_UNSETTLED) {
                 unsettled.push_back(k);
             }
+            h.t_end = h.t;
+            h.u_end = h.u;
+            h.x_end = h.x;
+            h.y_end = h.y;
         }
     }
     return unsettled;

@@ -406,7 +406,9 @@ Hit2DRecord seg2d_intersect(vec2 p0, vec2 p1, vec2 q0, vec2 q1, bool a_ray, bool
 // with SEG2D_FINISH_SETTLED): in exact precision a pair that certainly crosses,
 // in float precision a pair with d != 0. `settled` says whether `h` is
 // seg2d_intersect's record; the two agree wherever it is set, bit for bit,
-// as they compute it by the same functions.
+// as they compute it by the same functions. A settled record is a point:
+// its end fields equal its start's (t_end == t, u_end == u, x_end == x,
+// y_end == y), which the settled finish relies on.
 struct Seg2DSettled {
     Hit2DRecord h;
     bool settled;
