@@ -30,7 +30,10 @@ layout(local_size_x = 64) in;
 layout(push_constant) uniform PushConstants { BvhDispatch pc; };
 
 layout(std430, set = 0, binding = 0) readonly buffer SegmentsA { vec4 seg_a[]; };
-layout(std430, set = 0, binding = 1) readonly buffer SegmentsB { vec4 seg_b[]; };
+// B (in slot order), the nodes and the slots' B indices are texel buffers
+// (the host's PairKernel::texel_bindings: llvmpipe fetches a texel for all
+// lanes at once, where it loads from a storage buffer lane by lane).
+layout(set = 0, binding = 1) uniform usamplerBuffer seg_b_texels;
 #if defined(SEG2D_BVH_MODE_CLOSEST)
 layout(std430, set = 0, binding = 2) writeonly buffer Closest { Hit2DRecord closest[]; };
 #elif defined(SEG2D_BVH_MODE_COUNT)
@@ -41,8 +44,8 @@ layout(std430, set = 0, binding = 3) writeonly buffer Hits { Hit2DRecord hits[];
 #else
 #error "define one of SEG2D_BVH_MODE_CLOSEST, _COUNT, _FILL"
 #endif
-layout(std430, set = 0, binding = 4) readonly buffer Nodes { BvhNode nodes[]; };
-layout(std430, set = 0, binding = 5) readonly buffer SegmentIndex { uint segment_index[]; };
+#include "common/bvh_node_texels.glsl"
+layout(set = 0, binding = 5) uniform usamplerBuffer segment_index_texels;
 layout(std430, set = 0, binding = 6) readonly buffer ElementTotal { uint element_total; };
 
 // The A element being traversed, and the mode's state (bvh_visit updates it).
@@ -63,9 +66,14 @@ uint g_out_end; // end of this element's records
 #endif
 const uint NO_SLOT = 0xffffffffu;
 
-BvhNode bvh_node(uint i)
+vec4 segment_b(uint slot)
 {
-    return nodes[i];
+    return uintBitsToFloat(texelFetch(seg_b_texels, int(slot)));
+}
+
+uint segment_index(uint slot)
+{
+    return texelFetch(segment_index_texels, int(slot)).x;
 }
 
 float bvh_end()
@@ -90,17 +98,17 @@ bool wanted(uint b)
 
 Hit2DRecord record_of(uint slot)
 {
-    vec4 b = seg_b[slot];
+    vec4 b = segment_b(slot);
     Hit2DRecord h = seg2d_intersect(g_p0, g_p1, b.xy, b.zw, g_ray, SEG2D_EXACT);
     h.a = g_a;
-    h.b = segment_index[slot];
+    h.b = segment_index(slot);
     return h;
 }
 
 bool bvh_visit(uint slot)
 {
-    uint b_index = segment_index[slot];
-    vec4 b = seg_b[slot];
+    uint b_index = segment_index(slot);
+    vec4 b = segment_b(slot);
     if (!wanted(b_index) || !seg2d_meets(g_p0, g_p1, b.xy, b.zw, g_ray, SEG2D_EXACT)) {
         return false;
     }

@@ -31,7 +31,11 @@ layout(local_size_x = 64) in;
 layout(push_constant) uniform PushConstants { BvhDispatch pc; };
 
 layout(std430, set = 0, binding = 0) readonly buffer Segments { float seg_data[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Triangles { float tri_data[]; };
+// The scene's triangles, nodes and triangle indices are texel buffers (the
+// host's PairKernel::texel_bindings: llvmpipe fetches a texel for all lanes
+// at once, where it loads from a storage buffer lane by lane); the segments,
+// which may be the caller's buffer (Recorder), a storage buffer.
+layout(set = 0, binding = 1) uniform usamplerBuffer tri_texels; // 9 words per triangle
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
 layout(std430, set = 0, binding = 2) writeonly buffer Closest { SegTriRecord closest[]; };
 #elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
@@ -42,8 +46,8 @@ layout(std430, set = 0, binding = 3) writeonly buffer Hits { SegTriRecord hits[]
 #else
 #error "define one of SEGTRI_BVH_MODE_CLOSEST, _ANY, _COUNT, _FILL"
 #endif
-layout(std430, set = 0, binding = 4) readonly buffer Nodes { BvhNode nodes[]; };
-layout(std430, set = 0, binding = 5) readonly buffer TriangleIndex { uint triangle_index[]; };
+#include "common/bvh_node_texels.glsl"
+layout(set = 0, binding = 5) uniform usamplerBuffer triangle_index_texels; // 1 word per slot
 layout(std430, set = 0, binding = 6) readonly buffer SegmentTotal { uint seg_total; };
 
 // The segment being traversed, and the mode's state (bvh_visit updates it).
@@ -67,14 +71,16 @@ const uint NO_SLOT = 0xffffffffu;
 
 vec3 tri_vertex(uint slot, uint k)
 {
-    uint o = 9u * slot + 3u * k;
-    return vec3(tri_data[o], tri_data[o + 1u], tri_data[o + 2u]);
+    int o = int(9u * slot + 3u * k);
+    return uintBitsToFloat(
+        uvec3(texelFetch(tri_texels, o).x, texelFetch(tri_texels, o + 1).x, texelFetch(tri_texels, o + 2).x));
 }
 
-BvhNode bvh_node(uint i)
+uint triangle_index(uint slot)
 {
-    return nodes[i];
+    return texelFetch(triangle_index_texels, int(slot)).x;
 }
+
 
 float bvh_end()
 {
@@ -112,7 +118,7 @@ SegTriRecord record_of(uint slot)
 {
     SegTriRecord h = segtri_intersect_hit(g_p0, g_p1, tri_vertex(slot, 0u), tri_vertex(slot, 1u), tri_vertex(slot, 2u), g_ray, SEGTRI_EXACT);
     h.seg = g_seg;
-    h.tri = triangle_index[slot];
+    h.tri = triangle_index(slot);
     return h;
 }
 
@@ -124,7 +130,7 @@ bool bvh_visit(uint slot)
     }
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
     // segtri_is_closer_any_order on (r, triangle index).
-    uint tri = triangle_index[slot];
+    uint tri = triangle_index(slot);
     if (g_best_slot == NO_SLOT || r < g_best_r || (r == g_best_r && tri < g_best_tri)) {
         g_best_slot = slot;
         g_best_tri = tri;

@@ -63,6 +63,23 @@ BvhDeviceQueries::BvhDeviceQueries(Context::Impl& ctx, const void* nodes, uint64
                         std::to_string(binding / std::max(primitive_bytes, 2 * sizeof(shared::BvhNode))) + " " +
                         what + ")");
     }
+    // The BVH kernels read these buffers as texel buffers (bvh_kernel in
+    // kernels.hpp): two 16-byte texels per node, a word per slot index, and
+    // primitives of 16-byte texels where their size is a multiple of 16
+    // (2D segments), else of words (triangles).
+    const uint64_t texel_limit = ctx_.properties.limits.maxTexelBufferElements;
+    const uint64_t primitive_texels =
+        primitive_count * (primitive_bytes % 16 == 0 ? primitive_bytes / 16 : primitive_bytes / 4);
+    if (primitive_texels > texel_limit || 2 * node_count > texel_limit || primitive_count > texel_limit) {
+        // Texels per primitive: its own, or its about 2 nodes' 4.
+        const uint64_t per_primitive = std::max<uint64_t>(primitive_texels / std::max<uint64_t>(primitive_count, 1), 4);
+        throw Error(ErrorCode::invalid_input,
+                    std::string("a GPU BVH's ") + what +
+                        " must fit one texel buffer: " + std::to_string(primitive_count) + " " + what + " need " +
+                        std::to_string(std::max(primitive_texels, 2 * node_count)) +
+                        " texels, the device's maxTexelBufferElements is " + std::to_string(texel_limit) +
+                        " (at most about " + std::to_string(texel_limit / per_primitive) + " " + what + ")");
+    }
     nodes_ = upload(ctx_, nodes, node_bytes);
     primitives_ = upload(ctx_, primitives, all_primitive_bytes);
     index_ = upload(ctx_, slot_index, primitive_count * sizeof(uint32_t));

@@ -39,7 +39,9 @@ public:
     // order (primitive_count of primitive_bytes) and each slot's index; with
     // null pointers, allocates them for a build on the device instead.
     // Throws Error(invalid_input) if the primitives or the nodes do not fit
-    // one storage binding; `what` names the primitives in that message.
+    // one storage binding or one texel buffer (the BVH kernels read them as
+    // texels: bvh_kernel in kernels.hpp); `what` names the primitives in
+    // that message.
     BvhDeviceQueries(Context::Impl& ctx, const void* nodes, uint64_t node_count, const void* primitives,
                      uint64_t primitive_count, uint64_t primitive_bytes, const uint32_t* slot_index, const char* what);
 

@@ -625,7 +625,7 @@ void Context::Impl::throw_if_new_messages(size_t since) const
 }
 
 ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> spirv, uint32_t binding_count,
-                                         uint32_t push_constant_bytes)
+                                         uint32_t push_constant_bytes, uint32_t texel_bindings)
 {
     throw_if_lost();
     if (pipelines.size() <= id) {
@@ -642,8 +642,9 @@ ComputePipeline& Context::Impl::pipeline(uint32_t id, std::span<const uint32_t> 
     try {
         std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
         for (uint32_t i = 0; i < binding_count; ++i) {
-            bindings[i] =
-                VkDescriptorSetLayoutBinding{i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+            const VkDescriptorType type = (texel_bindings & (1u << i)) != 0 ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                                                            : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            bindings[i] = VkDescriptorSetLayoutBinding{i, type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
         }
         VkDescriptorSetLayoutCreateInfo set_info{};
         set_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;

@@ -79,9 +79,11 @@ struct Context::Impl {
     void throw_if_lost() const;
 
     // The pipeline for `spirv`, created on first use and kept for the
-    // context's lifetime. Call with query_mutex held.
+    // context's lifetime: storage buffer bindings, but uniform texel buffers
+    // where `texel_bindings` has bit i set (PairKernel::texel_bindings).
+    // Call with query_mutex held.
     ComputePipeline& pipeline(uint32_t id, std::span<const uint32_t> spirv, uint32_t binding_count,
-                              uint32_t push_constant_bytes);
+                              uint32_t push_constant_bytes, uint32_t texel_bindings = 0);
 
     // Records with `record` into the context's command buffer, submits, and
     // waits for completion (all device writes are then visible to the host:

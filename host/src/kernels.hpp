@@ -118,13 +118,26 @@ const PairKernel hit_scan_kernel{8, hit_scan_spv, 64, 1};
 const PairKernel seg2d_finish_kernel{9, seg2d_finish_spv, 64, finish_groups};
 const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
 
+// The BVH kernels (shaders/segtri_bvh.comp, shaders/seg2d_bvh.comp) read
+// their BVH's buffers (BvhDeviceQueries, host/src/bvh_gpu.hpp) as texel
+// buffers: the nodes (binding 4) of two 16-byte texels each, the slots'
+// indices (5) of words, the primitives (1) of words (triangles, 9 each) or
+// of 16-byte texels (2D segments, one each).
+constexpr PairKernel bvh_kernel(uint32_t pipeline_id, std::span<const uint32_t> spirv, bool primitive_words)
+{
+    return PairKernel{.pipeline_id = pipeline_id,
+                      .spirv = spirv,
+                      .texel_bindings = (1u << 4) | (primitive_words ? 0u : 1u << 1),
+                      .word_texel_bindings = (1u << 5) | (primitive_words ? 1u << 1 : 0u)};
+}
+
 // The scene kernels (shaders/segtri_bvh.comp): one segment per invocation,
 // bindings of their own (seven), BvhDispatch push constants; dispatched
 // through record_dispatch.
-const PairKernel segtri_bvh_closest_kernel{11, segtri_bvh_closest_spv};
-const PairKernel segtri_bvh_any_kernel{12, segtri_bvh_any_spv};
-const PairKernel segtri_bvh_count_kernel{13, segtri_bvh_count_spv};
-const PairKernel segtri_bvh_fill_kernel{14, segtri_bvh_fill_spv};
+const PairKernel segtri_bvh_closest_kernel = bvh_kernel(11, segtri_bvh_closest_spv, true);
+const PairKernel segtri_bvh_any_kernel = bvh_kernel(12, segtri_bvh_any_spv, true);
+const PairKernel segtri_bvh_count_kernel = bvh_kernel(13, segtri_bvh_count_spv, true);
+const PairKernel segtri_bvh_fill_kernel = bvh_kernel(14, segtri_bvh_fill_spv, true);
 // The scene's device refit (shaders/bvh_refit.comp), BvhRefitDispatch push constants.
 const PairKernel bvh_refit_gather_kernel{15, bvh_refit_gather_spv};
 const PairKernel bvh_refit_level_kernel{16, bvh_refit_level_spv};
@@ -132,9 +145,9 @@ const PairKernel bvh_refit_level_kernel{16, bvh_refit_level_spv};
 // 2D closest, all pairs (shaders/seg2d.comp): one A element per invocation.
 const PairKernel seg2d_closest_kernel{17, seg2d_closest_spv};
 // The 2D broad phase (shaders/seg2d_bvh.comp), as the scene kernels.
-const PairKernel seg2d_bvh_closest_kernel{18, seg2d_bvh_closest_spv};
-const PairKernel seg2d_bvh_count_kernel{19, seg2d_bvh_count_spv};
-const PairKernel seg2d_bvh_fill_kernel{20, seg2d_bvh_fill_spv};
+const PairKernel seg2d_bvh_closest_kernel = bvh_kernel(18, seg2d_bvh_closest_spv, false);
+const PairKernel seg2d_bvh_count_kernel = bvh_kernel(19, seg2d_bvh_count_spv, false);
+const PairKernel seg2d_bvh_fill_kernel = bvh_kernel(20, seg2d_bvh_fill_spv, false);
 // The 2D broad phase by groups (shaders/seg2d_groups.comp), Seg2DGroupsDispatch push constants.
 const PairKernel seg2d_groups_count_kernel{30, seg2d_groups_count_spv};
 const PairKernel seg2d_groups_mask_kernel{31, seg2d_groups_mask_spv};
@@ -160,9 +173,9 @@ const PairKernel seg2d_fill_float_kernel{33, seg2d_fill_float_spv, 64 * seg2d_a_
 const PairKernel seg2d_pairs_float_kernel{34, seg2d_pairs_float_spv};
 const PairKernel seg2d_finish_float_kernel{35, seg2d_finish_float_spv, 64, finish_groups};
 const PairKernel seg2d_closest_float_kernel{36, seg2d_closest_float_spv};
-const PairKernel seg2d_bvh_closest_float_kernel{37, seg2d_bvh_closest_float_spv};
-const PairKernel seg2d_bvh_count_float_kernel{38, seg2d_bvh_count_float_spv};
-const PairKernel seg2d_bvh_fill_float_kernel{39, seg2d_bvh_fill_float_spv};
+const PairKernel seg2d_bvh_closest_float_kernel = bvh_kernel(37, seg2d_bvh_closest_float_spv, false);
+const PairKernel seg2d_bvh_count_float_kernel = bvh_kernel(38, seg2d_bvh_count_float_spv, false);
+const PairKernel seg2d_bvh_fill_float_kernel = bvh_kernel(39, seg2d_bvh_fill_float_spv, false);
 const PairKernel seg2d_groups_count_float_kernel{40, seg2d_groups_count_float_spv};
 const PairKernel seg2d_groups_mask_float_kernel{41, seg2d_groups_mask_float_spv};
 // The 2D finish of the broad phase by groups (SEG2D_FINISH_SETTLED): records
@@ -230,10 +243,10 @@ const PairKernel segtri_pairs_float_kernel{44, segtri_pairs_float_spv};
 const PairKernel segtri_closest_float_kernel{45, segtri_closest_float_spv, segtri_group, 0, false, segtri_passes};
 const PairKernel segtri_any_float_kernel{46, segtri_any_float_spv, segtri_group, 0, true, segtri_passes};
 const PairKernel segtri_finish_float_kernel{47, segtri_finish_float_spv, 64, finish_groups};
-const PairKernel segtri_bvh_closest_float_kernel{48, segtri_bvh_closest_float_spv};
-const PairKernel segtri_bvh_any_float_kernel{49, segtri_bvh_any_float_spv};
-const PairKernel segtri_bvh_count_float_kernel{50, segtri_bvh_count_float_spv};
-const PairKernel segtri_bvh_fill_float_kernel{51, segtri_bvh_fill_float_spv};
+const PairKernel segtri_bvh_closest_float_kernel = bvh_kernel(48, segtri_bvh_closest_float_spv, true);
+const PairKernel segtri_bvh_any_float_kernel = bvh_kernel(49, segtri_bvh_any_float_spv, true);
+const PairKernel segtri_bvh_count_float_kernel = bvh_kernel(50, segtri_bvh_count_float_spv, true);
+const PairKernel segtri_bvh_fill_float_kernel = bvh_kernel(51, segtri_bvh_fill_float_spv, true);
 
 // Every 3D kernel of one precision.
 struct SegTriKernels {

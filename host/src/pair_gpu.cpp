@@ -30,6 +30,9 @@ PairSpan whole(const GpuBuffer& b, VkDeviceSize offset, VkDeviceSize range) { re
 
 DescriptorArena::~DescriptorArena()
 {
+    for (VkBufferView view : views_) {
+        ctx_.vk.vkDestroyBufferView(ctx_.device, view, ctx_.allocator);
+    }
     for (VkDescriptorPool pool : pools_) {
         ctx_.vk.vkDestroyDescriptorPool(ctx_.device, pool, ctx_.allocator);
     }
@@ -41,12 +44,14 @@ VkDescriptorSet DescriptorArena::allocate(VkDescriptorSetLayout layout)
         if (!pools_.empty() && current_ + 1 < pools_.size()) {
             ++current_;
         } else {
-            VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets_per_pool * max_kernel_bindings};
+            const std::array<VkDescriptorPoolSize, 2> sizes{
+                VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets_per_pool * max_kernel_bindings},
+                VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, sets_per_pool * max_kernel_bindings}};
             VkDescriptorPoolCreateInfo info{};
             info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
             info.maxSets = sets_per_pool;
-            info.poolSizeCount = 1;
-            info.pPoolSizes = &size;
+            info.poolSizeCount = static_cast<uint32_t>(sizes.size());
+            info.pPoolSizes = sizes.data();
             pools_.reserve(pools_.size() + 1); // push_back cannot throw once the pool exists
             VkDescriptorPool pool = VK_NULL_HANDLE;
             VK_CHECK_ON(ctx_, ctx_.vk.vkCreateDescriptorPool(ctx_.device, &info, ctx_.allocator, &pool));
@@ -66,8 +71,34 @@ VkDescriptorSet DescriptorArena::allocate(VkDescriptorSetLayout layout)
     return set;
 }
 
+VkBufferView DescriptorArena::texel_view(const VkDescriptorBufferInfo& range, VkFormat format)
+{
+    const VkPhysicalDeviceLimits& limits = ctx_.properties.limits;
+    const VkDeviceSize texel_bytes = format == VK_FORMAT_R32G32B32A32_UINT ? 16 : 4;
+    const VkDeviceSize texels = range.range / texel_bytes;
+    if (range.offset % limits.minTexelBufferOffsetAlignment != 0 || texels == 0 ||
+        texels > limits.maxTexelBufferElements) {
+        throw std::logic_error("a texel binding's range is not aligned or exceeds maxTexelBufferElements");
+    }
+    VkBufferViewCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
+    info.buffer = range.buffer;
+    info.format = format;
+    info.offset = range.offset;
+    info.range = texels * texel_bytes;
+    views_.reserve(views_.size() + 1); // push_back cannot throw once the view exists
+    VkBufferView view = VK_NULL_HANDLE;
+    VK_CHECK_ON(ctx_, ctx_.vk.vkCreateBufferView(ctx_.device, &info, ctx_.allocator, &view));
+    views_.push_back(view);
+    return view;
+}
+
 void DescriptorArena::reset()
 {
+    for (VkBufferView view : views_) {
+        ctx_.vk.vkDestroyBufferView(ctx_.device, view, ctx_.allocator);
+    }
+    views_.clear();
     for (VkDescriptorPool pool : pools_) {
         VK_CHECK_ON(ctx_, ctx_.vk.vkResetDescriptorPool(ctx_.device, pool, 0));
     }
@@ -151,9 +182,11 @@ void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& ar
         throw std::logic_error("record_dispatch: more bindings than max_kernel_bindings");
     }
     const uint32_t binding_count = static_cast<uint32_t>(bindings.size());
-    ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, binding_count, push_constant_bytes);
+    ComputePipeline& p = ctx.pipeline(kernel.pipeline_id, kernel.spirv, binding_count, push_constant_bytes,
+                                      kernel.texel_bindings | kernel.word_texel_bindings);
     VkDescriptorSet set = arena.allocate(p.set_layout);
     std::array<VkWriteDescriptorSet, max_kernel_bindings> writes{};
+    std::array<VkBufferView, max_kernel_bindings> views{};
     uint32_t n = 0;
     for (uint32_t b = 0; b < binding_count; ++b) {
         if (bindings[b].buffer == VK_NULL_HANDLE) {
@@ -164,8 +197,16 @@ void record_dispatch(Context::Impl& ctx, VkCommandBuffer cb, DescriptorArena& ar
         w.dstSet = set;
         w.dstBinding = b;
         w.descriptorCount = 1;
-        w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        w.pBufferInfo = &bindings[b];
+        if (((kernel.texel_bindings | kernel.word_texel_bindings) & (1u << b)) != 0) {
+            views[b] =
+                arena.texel_view(bindings[b], (kernel.texel_bindings & (1u << b)) != 0 ? VK_FORMAT_R32G32B32A32_UINT
+                                                                                       : VK_FORMAT_R32_UINT);
+            w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+            w.pTexelBufferView = &views[b];
+        } else {
+            w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w.pBufferInfo = &bindings[b];
+        }
     }
     ctx.vk.vkUpdateDescriptorSets(ctx.device, n, writes.data(), 0, nullptr);
 

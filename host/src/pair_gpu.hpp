@@ -43,6 +43,15 @@ struct PairKernel {
     // (llvmpipe's cap, pair_tiling.hpp): two passes, or the pass kernels'
     // pass 1 and up to K segments' pass 2.
     uint32_t b_iterations = 2;
+    // Bindings read as uniform texel buffers instead of storage buffers
+    // (bit i: binding i; the kernel declares a usamplerBuffer), of 16-byte
+    // texels (VK_FORMAT_R32G32B32A32_UINT) or, in word_texel_bindings, of
+    // 4-byte texels (VK_FORMAT_R32_UINT). llvmpipe fetches a texel for all
+    // lanes at once, where it loads from a storage buffer lane by lane
+    // (BENCHMARKS.md, "Texel buffers"). Only for buffers the library
+    // allocates (GpuBuffer), not a caller's: their usage must allow it.
+    uint32_t texel_bindings = 0;
+    uint32_t word_texel_bindings = 0;
 };
 
 // The kernels of a hits query: per-A counts, then (after the offsets) the
@@ -93,11 +102,17 @@ public:
     DescriptorArena(const DescriptorArena&) = delete;
     DescriptorArena& operator=(const DescriptorArena&) = delete;
     VkDescriptorSet allocate(VkDescriptorSetLayout layout);
+    // A texel view of `range` in `format` (VK_FORMAT_R32G32B32A32_UINT or
+    // VK_FORMAT_R32_UINT; the offset a multiple of the device's
+    // minTexelBufferOffsetAlignment, the range's whole texels within
+    // maxTexelBufferElements), kept until reset().
+    VkBufferView texel_view(const VkDescriptorBufferInfo& range, VkFormat format);
     void reset();
 
 private:
     Context::Impl& ctx_;
     std::vector<VkDescriptorPool> pools_;
+    std::vector<VkBufferView> views_;
     size_t current_ = 0;    // pool allocated from
     uint32_t left_ = 0;     // sets left in it
 };

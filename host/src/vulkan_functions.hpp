@@ -31,6 +31,8 @@ namespace vkisect::detail {
     X(vkDeviceWaitIdle)                 \
     X(vkCreateBuffer)                   \
     X(vkDestroyBuffer)                  \
+    X(vkCreateBufferView)               \
+    X(vkDestroyBufferView)              \
     X(vkGetBufferMemoryRequirements)    \
     X(vkAllocateMemory)                 \
     X(vkFreeMemory)                     \

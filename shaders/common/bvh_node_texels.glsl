@@ -1,0 +1,26 @@
+// vkisect: a kernel's BVH nodes read as a texel buffer (GLSL only; the
+// scene kernels, shaders/segtri_bvh.comp and shaders/seg2d_bvh.comp). The
+// host binds the node array (bvh_types.glsl's 32-byte BvhNode) at binding
+// 4 as a uniform texel buffer of RGBA32UI texels (PairKernel::texel_bindings
+// in host/src/pair_gpu.hpp), two per node: (lo, first) and (hi, count).
+// llvmpipe fetches a texel for all lanes at once, where it loads from a
+// storage buffer lane by lane (BENCHMARKS.md, "Texel buffers").
+
+#ifndef VKISECT_BVH_NODE_TEXELS_GLSL
+#define VKISECT_BVH_NODE_TEXELS_GLSL
+
+layout(set = 0, binding = 4) uniform usamplerBuffer bvh_node_texels;
+
+BvhNode bvh_node(uint i)
+{
+    uvec4 lo_first = texelFetch(bvh_node_texels, int(2u * i));
+    uvec4 hi_count = texelFetch(bvh_node_texels, int(2u * i + 1u));
+    BvhNode n;
+    n.lo = uintBitsToFloat(lo_first.xyz);
+    n.first = lo_first.w;
+    n.hi = uintBitsToFloat(hi_count.xyz);
+    n.count = hi_count.w;
+    return n;
+}
+
+#endif
