@@ -49,7 +49,10 @@ layout(local_size_x = 64) in;
 layout(push_constant) uniform PushConstants { Seg2DGroupsDispatch pc; };
 
 layout(std430, set = 0, binding = 0) readonly buffer SegmentsA { vec4 seg_a[]; };
-layout(std430, set = 0, binding = 1) readonly buffer SegmentsB { vec4 seg_b[]; };
+// B in slot order and each slot's B index (bindings 1 and 6) are texel
+// buffers (the host's PairKernel::texel_bindings: llvmpipe fetches a texel
+// for all lanes at once, where it loads from a storage buffer lane by lane).
+layout(set = 0, binding = 1) uniform usamplerBuffer seg_b_texels;
 #if defined(SEG2D_GROUPS_MODE_COUNT)
 layout(std430, set = 0, binding = 2) writeonly buffer Counts { uint counts[]; };
 #elif defined(SEG2D_GROUPS_MODE_MASK)
@@ -60,8 +63,18 @@ layout(std430, set = 0, binding = 3) writeonly buffer Mask { uint mask[]; };
 #endif
 layout(std430, set = 0, binding = 4) readonly buffer GroupFirstRun { uint group_first_run[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Runs { uvec2 runs[]; };
-layout(std430, set = 0, binding = 6) readonly buffer SegmentIndex { uint segment_index[]; };
+layout(set = 0, binding = 6) uniform usamplerBuffer segment_index_texels;
 layout(std430, set = 0, binding = 7) readonly buffer PositionIndex { uint position_index[]; };
+
+vec4 segment_b(uint slot)
+{
+    return uintBitsToFloat(texelFetch(seg_b_texels, int(slot)));
+}
+
+uint segment_index(uint slot)
+{
+    return texelFetch(segment_index_texels, int(slot)).x;
+}
 
 #if defined(SEG2D_GROUPS_MODE_COUNT)
 #define RECORD_PAIR(meets) n += (meets) ? 1u : 0u
@@ -130,7 +143,7 @@ void main()
     bool self = (pc.flags & PAIR_FLAG_SELF) != 0u;
     bool lower_slot = (pc.flags & PAIR_FLAG_LOWER_SLOT) != 0u;
     uint a_slot = position_index[p]; // with PAIR_FLAG_LOWER_SLOT
-    uint a_index = lower_slot ? segment_index[a_slot] : position_index[p];
+    uint a_index = lower_slot ? segment_index(a_slot) : position_index[p];
 #if defined(SEG2D_GROUPS_MODE_COUNT)
     uint n = 0u;
 #else
@@ -152,8 +165,8 @@ void main()
     while (c1.run < run_end) {
         uint slot = c1.slot;
         list_next(c1, run_end);
-        vec4 b = seg_b[slot];
-        uint b_index = segment_index[slot];
+        vec4 b = segment_b(slot);
+        uint b_index = segment_index(slot);
         bool wanted = !self || (lower_slot ? slot > a_slot : b_index > a_index);
         bool swap = lower_slot && b_index < a_index;
         precise vec2 s = b.zw - b.xy;
@@ -179,8 +192,8 @@ void main()
     while (undecided_seen && c2.run < run_end) {
         uint slot = c2.slot;
         list_next(c2, run_end);
-        vec4 b = seg_b[slot];
-        uint b_index = segment_index[slot];
+        vec4 b = segment_b(slot);
+        uint b_index = segment_index(slot);
         bool wanted = !self || (lower_slot ? slot > a_slot : b_index > a_index);
         bool swap = lower_slot && b_index < a_index;
         precise vec2 s = b.zw - b.xy;

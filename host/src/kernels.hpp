@@ -148,9 +148,16 @@ const PairKernel seg2d_closest_kernel{17, seg2d_closest_spv};
 const PairKernel seg2d_bvh_closest_kernel = bvh_kernel(18, seg2d_bvh_closest_spv, false);
 const PairKernel seg2d_bvh_count_kernel = bvh_kernel(19, seg2d_bvh_count_spv, false);
 const PairKernel seg2d_bvh_fill_kernel = bvh_kernel(20, seg2d_bvh_fill_spv, false);
-// The 2D broad phase by groups (shaders/seg2d_groups.comp), Seg2DGroupsDispatch push constants.
-const PairKernel seg2d_groups_count_kernel{30, seg2d_groups_count_spv};
-const PairKernel seg2d_groups_mask_kernel{31, seg2d_groups_mask_spv};
+// The 2D broad phase by groups (shaders/seg2d_groups.comp), Seg2DGroupsDispatch push constants;
+// B in slot order (binding 1) and the slots' B indices (6) are texel buffers
+// of 16-byte texels and of words.
+constexpr PairKernel groups_kernel(uint32_t pipeline_id, std::span<const uint32_t> spirv)
+{
+    return PairKernel{
+        .pipeline_id = pipeline_id, .spirv = spirv, .texel_bindings = 1u << 1, .word_texel_bindings = 1u << 6};
+}
+const PairKernel seg2d_groups_count_kernel = groups_kernel(30, seg2d_groups_count_spv);
+const PairKernel seg2d_groups_mask_kernel = groups_kernel(31, seg2d_groups_mask_spv);
 
 // The scene's device build (shaders/lbvh_build.comp), LbvhDispatch push constants.
 const PairKernel lbvh_bounds_kernel{21, lbvh_bounds_spv};
@@ -176,8 +183,8 @@ const PairKernel seg2d_closest_float_kernel{36, seg2d_closest_float_spv};
 const PairKernel seg2d_bvh_closest_float_kernel = bvh_kernel(37, seg2d_bvh_closest_float_spv, false);
 const PairKernel seg2d_bvh_count_float_kernel = bvh_kernel(38, seg2d_bvh_count_float_spv, false);
 const PairKernel seg2d_bvh_fill_float_kernel = bvh_kernel(39, seg2d_bvh_fill_float_spv, false);
-const PairKernel seg2d_groups_count_float_kernel{40, seg2d_groups_count_float_spv};
-const PairKernel seg2d_groups_mask_float_kernel{41, seg2d_groups_mask_float_spv};
+const PairKernel seg2d_groups_count_float_kernel = groups_kernel(40, seg2d_groups_count_float_spv);
+const PairKernel seg2d_groups_mask_float_kernel = groups_kernel(41, seg2d_groups_mask_float_spv);
 // The 2D finish of the broad phase by groups (SEG2D_FINISH_SETTLED): records
 // it cannot settle without a branch are left for a second dispatch of `finish`;
 // it stores only each record's kind and start, the host the rest.

@@ -274,8 +274,10 @@ std::optional<Seg2DGroupPlan> plan_seg2d_groups_for(const Context::Impl& ctx, co
         std::min<uint64_t>(options.max_traversal_steps != 0 ? options.max_traversal_steps : default_max_b_per_dispatch,
                            default_max_b_per_dispatch);
     // A, B, the per-position arrays and one list's mask in one binding each
-    // (the runs are checked once planned).
+    // (the runs are checked once planned); B and its slots' indices in one
+    // texel buffer each (the groups kernels read them as texels).
     if (std::max(n_a, n_b) * sizeof(Segment2D) > limits.max_binding_bytes ||
+        n_b > ctx.properties.limits.maxTexelBufferElements ||
         (n_a + 1) * sizeof(uint32_t) > limits.max_binding_bytes ||
         (budget / 32 + 1) * sizeof(uint32_t) > limits.max_binding_bytes || n_a >= UINT32_MAX) {
         return std::nullopt;
