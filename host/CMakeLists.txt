@@ -108,6 +108,11 @@ foreach(mode IN ITEMS CLOSEST ANY COUNT FILL)
                        DEFINES SEGTRI_BVH_MODE_${mode} ${SEGTRI_EXACT_DEFINES})
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_float_spv
                        DEFINES SEGTRI_BVH_MODE_${mode} SEG2D_PRECISION_FLOAT)
+  # Storage twins: the scene read as storage buffers (past maxTexelBufferElements).
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_storage_spv
+                       DEFINES SEGTRI_BVH_MODE_${mode} ${SEGTRI_EXACT_DEFINES} VKISECT_STORAGE_READS)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/segtri_bvh.comp NAME segtri_bvh_${lower}_float_storage_spv
+                       DEFINES SEGTRI_BVH_MODE_${mode} SEG2D_PRECISION_FLOAT VKISECT_STORAGE_READS)
 endforeach()
 # The 2D broad phase: A through the BVH of B.
 foreach(mode IN ITEMS CLOSEST COUNT FILL)
@@ -116,6 +121,10 @@ foreach(mode IN ITEMS CLOSEST COUNT FILL)
                        DEFINES SEG2D_BVH_MODE_${mode})
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_bvh.comp NAME seg2d_bvh_${lower}_float_spv
                        DEFINES SEG2D_BVH_MODE_${mode} SEG2D_PRECISION_FLOAT)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_bvh.comp NAME seg2d_bvh_${lower}_storage_spv
+                       DEFINES SEG2D_BVH_MODE_${mode} VKISECT_STORAGE_READS)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_bvh.comp NAME seg2d_bvh_${lower}_float_storage_spv
+                       DEFINES SEG2D_BVH_MODE_${mode} SEG2D_PRECISION_FLOAT VKISECT_STORAGE_READS)
 endforeach()
 # The 2D broad phase by groups: hits and counts of segments.
 foreach(mode IN ITEMS COUNT MASK)
@@ -124,6 +133,10 @@ foreach(mode IN ITEMS COUNT MASK)
                        DEFINES SEG2D_GROUPS_MODE_${mode})
   vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_groups.comp NAME seg2d_groups_${lower}_float_spv
                        DEFINES SEG2D_GROUPS_MODE_${mode} SEG2D_PRECISION_FLOAT)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_groups.comp NAME seg2d_groups_${lower}_storage_spv
+                       DEFINES SEG2D_GROUPS_MODE_${mode} VKISECT_STORAGE_READS)
+  vkisect_embed_shader(vkisect SOURCE ${VKISECT_SHADER_DIR}/seg2d_groups.comp NAME seg2d_groups_${lower}_float_storage_spv
+                       DEFINES SEG2D_GROUPS_MODE_${mode} SEG2D_PRECISION_FLOAT VKISECT_STORAGE_READS)
 endforeach()
 # The scene's device refit from an engine's indexed mesh.
 foreach(mode IN ITEMS GATHER LEVEL)

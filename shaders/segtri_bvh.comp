@@ -33,9 +33,15 @@ layout(push_constant) uniform PushConstants { BvhDispatch pc; };
 layout(std430, set = 0, binding = 0) readonly buffer Segments { float seg_data[]; };
 // The scene's triangles, nodes and triangle indices are texel buffers (the
 // host's PairKernel::texel_bindings: llvmpipe fetches a texel for all lanes
-// at once, where it loads from a storage buffer lane by lane); the segments,
-// which may be the caller's buffer (Recorder), a storage buffer.
+// at once, where it loads from a storage buffer lane by lane), or with
+// VKISECT_STORAGE_READS (the storage twins, for scenes past the device's
+// maxTexelBufferElements) storage buffers; the segments, which may be the
+// caller's buffer (Recorder), a storage buffer.
+#if defined(VKISECT_STORAGE_READS)
+layout(std430, set = 0, binding = 1) readonly buffer Triangles { float tri_data[]; };
+#else
 layout(set = 0, binding = 1) uniform usamplerBuffer tri_texels; // 9 words per triangle
+#endif
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
 layout(std430, set = 0, binding = 2) writeonly buffer Closest { SegTriRecord closest[]; };
 #elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
@@ -46,8 +52,12 @@ layout(std430, set = 0, binding = 3) writeonly buffer Hits { SegTriRecord hits[]
 #else
 #error "define one of SEGTRI_BVH_MODE_CLOSEST, _ANY, _COUNT, _FILL"
 #endif
-#include "common/bvh_node_texels.glsl"
+#include "common/bvh_node_reads.glsl"
+#if defined(VKISECT_STORAGE_READS)
+layout(std430, set = 0, binding = 5) readonly buffer TriangleIndex { uint triangle_indices[]; };
+#else
 layout(set = 0, binding = 5) uniform usamplerBuffer triangle_index_texels; // 1 word per slot
+#endif
 layout(std430, set = 0, binding = 6) readonly buffer SegmentTotal { uint seg_total; };
 
 // The segment being traversed, and the mode's state (bvh_visit updates it).
@@ -71,14 +81,23 @@ const uint NO_SLOT = 0xffffffffu;
 
 vec3 tri_vertex(uint slot, uint k)
 {
+#if defined(VKISECT_STORAGE_READS)
+    uint o = 9u * slot + 3u * k;
+    return vec3(tri_data[o], tri_data[o + 1u], tri_data[o + 2u]);
+#else
     int o = int(9u * slot + 3u * k);
     return uintBitsToFloat(
         uvec3(texelFetch(tri_texels, o).x, texelFetch(tri_texels, o + 1).x, texelFetch(tri_texels, o + 2).x));
+#endif
 }
 
 uint triangle_index(uint slot)
 {
+#if defined(VKISECT_STORAGE_READS)
+    return triangle_indices[slot];
+#else
     return texelFetch(triangle_index_texels, int(slot)).x;
+#endif
 }
 
 

@@ -575,6 +575,19 @@ TEST_F(RecordTest, SceneHitsEqualTheHostApi)
             r.scene_hits(cb, *scene, in, span(hits), static_cast<uint32_t>(want.size()), span(counter));
         }, cut);
         EXPECT_EQ(read<HitCounter>(counter, 1)[0].hits, scene_unfinished);
+        // The scene read through the kernels' storage twins, as past the
+        // device's maxTexelBufferElements (lowered to one texel).
+        QueryOptions storage;
+        storage.max_texel_buffer_elements = 1;
+        GpuBuffer storage_hits = filled(want.size() * sizeof(SegTriHit), 0);
+        GpuBuffer storage_counter = filled(sizeof(HitCounter), 0);
+        run([&](Recorder& r, VkCommandBuffer cb) {
+            r.scene_hits(cb, *scene, in, span(storage_hits), static_cast<uint32_t>(want.size()), span(storage_counter));
+        }, storage);
+        const HitCounter stored = read<HitCounter>(storage_counter, 1)[0];
+        EXPECT_EQ(stored.hits, want.size());
+        expect_identical<SegTriHit>(sorted(read<SegTriHit>(storage_hits, stored.vertex_count)), want,
+                                    "recorded scene hits, storage reads");
     }
 }
 

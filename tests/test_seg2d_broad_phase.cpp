@@ -233,6 +233,20 @@ TEST_F(Seg2DBroadPhaseGpu, EqualsAllPairsOnEverySet)
     }
 }
 
+// B past the device's maxTexelBufferElements is read through the groups'
+// and the BVH kernels' storage twins (QueryOptions::max_texel_buffer_elements
+// lowers the limit to one texel): every set equals all pairs.
+TEST_F(Seg2DBroadPhaseGpu, PastTheTexelLimitEqualsAllPairs)
+{
+    auto gpu = make_gpu_seg2d(context());
+    QueryOptions storage;
+    storage.max_texel_buffer_elements = 1;
+    for (const Set& set : broad_phase_sets()) {
+        SCOPED_TRACE(set.name);
+        expect_broad_phase_equals_all_pairs(*gpu, set, storage);
+    }
+}
+
 // Tiny limits: many element chunks, hits filled in many runs, elements
 // with more hits than one binding holds found on the host; and traversals
 // cut short after 1 to 8 node steps, finished on the host.

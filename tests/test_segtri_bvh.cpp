@@ -410,6 +410,23 @@ TEST_F(SegTriBvhGpu, DeviceBuiltSceneEqualsAllPairsOnEverySet)
     }
 }
 
+// A scene past the device's maxTexelBufferElements is read through the
+// kernels' storage twins (QueryOptions::max_texel_buffer_elements lowers
+// the limit to one texel): every set, both builds, equal all pairs.
+TEST_F(SegTriBvhGpu, ScenesPastTheTexelLimitEqualAllPairs)
+{
+    auto gpu = make_gpu_segtri(context());
+    QueryOptions storage;
+    storage.max_texel_buffer_elements = 1;
+    for (const Set& set : bvh_sets()) {
+        SCOPED_TRACE(set.name);
+        for (BvhBuilder builder : {BvhBuilder::host_sah, BvhBuilder::device_lbvh}) {
+            auto scene = make_gpu_scene(context(), set.triangles, builder);
+            expect_scene_equals_all_pairs(*scene, *gpu, set, storage);
+        }
+    }
+}
+
 // Chunks of 299 segments (64-byte records in a 19,200-byte binding), hit
 // output in ranges of at most 300 records; then traversals cut short after
 // 1 to 8 node steps, so that the host finishes most segments.

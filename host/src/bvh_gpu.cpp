@@ -63,23 +63,13 @@ BvhDeviceQueries::BvhDeviceQueries(Context::Impl& ctx, const void* nodes, uint64
                         std::to_string(binding / std::max(primitive_bytes, 2 * sizeof(shared::BvhNode))) + " " +
                         what + ")");
     }
-    // The BVH kernels read these buffers as texel buffers (bvh_kernel in
-    // kernels.hpp): two 16-byte texels per node, a word per slot index, and
-    // primitives of 16-byte texels where their size is a multiple of 16
-    // (2D segments), else of words (triangles).
-    const uint64_t texel_limit = ctx_.properties.limits.maxTexelBufferElements;
+    // The BVH kernels read these buffers as texel buffers where they fit
+    // (bvh_kernel in kernels.hpp): two 16-byte texels per node, a word per
+    // slot index, and primitives of 16-byte texels where their size is a
+    // multiple of 16 (2D segments), else of words (triangles).
     const uint64_t primitive_texels =
         primitive_count * (primitive_bytes % 16 == 0 ? primitive_bytes / 16 : primitive_bytes / 4);
-    if (primitive_texels > texel_limit || 2 * node_count > texel_limit || primitive_count > texel_limit) {
-        // Texels per primitive: its own, or its about 2 nodes' 4.
-        const uint64_t per_primitive = std::max<uint64_t>(primitive_texels / std::max<uint64_t>(primitive_count, 1), 4);
-        throw Error(ErrorCode::invalid_input,
-                    std::string("a GPU BVH's ") + what +
-                        " must fit one texel buffer: " + std::to_string(primitive_count) + " " + what + " need " +
-                        std::to_string(std::max(primitive_texels, 2 * node_count)) +
-                        " texels, the device's maxTexelBufferElements is " + std::to_string(texel_limit) +
-                        " (at most about " + std::to_string(texel_limit / per_primitive) + " " + what + ")");
-    }
+    texels_ = std::max({primitive_texels, 2 * node_count, primitive_count});
     nodes_ = upload(ctx_, nodes, node_bytes);
     primitives_ = upload(ctx_, primitives, all_primitive_bytes);
     index_ = upload(ctx_, slot_index, primitive_count * sizeof(uint32_t));
@@ -130,8 +120,8 @@ void BvhDeviceQueries::dispatch(const PairKernel& kernel, const shared::BvhDispa
     b[4] = nodes_.range(0, nodes_.size());
     b[5] = index_.range(0, index_.size());
     b[6] = no_limit_.range(0, sizeof(uint32_t));
-    submit_dispatch(ctx_, arena_, kernel, b, &pc, sizeof pc, (pc.seg_count + workgroup_size - 1) / workgroup_size,
-                    options.stats);
+    submit_dispatch(ctx_, arena_, kernel_for_texels(kernel, texels_, device_tiling_limits(ctx_, options)), b, &pc,
+                    sizeof pc, (pc.seg_count + workgroup_size - 1) / workgroup_size, options.stats);
 }
 
 void BvhDeviceQueries::per_element(const BvhQueryElements& q, const PairKernel& kernel, uint64_t record_bytes,

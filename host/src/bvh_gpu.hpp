@@ -39,9 +39,9 @@ public:
     // order (primitive_count of primitive_bytes) and each slot's index; with
     // null pointers, allocates them for a build on the device instead.
     // Throws Error(invalid_input) if the primitives or the nodes do not fit
-    // one storage binding or one texel buffer (the BVH kernels read them as
-    // texels: bvh_kernel in kernels.hpp); `what` names the primitives in
-    // that message.
+    // one storage binding; `what` names the primitives in that message.
+    // The kernels read them as texel buffers where they fit (texels()),
+    // else as storage buffers (PairKernel::storage_twin).
     BvhDeviceQueries(Context::Impl& ctx, const void* nodes, uint64_t node_count, const void* primitives,
                      uint64_t primitive_count, uint64_t primitive_bytes, const uint32_t* slot_index, const char* what);
 
@@ -68,6 +68,8 @@ public:
     // BVH_UNFINISHED: 8000 on CPU devices (llvmpipe's loop cap), unbounded
     // on others; options.max_traversal_steps overrides it.
     uint32_t step_budget() const { return step_budget_; }
+    // The most texels one of the BVH's buffers holds, read as texels.
+    uint64_t texels() const { return texels_; }
 
     uint32_t node_count() const { return node_count_; }
     uint64_t primitive_count() const { return primitive_count_; }
@@ -90,6 +92,7 @@ private:
     uint32_t node_count_ = 0;
     uint64_t primitive_count_ = 0;
     uint32_t step_budget_ = 0;
+    uint64_t texels_ = 0;
     // Query buffers, kept and grown for later queries (used under the query mutex).
     GpuBuffer elements_, per_element_, hits_;
 };

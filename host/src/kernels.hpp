@@ -23,11 +23,17 @@
 #include <lbvh_sort_scan_spv.h>
 #include <lbvh_sort_scatter_spv.h>
 #include <seg2d_bvh_closest_float_spv.h>
+#include <seg2d_bvh_closest_float_storage_spv.h>
 #include <seg2d_bvh_closest_spv.h>
+#include <seg2d_bvh_closest_storage_spv.h>
 #include <seg2d_bvh_count_float_spv.h>
+#include <seg2d_bvh_count_float_storage_spv.h>
 #include <seg2d_bvh_count_spv.h>
+#include <seg2d_bvh_count_storage_spv.h>
 #include <seg2d_bvh_fill_float_spv.h>
+#include <seg2d_bvh_fill_float_storage_spv.h>
 #include <seg2d_bvh_fill_spv.h>
+#include <seg2d_bvh_fill_storage_spv.h>
 #include <seg2d_closest_float_spv.h>
 #include <seg2d_closest_spv.h>
 #include <seg2d_count_float_spv.h>
@@ -39,21 +45,33 @@
 #include <seg2d_finish_settled_spv.h>
 #include <seg2d_finish_spv.h>
 #include <seg2d_groups_count_float_spv.h>
+#include <seg2d_groups_count_float_storage_spv.h>
 #include <seg2d_groups_count_spv.h>
+#include <seg2d_groups_count_storage_spv.h>
 #include <seg2d_groups_mask_float_spv.h>
+#include <seg2d_groups_mask_float_storage_spv.h>
 #include <seg2d_groups_mask_spv.h>
+#include <seg2d_groups_mask_storage_spv.h>
 #include <seg2d_pairs_float_spv.h>
 #include <seg2d_pairs_spv.h>
 #include <segtri_any_float_spv.h>
 #include <segtri_any_spv.h>
 #include <segtri_bvh_any_float_spv.h>
+#include <segtri_bvh_any_float_storage_spv.h>
 #include <segtri_bvh_any_spv.h>
+#include <segtri_bvh_any_storage_spv.h>
 #include <segtri_bvh_closest_float_spv.h>
+#include <segtri_bvh_closest_float_storage_spv.h>
 #include <segtri_bvh_closest_spv.h>
+#include <segtri_bvh_closest_storage_spv.h>
 #include <segtri_bvh_count_float_spv.h>
+#include <segtri_bvh_count_float_storage_spv.h>
 #include <segtri_bvh_count_spv.h>
+#include <segtri_bvh_count_storage_spv.h>
 #include <segtri_bvh_fill_float_spv.h>
+#include <segtri_bvh_fill_float_storage_spv.h>
 #include <segtri_bvh_fill_spv.h>
+#include <segtri_bvh_fill_storage_spv.h>
 #include <segtri_closest_float_spv.h>
 #include <segtri_closest_spv.h>
 #include <segtri_count_float_spv.h>
@@ -122,22 +140,31 @@ const PairKernel segtri_finish_kernel{10, segtri_finish_spv, 64, finish_groups};
 // their BVH's buffers (BvhDeviceQueries, host/src/bvh_gpu.hpp) as texel
 // buffers: the nodes (binding 4) of two 16-byte texels each, the slots'
 // indices (5) of words, the primitives (1) of words (triangles, 9 each) or
-// of 16-byte texels (2D segments, one each).
-constexpr PairKernel bvh_kernel(uint32_t pipeline_id, std::span<const uint32_t> spirv, bool primitive_words)
+// of 16-byte texels (2D segments, one each). Each has a storage twin
+// (VKISECT_STORAGE_READS, pipeline ids from 54) for buffers past the
+// device's maxTexelBufferElements.
+constexpr PairKernel bvh_kernel(uint32_t pipeline_id, std::span<const uint32_t> spirv, bool primitive_words,
+                                const PairKernel& storage_twin)
 {
     return PairKernel{.pipeline_id = pipeline_id,
                       .spirv = spirv,
                       .texel_bindings = (1u << 4) | (primitive_words ? 0u : 1u << 1),
-                      .word_texel_bindings = (1u << 5) | (primitive_words ? 1u << 1 : 0u)};
+                      .word_texel_bindings = (1u << 5) | (primitive_words ? 1u << 1 : 0u),
+                      .storage_twin = &storage_twin};
 }
 
 // The scene kernels (shaders/segtri_bvh.comp): one segment per invocation,
 // bindings of their own (seven), BvhDispatch push constants; dispatched
 // through record_dispatch.
-const PairKernel segtri_bvh_closest_kernel = bvh_kernel(11, segtri_bvh_closest_spv, true);
-const PairKernel segtri_bvh_any_kernel = bvh_kernel(12, segtri_bvh_any_spv, true);
-const PairKernel segtri_bvh_count_kernel = bvh_kernel(13, segtri_bvh_count_spv, true);
-const PairKernel segtri_bvh_fill_kernel = bvh_kernel(14, segtri_bvh_fill_spv, true);
+const PairKernel segtri_bvh_closest_storage_kernel{54, segtri_bvh_closest_storage_spv};
+const PairKernel segtri_bvh_closest_kernel =
+    bvh_kernel(11, segtri_bvh_closest_spv, true, segtri_bvh_closest_storage_kernel);
+const PairKernel segtri_bvh_any_storage_kernel{56, segtri_bvh_any_storage_spv};
+const PairKernel segtri_bvh_any_kernel = bvh_kernel(12, segtri_bvh_any_spv, true, segtri_bvh_any_storage_kernel);
+const PairKernel segtri_bvh_count_storage_kernel{58, segtri_bvh_count_storage_spv};
+const PairKernel segtri_bvh_count_kernel = bvh_kernel(13, segtri_bvh_count_spv, true, segtri_bvh_count_storage_kernel);
+const PairKernel segtri_bvh_fill_storage_kernel{60, segtri_bvh_fill_storage_spv};
+const PairKernel segtri_bvh_fill_kernel = bvh_kernel(14, segtri_bvh_fill_spv, true, segtri_bvh_fill_storage_kernel);
 // The scene's device refit (shaders/bvh_refit.comp), BvhRefitDispatch push constants.
 const PairKernel bvh_refit_gather_kernel{15, bvh_refit_gather_spv};
 const PairKernel bvh_refit_level_kernel{16, bvh_refit_level_spv};
@@ -145,19 +172,30 @@ const PairKernel bvh_refit_level_kernel{16, bvh_refit_level_spv};
 // 2D closest, all pairs (shaders/seg2d.comp): one A element per invocation.
 const PairKernel seg2d_closest_kernel{17, seg2d_closest_spv};
 // The 2D broad phase (shaders/seg2d_bvh.comp), as the scene kernels.
-const PairKernel seg2d_bvh_closest_kernel = bvh_kernel(18, seg2d_bvh_closest_spv, false);
-const PairKernel seg2d_bvh_count_kernel = bvh_kernel(19, seg2d_bvh_count_spv, false);
-const PairKernel seg2d_bvh_fill_kernel = bvh_kernel(20, seg2d_bvh_fill_spv, false);
+const PairKernel seg2d_bvh_closest_storage_kernel{62, seg2d_bvh_closest_storage_spv};
+const PairKernel seg2d_bvh_closest_kernel =
+    bvh_kernel(18, seg2d_bvh_closest_spv, false, seg2d_bvh_closest_storage_kernel);
+const PairKernel seg2d_bvh_count_storage_kernel{64, seg2d_bvh_count_storage_spv};
+const PairKernel seg2d_bvh_count_kernel = bvh_kernel(19, seg2d_bvh_count_spv, false, seg2d_bvh_count_storage_kernel);
+const PairKernel seg2d_bvh_fill_storage_kernel{66, seg2d_bvh_fill_storage_spv};
+const PairKernel seg2d_bvh_fill_kernel = bvh_kernel(20, seg2d_bvh_fill_spv, false, seg2d_bvh_fill_storage_kernel);
 // The 2D broad phase by groups (shaders/seg2d_groups.comp), Seg2DGroupsDispatch push constants;
 // B in slot order (binding 1) and the slots' B indices (6) are texel buffers
-// of 16-byte texels and of words.
-constexpr PairKernel groups_kernel(uint32_t pipeline_id, std::span<const uint32_t> spirv)
+// of 16-byte texels and of words; storage twins as the BVH kernels'.
+constexpr PairKernel groups_kernel(uint32_t pipeline_id, std::span<const uint32_t> spirv,
+                                   const PairKernel& storage_twin)
 {
-    return PairKernel{
-        .pipeline_id = pipeline_id, .spirv = spirv, .texel_bindings = 1u << 1, .word_texel_bindings = 1u << 6};
+    return PairKernel{.pipeline_id = pipeline_id,
+                      .spirv = spirv,
+                      .texel_bindings = 1u << 1,
+                      .word_texel_bindings = 1u << 6,
+                      .storage_twin = &storage_twin};
 }
-const PairKernel seg2d_groups_count_kernel = groups_kernel(30, seg2d_groups_count_spv);
-const PairKernel seg2d_groups_mask_kernel = groups_kernel(31, seg2d_groups_mask_spv);
+const PairKernel seg2d_groups_count_storage_kernel{68, seg2d_groups_count_storage_spv};
+const PairKernel seg2d_groups_count_kernel =
+    groups_kernel(30, seg2d_groups_count_spv, seg2d_groups_count_storage_kernel);
+const PairKernel seg2d_groups_mask_storage_kernel{70, seg2d_groups_mask_storage_spv};
+const PairKernel seg2d_groups_mask_kernel = groups_kernel(31, seg2d_groups_mask_spv, seg2d_groups_mask_storage_kernel);
 
 // The scene's device build (shaders/lbvh_build.comp), LbvhDispatch push constants.
 const PairKernel lbvh_bounds_kernel{21, lbvh_bounds_spv};
@@ -180,14 +218,25 @@ const PairKernel seg2d_fill_float_kernel{33, seg2d_fill_float_spv, 64 * seg2d_a_
 const PairKernel seg2d_pairs_float_kernel{34, seg2d_pairs_float_spv};
 const PairKernel seg2d_finish_float_kernel{35, seg2d_finish_float_spv, 64, finish_groups};
 const PairKernel seg2d_closest_float_kernel{36, seg2d_closest_float_spv};
-const PairKernel seg2d_bvh_closest_float_kernel = bvh_kernel(37, seg2d_bvh_closest_float_spv, false);
-const PairKernel seg2d_bvh_count_float_kernel = bvh_kernel(38, seg2d_bvh_count_float_spv, false);
-const PairKernel seg2d_bvh_fill_float_kernel = bvh_kernel(39, seg2d_bvh_fill_float_spv, false);
-const PairKernel seg2d_groups_count_float_kernel = groups_kernel(40, seg2d_groups_count_float_spv);
-const PairKernel seg2d_groups_mask_float_kernel = groups_kernel(41, seg2d_groups_mask_float_spv);
+const PairKernel seg2d_bvh_closest_float_storage_kernel{63, seg2d_bvh_closest_float_storage_spv};
+const PairKernel seg2d_bvh_closest_float_kernel =
+    bvh_kernel(37, seg2d_bvh_closest_float_spv, false, seg2d_bvh_closest_float_storage_kernel);
+const PairKernel seg2d_bvh_count_float_storage_kernel{65, seg2d_bvh_count_float_storage_spv};
+const PairKernel seg2d_bvh_count_float_kernel =
+    bvh_kernel(38, seg2d_bvh_count_float_spv, false, seg2d_bvh_count_float_storage_kernel);
+const PairKernel seg2d_bvh_fill_float_storage_kernel{67, seg2d_bvh_fill_float_storage_spv};
+const PairKernel seg2d_bvh_fill_float_kernel =
+    bvh_kernel(39, seg2d_bvh_fill_float_spv, false, seg2d_bvh_fill_float_storage_kernel);
+const PairKernel seg2d_groups_count_float_storage_kernel{69, seg2d_groups_count_float_storage_spv};
+const PairKernel seg2d_groups_count_float_kernel =
+    groups_kernel(40, seg2d_groups_count_float_spv, seg2d_groups_count_float_storage_kernel);
+const PairKernel seg2d_groups_mask_float_storage_kernel{71, seg2d_groups_mask_float_storage_spv};
+const PairKernel seg2d_groups_mask_float_kernel =
+    groups_kernel(41, seg2d_groups_mask_float_spv, seg2d_groups_mask_float_storage_kernel);
 // The 2D finish of the broad phase by groups (SEG2D_FINISH_SETTLED): records
 // it cannot settle without a branch are left for a second dispatch of `finish`;
-// it stores only each record's kind and start, the host the rest.
+// it stores only each record's kind and start, the host the rest, and reads
+// each record's A and B as the host prefilled them (PAIR_FLAG_OWNER_IN_RECORD).
 const PairKernel seg2d_finish_settled_kernel{52, seg2d_finish_settled_spv, 64, finish_groups};
 const PairKernel seg2d_finish_settled_float_kernel{53, seg2d_finish_settled_float_spv, 64, finish_groups};
 
@@ -250,10 +299,18 @@ const PairKernel segtri_pairs_float_kernel{44, segtri_pairs_float_spv};
 const PairKernel segtri_closest_float_kernel{45, segtri_closest_float_spv, segtri_group, 0, false, segtri_passes};
 const PairKernel segtri_any_float_kernel{46, segtri_any_float_spv, segtri_group, 0, true, segtri_passes};
 const PairKernel segtri_finish_float_kernel{47, segtri_finish_float_spv, 64, finish_groups};
-const PairKernel segtri_bvh_closest_float_kernel = bvh_kernel(48, segtri_bvh_closest_float_spv, true);
-const PairKernel segtri_bvh_any_float_kernel = bvh_kernel(49, segtri_bvh_any_float_spv, true);
-const PairKernel segtri_bvh_count_float_kernel = bvh_kernel(50, segtri_bvh_count_float_spv, true);
-const PairKernel segtri_bvh_fill_float_kernel = bvh_kernel(51, segtri_bvh_fill_float_spv, true);
+const PairKernel segtri_bvh_closest_float_storage_kernel{55, segtri_bvh_closest_float_storage_spv};
+const PairKernel segtri_bvh_closest_float_kernel =
+    bvh_kernel(48, segtri_bvh_closest_float_spv, true, segtri_bvh_closest_float_storage_kernel);
+const PairKernel segtri_bvh_any_float_storage_kernel{57, segtri_bvh_any_float_storage_spv};
+const PairKernel segtri_bvh_any_float_kernel =
+    bvh_kernel(49, segtri_bvh_any_float_spv, true, segtri_bvh_any_float_storage_kernel);
+const PairKernel segtri_bvh_count_float_storage_kernel{59, segtri_bvh_count_float_storage_spv};
+const PairKernel segtri_bvh_count_float_kernel =
+    bvh_kernel(50, segtri_bvh_count_float_spv, true, segtri_bvh_count_float_storage_kernel);
+const PairKernel segtri_bvh_fill_float_storage_kernel{61, segtri_bvh_fill_float_storage_spv};
+const PairKernel segtri_bvh_fill_float_kernel =
+    bvh_kernel(51, segtri_bvh_fill_float_spv, true, segtri_bvh_fill_float_storage_kernel);
 
 // Every 3D kernel of one precision.
 struct SegTriKernels {

@@ -238,6 +238,10 @@ TilingLimits device_tiling_limits(const Context::Impl& ctx, const QueryOptions& 
         options.max_pairs_per_dispatch != 0 ? options.max_pairs_per_dispatch : default_pairs_per_dispatch;
     t.workgroup_size = workgroup_size;
     t.max_b_per_dispatch = default_max_b_per_dispatch;
+    t.max_texel_elements = limits.maxTexelBufferElements;
+    if (options.max_texel_buffer_elements != 0) {
+        t.max_texel_elements = std::min<uint64_t>(t.max_texel_elements, options.max_texel_buffer_elements);
+    }
     return t;
 }
 

@@ -52,7 +52,17 @@ struct PairKernel {
     // allocates (GpuBuffer), not a caller's: their usage must allow it.
     uint32_t texel_bindings = 0;
     uint32_t word_texel_bindings = 0;
+    // With texel bindings: the same kernel reading those bindings as storage
+    // buffers, for buffers past the device's maxTexelBufferElements.
+    const PairKernel* storage_twin = nullptr;
 };
+
+// `kernel`, or its storage twin where its texel bindings would hold more
+// than `limits` allow: `texels`, the most texels one of them holds.
+inline const PairKernel& kernel_for_texels(const PairKernel& kernel, uint64_t texels, const TilingLimits& limits)
+{
+    return kernel.storage_twin != nullptr && texels > limits.max_texel_elements ? *kernel.storage_twin : kernel;
+}
 
 // The kernels of a hits query: per-A counts, then (after the offsets) the
 // B index of each hit, then each hit's whole record (shaders/common/hit_finish.glsl).

@@ -13,6 +13,7 @@ struct TilingLimits {
     uint64_t max_pairs_per_dispatch; // bounds one dispatch's duration
     uint64_t workgroup_size;         // fewest A elements a workgroup processes (64 invocations, one each or more)
     uint64_t max_b_per_dispatch;     // loop iterations of one invocation (see below)
+    uint64_t max_texel_elements;     // maxTexelBufferElements (or lower)
 };
 
 // Mesa's llvmpipe (lavapipe) ends every loop of an invocation silently after

@@ -218,7 +218,9 @@ struct Recorder::Impl {
             b[4] = v.nodes;
             b[5] = v.triangle_index;
             b[6] = {count.buffer, count.offset, sizeof(uint32_t)};
-            detail::record_dispatch(ctx, cb, arena, kernel, b, &pc, sizeof pc, static_cast<uint32_t>((m + 63) / 64));
+            detail::record_dispatch(
+                ctx, cb, arena, detail::kernel_for_texels(kernel, v.texels, detail::device_tiling_limits(ctx, tiling)),
+                b, &pc, sizeof pc, static_cast<uint32_t>((m + 63) / 64));
         }
     }
 

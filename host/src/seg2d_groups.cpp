@@ -274,10 +274,8 @@ std::optional<Seg2DGroupPlan> plan_seg2d_groups_for(const Context::Impl& ctx, co
         std::min<uint64_t>(options.max_traversal_steps != 0 ? options.max_traversal_steps : default_max_b_per_dispatch,
                            default_max_b_per_dispatch);
     // A, B, the per-position arrays and one list's mask in one binding each
-    // (the runs are checked once planned); B and its slots' indices in one
-    // texel buffer each (the groups kernels read them as texels).
+    // (the runs are checked once planned).
     if (std::max(n_a, n_b) * sizeof(Segment2D) > limits.max_binding_bytes ||
-        n_b > ctx.properties.limits.maxTexelBufferElements ||
         (n_a + 1) * sizeof(uint32_t) > limits.max_binding_bytes ||
         (budget / 32 + 1) * sizeof(uint32_t) > limits.max_binding_bytes || n_a >= UINT32_MAX) {
         return std::nullopt;
@@ -337,6 +335,9 @@ public:
     {
         const TilingLimits limits = device_tiling_limits(ctx_, options);
         const uint64_t chunk = std::max<uint64_t>(1, limits.max_workgroups_x) * workgroup_size;
+        // B and its slots' indices as texels where they fit (one texel or
+        // word per slot), else as storage buffers.
+        const PairKernel& k = kernel_for_texels(kernel, b_.size() / sizeof(Segment2D), limits);
         for (uint64_t begin = first; begin < last; begin += chunk) {
             shared::Seg2DGroupsDispatch pc{};
             pc.position_first = static_cast<uint32_t>(begin);
@@ -353,7 +354,7 @@ public:
             bindings[5] = runs_.range(0, runs_.size());
             bindings[6] = slot_index_.range(0, slot_index_.size());
             bindings[7] = position_index_.range(0, position_index_.size());
-            submit_dispatch(ctx_, arena_, kernel, bindings, &pc, sizeof pc,
+            submit_dispatch(ctx_, arena_, k, bindings, &pc, sizeof pc,
                             static_cast<uint32_t>((pc.position_count + workgroup_size - 1) / workgroup_size),
                             options.stats);
         }

@@ -28,9 +28,11 @@
 // run of slots (the 100,000-segment map: 1.2 million runs for a count,
 // 0.6 million for hits, at most 9.4 MB); a hits query adds one bit per
 // candidate pair, on the device and on the host (the map's 39 million:
-// 5 MB), 8 bytes per hit for the B indices (by position, then by element),
-// 8 bytes per element for each of up to 4 threads that hand hits to their
-// elements and 4 for the plan's slot_of, and 44 per record in runs of at most 32 MB (one buffer reused),
+// 5 MB), 8 bytes per hit for the B indices (by position, then by element;
+// 12 at the peak of a self query, whose hits pass through lists by the
+// larger index as well), 8 bytes per element for each of up to 4 threads
+// that hand hits to their elements and per list pass, 4 for the plan's
+// slot_of, and 44 per record in runs of at most 32 MB (one buffer reused),
 // besides the result.
 #pragma once
 

@@ -266,6 +266,7 @@ public:
         v.triangle_count = static_cast<uint32_t>(info_.triangles);
         v.node_count = static_cast<uint32_t>(info_.nodes);
         v.step_budget = device_.step_budget();
+        v.texels = device_.texels();
         v.mapped_nodes = device_.nodes().data();
         v.recorded_build = recorded_build_;
         if (recorded_build_ && info_.triangles != 0) {

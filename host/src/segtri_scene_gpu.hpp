@@ -18,6 +18,7 @@ struct GpuSceneView {
     uint32_t triangle_count = 0;
     uint32_t node_count = 0;
     uint32_t step_budget = 0; // node steps before a segment is left BVH_UNFINISHED
+    uint64_t texels = 0;      // BvhDeviceQueries::texels(): the scene kernels' choice of reads
     const void* mapped_nodes = nullptr; // the nodes (BvhNode) as the host sees them: host-visible, mapped
     // A scene made for recorded builds (make_gpu_scene_for_recording): its
     // build buffers (lbvh_build.hpp); otherwise `recorded_build` is false.

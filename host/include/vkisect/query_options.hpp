@@ -84,6 +84,12 @@ struct QueryOptions {
     // devices, whose llvmpipe caps a shader's loop iterations; unbounded on
     // others). Tests lower it to exercise the host's completion.
     uint32_t max_traversal_steps = 0;
+    // GPU BVH queries (scenes, the 2D broad phase): the most texels the
+    // library's buffers (nodes, primitives, slot indices) may have for its
+    // kernels to read them as texel buffers, faster on lavapipe; larger
+    // buffers are read as storage buffers. 0 = the device's
+    // maxTexelBufferElements. Tests lower it to exercise the storage reads.
+    uint64_t max_texel_buffer_elements = 0;
 };
 
 } // namespace vkisect

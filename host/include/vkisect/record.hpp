@@ -213,8 +213,8 @@ public:
     void scene_hits(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan hits,
                     uint32_t capacity, BufferSpan counter);
 
-    // Releases the descriptor sets and scratch buffers of everything recorded
-    // so far. Call when those command buffers have completed (or were never
+    // Releases the descriptor sets (with their buffer views) and scratch
+    // buffers of everything recorded so far. Call when those command buffers have completed (or were never
     // submitted), before recording into them again.
     void reset();
 
