@@ -567,27 +567,27 @@ TEST_F(RecordTest, SceneHitsEqualTheHostApi)
                 }
             }
         }
+        // Recorded scene hits of capacity want.size() with `options`: the
+        // counter and the records it says are stored.
+        auto recorded = [&](const QueryOptions& options) {
+            GpuBuffer hits = filled(want.size() * sizeof(SegTriHit), 0);
+            GpuBuffer counter = filled(sizeof(HitCounter), 0);
+            run([&](Recorder& r, VkCommandBuffer cb) {
+                r.scene_hits(cb, *scene, in, span(hits), static_cast<uint32_t>(want.size()), span(counter));
+            }, options);
+            const HitCounter c = read<HitCounter>(counter, 1)[0];
+            return std::make_pair(c, read<SegTriHit>(hits, std::min<uint64_t>(c.vertex_count, want.size())));
+        };
         QueryOptions cut;
         cut.max_traversal_steps = 1;
-        GpuBuffer hits = filled(want.size() * sizeof(SegTriHit), 0);
-        GpuBuffer counter = filled(sizeof(HitCounter), 0);
-        run([&](Recorder& r, VkCommandBuffer cb) {
-            r.scene_hits(cb, *scene, in, span(hits), static_cast<uint32_t>(want.size()), span(counter));
-        }, cut);
-        EXPECT_EQ(read<HitCounter>(counter, 1)[0].hits, scene_unfinished);
+        EXPECT_EQ(recorded(cut).first.hits, scene_unfinished);
         // The scene read through the kernels' storage twins, as past the
         // device's maxTexelBufferElements (lowered to one texel).
         QueryOptions storage;
         storage.max_texel_buffer_elements = 1;
-        GpuBuffer storage_hits = filled(want.size() * sizeof(SegTriHit), 0);
-        GpuBuffer storage_counter = filled(sizeof(HitCounter), 0);
-        run([&](Recorder& r, VkCommandBuffer cb) {
-            r.scene_hits(cb, *scene, in, span(storage_hits), static_cast<uint32_t>(want.size()), span(storage_counter));
-        }, storage);
-        const HitCounter stored = read<HitCounter>(storage_counter, 1)[0];
+        const auto [stored, got] = recorded(storage);
         EXPECT_EQ(stored.hits, want.size());
-        expect_identical<SegTriHit>(sorted(read<SegTriHit>(storage_hits, stored.vertex_count)), want,
-                                    "recorded scene hits, storage reads");
+        expect_identical<SegTriHit>(sorted(got), want, "recorded scene hits, storage reads");
     }
 }
 
