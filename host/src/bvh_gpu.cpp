@@ -63,16 +63,15 @@ BvhDeviceQueries::BvhDeviceQueries(Context::Impl& ctx, const void* nodes, uint64
                         std::to_string(binding / std::max(primitive_bytes, 2 * sizeof(shared::BvhNode))) + " " +
                         what + ")");
     }
-    // The BVH kernels read these buffers as texel buffers where they fit
-    // (bvh_kernel in kernels.hpp): two 16-byte texels per node, a word per
-    // slot index, and primitives of 16-byte texels where their size is a
-    // multiple of 16 (2D segments), else of words (triangles).
-    const uint64_t primitive_texels =
-        primitive_count * (primitive_bytes % 16 == 0 ? primitive_bytes / 16 : primitive_bytes / 4);
-    texels_ = std::max({primitive_texels, 2 * node_count, primitive_count});
     nodes_ = upload(ctx_, nodes, node_bytes);
     primitives_ = upload(ctx_, primitives, all_primitive_bytes);
     index_ = upload(ctx_, slot_index, primitive_count * sizeof(uint32_t));
+    // The BVH kernels read these buffers whole as texel buffers where they
+    // fit (bvh_kernel in kernels.hpp): nodes of 16-byte texels, slot indices
+    // of words, and primitives of 16-byte texels where their size is a
+    // multiple of 16 (2D segments), else of words (triangles).
+    texels_ =
+        std::max({nodes_.size() / 16, index_.size() / 4, primitives_.size() / (primitive_bytes % 16 == 0 ? 16 : 4)});
     no_limit_ = GpuBuffer(ctx_, sizeof(uint32_t));
     *no_limit_.as<uint32_t>() = UINT32_MAX;
     step_budget_ = ctx_.info.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? cpu_device_step_budget : gpu_step_budget;

@@ -335,9 +335,9 @@ public:
     {
         const TilingLimits limits = device_tiling_limits(ctx_, options);
         const uint64_t chunk = std::max<uint64_t>(1, limits.max_workgroups_x) * workgroup_size;
-        // B and its slots' indices as texels where they fit (one texel or
-        // word per slot), else as storage buffers.
-        const PairKernel& k = kernel_for_texels(kernel, b_.size() / sizeof(Segment2D), limits);
+        // B and its slots' indices, bound whole, as texels where they fit
+        // (of 16 bytes and of words), else as storage buffers.
+        const PairKernel& k = kernel_for_texels(kernel, std::max(b_.size() / 16, slot_index_.size() / 4), limits);
         for (uint64_t begin = first; begin < last; begin += chunk) {
             shared::Seg2DGroupsDispatch pc{};
             pc.position_first = static_cast<uint32_t>(begin);
