@@ -30,16 +30,11 @@ layout(local_size_x = 64) in;
 layout(push_constant) uniform PushConstants { BvhDispatch pc; };
 
 layout(std430, set = 0, binding = 0) readonly buffer SegmentsA { vec4 seg_a[]; };
-// B (in slot order), the nodes and the slots' B indices are texel buffers
-// (the host's PairKernel::texel_bindings: llvmpipe fetches a texel for all
-// lanes at once, where it loads from a storage buffer lane by lane), or with
-// VKISECT_STORAGE_READS (the storage twins, for B past the device's
-// maxTexelBufferElements) storage buffers.
-#if defined(VKISECT_STORAGE_READS)
-layout(std430, set = 0, binding = 1) readonly buffer SegmentsB { vec4 seg_b[]; };
-#else
-layout(set = 0, binding = 1) uniform usamplerBuffer seg_b_texels;
-#endif
+// B in slot order (binding 1), the nodes (4) and the slots' B indices (5):
+// texel buffers, or storage buffers in the storage twins
+// (common/seg2d_slot_reads.glsl, common/bvh_node_reads.glsl).
+#define SEG2D_SLOT_INDEX_BINDING 5
+#include "common/seg2d_slot_reads.glsl"
 #if defined(SEG2D_BVH_MODE_CLOSEST)
 layout(std430, set = 0, binding = 2) writeonly buffer Closest { Hit2DRecord closest[]; };
 #elif defined(SEG2D_BVH_MODE_COUNT)
@@ -51,11 +46,6 @@ layout(std430, set = 0, binding = 3) writeonly buffer Hits { Hit2DRecord hits[];
 #error "define one of SEG2D_BVH_MODE_CLOSEST, _COUNT, _FILL"
 #endif
 #include "common/bvh_node_reads.glsl"
-#if defined(VKISECT_STORAGE_READS)
-layout(std430, set = 0, binding = 5) readonly buffer SegmentIndex { uint segment_indices[]; };
-#else
-layout(set = 0, binding = 5) uniform usamplerBuffer segment_index_texels;
-#endif
 layout(std430, set = 0, binding = 6) readonly buffer ElementTotal { uint element_total; };
 
 // The A element being traversed, and the mode's state (bvh_visit updates it).
@@ -75,24 +65,6 @@ uint g_out;     // next record to write
 uint g_out_end; // end of this element's records
 #endif
 const uint NO_SLOT = 0xffffffffu;
-
-vec4 segment_b(uint slot)
-{
-#if defined(VKISECT_STORAGE_READS)
-    return seg_b[slot];
-#else
-    return uintBitsToFloat(texelFetch(seg_b_texels, int(slot)));
-#endif
-}
-
-uint segment_index(uint slot)
-{
-#if defined(VKISECT_STORAGE_READS)
-    return segment_indices[slot];
-#else
-    return texelFetch(segment_index_texels, int(slot)).x;
-#endif
-}
 
 float bvh_end()
 {

@@ -49,16 +49,11 @@ layout(local_size_x = 64) in;
 layout(push_constant) uniform PushConstants { Seg2DGroupsDispatch pc; };
 
 layout(std430, set = 0, binding = 0) readonly buffer SegmentsA { vec4 seg_a[]; };
-// B in slot order and each slot's B index (bindings 1 and 6) are texel
-// buffers (the host's PairKernel::texel_bindings: llvmpipe fetches a texel
-// for all lanes at once, where it loads from a storage buffer lane by lane),
-// or with VKISECT_STORAGE_READS (the storage twins, for B past the device's
-// maxTexelBufferElements) storage buffers.
-#if defined(VKISECT_STORAGE_READS)
-layout(std430, set = 0, binding = 1) readonly buffer SegmentsB { vec4 seg_b[]; };
-#else
-layout(set = 0, binding = 1) uniform usamplerBuffer seg_b_texels;
-#endif
+// B in slot order and each slot's B index (bindings 1 and 6): texel
+// buffers, or storage buffers in the storage twins
+// (common/seg2d_slot_reads.glsl).
+#define SEG2D_SLOT_INDEX_BINDING 6
+#include "common/seg2d_slot_reads.glsl"
 #if defined(SEG2D_GROUPS_MODE_COUNT)
 layout(std430, set = 0, binding = 2) writeonly buffer Counts { uint counts[]; };
 #elif defined(SEG2D_GROUPS_MODE_MASK)
@@ -69,30 +64,7 @@ layout(std430, set = 0, binding = 3) writeonly buffer Mask { uint mask[]; };
 #endif
 layout(std430, set = 0, binding = 4) readonly buffer GroupFirstRun { uint group_first_run[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Runs { uvec2 runs[]; };
-#if defined(VKISECT_STORAGE_READS)
-layout(std430, set = 0, binding = 6) readonly buffer SegmentIndex { uint segment_indices[]; };
-#else
-layout(set = 0, binding = 6) uniform usamplerBuffer segment_index_texels;
-#endif
 layout(std430, set = 0, binding = 7) readonly buffer PositionIndex { uint position_index[]; };
-
-vec4 segment_b(uint slot)
-{
-#if defined(VKISECT_STORAGE_READS)
-    return seg_b[slot];
-#else
-    return uintBitsToFloat(texelFetch(seg_b_texels, int(slot)));
-#endif
-}
-
-uint segment_index(uint slot)
-{
-#if defined(VKISECT_STORAGE_READS)
-    return segment_indices[slot];
-#else
-    return texelFetch(segment_index_texels, int(slot)).x;
-#endif
-}
 
 #if defined(SEG2D_GROUPS_MODE_COUNT)
 #define RECORD_PAIR(meets) n += (meets) ? 1u : 0u
