@@ -4,6 +4,8 @@
 // itself, with the validation layer and its own messenger: vkisect must leave
 // no message and no object behind when its context goes.
 #include "example_engine.hpp"
+#include "gpu_buffer.hpp"
+#include "huge_pages.hpp"
 #include "pair_gpu.hpp"
 #include "scenes.hpp"
 #include "scenes3d.hpp"
@@ -193,6 +195,67 @@ TEST(ContextThreads, TwoThreadsQueryOneContext)
 
 namespace vkisect::test {
 namespace {
+
+// Large arrays of the library's own start on a huge-page boundary, so that
+// every byte of them can be backed by huge pages; small ones come from
+// operator new. Both hold what is written, through growth.
+TEST(HugePages, LargeArraysStartOnHugePageBoundaries)
+{
+    auto offset_in_huge_page = [](const void* p) { return reinterpret_cast<uintptr_t>(p) % detail::huge_page_bytes; };
+    detail::HugeArray<uint32_t> small(100);
+    detail::HugeArray<uint32_t> large(detail::huge_placement_min_bytes / sizeof(uint32_t) + 1);
+#if defined(__linux__)
+    EXPECT_EQ(offset_in_huge_page(large.data()), 0u);
+#endif
+    for (size_t k = 0; k < large.size(); ++k) {
+        large[k] = static_cast<uint32_t>(k * 7);
+    }
+    for (uint32_t k = 0; k < small.size(); ++k) {
+        small[k] = k;
+    }
+    large.resize(3 * large.size());                 // moves to a larger allocation
+    small.resize(detail::huge_placement_min_bytes); // from operator new's memory to huge pages
+#if defined(__linux__)
+    EXPECT_EQ(offset_in_huge_page(large.data()), 0u);
+    EXPECT_EQ(offset_in_huge_page(small.data()), 0u);
+#endif
+    for (size_t k = 0; k < large.size() / 3; ++k) {
+        ASSERT_EQ(large[k], static_cast<uint32_t>(k * 7)) << "at " << k;
+    }
+    for (uint32_t k = 0; k < 100; ++k) {
+        ASSERT_EQ(small[k], k);
+    }
+    EXPECT_EQ(large.back(), 0u);
+}
+
+// On a CPU device (lavapipe), a large buffer's mapping starts on a
+// huge-page boundary too, and the device reads and writes it there: a
+// query whose buffers are all of that size equals the CPU reference.
+TEST(HugePages, LargeBuffersOfACpuDeviceStartOnHugePageBoundaries)
+{
+    ContextOptions options;
+    options.validation = true;
+    Context context(options);
+    if (context.impl().properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU) {
+        GTEST_SKIP() << "not a CPU device";
+    }
+    const detail::GpuBuffer large(context.impl(), detail::huge_placement_min_bytes);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(large.data()) % detail::huge_page_bytes, 0u);
+    const detail::GpuBuffer small(context.impl(), 64);
+    EXPECT_NE(small.data(), nullptr);
+    // 17,000 segments (272 KB) against themselves: every buffer of the
+    // pairs kernel past the placement size.
+    const std::vector<Segment2D> map = tools::fixed_length_segments(17000, 3, 0.05f);
+    auto gpu = make_gpu_seg2d(context);
+    auto cpu = make_cpu_seg2d();
+    QueryOptions all_pairs;
+    all_pairs.accel = Accel::all_pairs;
+    const std::vector<Hit2D> got = gpu->hits(Seg2DQuery::within(map), all_pairs);
+    const std::vector<Hit2D> want = cpu->hits(Seg2DQuery::within(map), all_pairs);
+    ASSERT_GT(want.size(), 1000u);
+    expect_same_hits(got, want, map, "all pairs on huge pages");
+    EXPECT_EQ(context.validation_messages(), std::vector<std::string>{});
+}
 
 // The workgroup rows a tile's B is spread over: only for kernels that take
 // it, enough for detail::target_workgroups with the tile's A workgroups,

@@ -109,29 +109,29 @@ TEST(SpatialOrder, MortonOrderOfPoints)
     using glm::vec3;
     // One axis: the order of the coordinate; equal points in index order.
     const std::vector<vec3> line = {{3, 5, 5}, {1, 5, 5}, {2, 5, 5}, {0, 5, 5}, {2, 5, 5}};
-    EXPECT_EQ(detail::morton_order(line), (std::vector<uint32_t>{3, 1, 2, 4, 0}));
+    EXPECT_EQ(detail::morton_order(line), (detail::HugeArray<uint32_t>{3, 1, 2, 4, 0}));
     // A 2 x 2 grid in the plane z = 0 (2D elements): (0,0) (0,1) (1,0) (1,1).
     const std::vector<vec3> grid = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
-    EXPECT_EQ(detail::morton_order(grid), (std::vector<uint32_t>{0, 2, 1, 3}));
+    EXPECT_EQ(detail::morton_order(grid), (detail::HugeArray<uint32_t>{0, 2, 1, 3}));
     // A 2 x 2 x 2 cube, given in reverse Morton order.
     std::vector<vec3> cube;
     for (int code = 7; code >= 0; --code) {
         cube.push_back(vec3(code >> 2 & 1, code >> 1 & 1, code & 1));
     }
-    EXPECT_EQ(detail::morton_order(cube), (std::vector<uint32_t>{7, 6, 5, 4, 3, 2, 1, 0}));
+    EXPECT_EQ(detail::morton_order(cube), (detail::HugeArray<uint32_t>{7, 6, 5, 4, 3, 2, 1, 0}));
     // Bounds past FLT_MAX in extent, and a NaN (sorted as the low corner).
     const float big = 3e38f;
     const std::vector<vec3> wide = {{big, 0, 0}, {-big, 0, 0}, {std::nanf(""), 0, 0}, {0, 0, 0}};
-    EXPECT_EQ(detail::morton_order(wide), (std::vector<uint32_t>{1, 2, 3, 0}));
+    EXPECT_EQ(detail::morton_order(wide), (detail::HugeArray<uint32_t>{1, 2, 3, 0}));
     EXPECT_TRUE(detail::morton_order({}).empty());
     // Segments along x by their midpoints 3, 5, 1, rays by their origins
     // 6, 0, 2: neither is the index order, nor the order of p1 (0, 10, 0).
     const std::vector<Segment3D> segments = {{6, 0, 0, 0, 0, 0}, {0, 0, 0, 10, 0, 0}, {2, 0, 0, 0, 0, 0}};
-    EXPECT_EQ(detail::spatial_order(segments, false), (std::vector<uint32_t>{2, 0, 1}));
-    EXPECT_EQ(detail::spatial_order(segments, true), (std::vector<uint32_t>{1, 2, 0}));
+    EXPECT_EQ(detail::spatial_order(segments, false), (detail::HugeArray<uint32_t>{2, 0, 1}));
+    EXPECT_EQ(detail::spatial_order(segments, true), (detail::HugeArray<uint32_t>{1, 2, 0}));
     const std::vector<Segment2D> segments_2d = {{6, 0, 0, 0}, {0, 0, 10, 0}, {2, 0, 0, 0}};
-    EXPECT_EQ(detail::spatial_order(segments_2d, false), (std::vector<uint32_t>{2, 0, 1}));
-    EXPECT_EQ(detail::spatial_order(segments_2d, true), (std::vector<uint32_t>{1, 2, 0}));
+    EXPECT_EQ(detail::spatial_order(segments_2d, false), (detail::HugeArray<uint32_t>{2, 0, 1}));
+    EXPECT_EQ(detail::spatial_order(segments_2d, true), (detail::HugeArray<uint32_t>{1, 2, 0}));
 }
 
 TEST(SegTriBvhCpu, BuildKeepsItsContract)
@@ -303,7 +303,7 @@ void expect_spatially_ordered_scene_equals_all_pairs(SegTriScene& scene, SegTriB
 {
     ASSERT_GE(mesh.size(), detail::spatial_order_min_primitives);
     const std::vector<Segment3D> s = tools::sphere_workload_segments(600, 7, 0.5f);
-    const std::vector<uint32_t> order = detail::spatial_order(s, false);
+    const detail::HugeArray<uint32_t> order = detail::spatial_order(s, false);
     size_t moved = 0;
     for (size_t k = 0; k < order.size(); ++k) {
         moved += order[k] != k ? 1 : 0;

@@ -74,7 +74,7 @@ struct Range {
     Box bounds, centroids;
 };
 
-Range range_of(const std::vector<Primitive>& prims, size_t begin, size_t end)
+Range range_of(const HugeArray<Primitive>& prims, size_t begin, size_t end)
 {
     Range r{begin, end, {}, {}};
     for (size_t i = begin; i < end; ++i) {
@@ -87,10 +87,10 @@ Range range_of(const std::vector<Primitive>& prims, size_t begin, size_t end)
 // Builds subtrees over `prims`, which it permutes in place into slot order
 // (the primitives themselves, not indices: every pass reads them in order).
 struct Builder {
-    std::vector<Primitive>& prims;
+    HugeArray<Primitive>& prims;
 
     struct Subtree {
-        std::vector<shared::BvhNode> nodes;
+        HugeArray<shared::BvhNode> nodes;
         uint32_t depth = 0;
     };
 
@@ -204,7 +204,7 @@ struct Builder {
             // The right subtree on another thread, into nodes of its own,
             // appended after the left one's.
             Subtree right_tree;
-            reserve_huge(right_tree.nodes, 2 * (right.end - right.begin) - 1);
+            right_tree.nodes.reserve(2 * (right.end - right.begin) - 1);
             right_tree.nodes.resize(1);
             const unsigned right_threads = spare_threads / 2;
             auto done = std::async(std::launch::async, [&] { build(right_tree, 0, right, depth + 1, right_threads); });
@@ -245,19 +245,19 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
         return out;
     }
     threads = threads != 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
-    std::vector<Primitive> prims;
-    reserve_huge(prims, n);
+    HugeArray<Primitive> prims;
+    prims.reserve(n);
     for (size_t i = 0; i < n; ++i) {
         prims.push_back(primitive(box_of(i), static_cast<uint32_t>(i)));
     }
     Builder builder{prims};
     Builder::Subtree tree;
-    reserve_huge(tree.nodes, 2 * n - 1); // a binary tree over n leaves or fewer
+    tree.nodes.reserve(2 * n - 1); // a binary tree over n leaves or fewer
     tree.nodes.resize(1);
     builder.build(tree, 0, range_of(prims, 0, n), 0, threads - 1);
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
-    reserve_huge(out.slot_index, n);
+    out.slot_index.reserve(n);
     for (size_t slot = 0; slot < n; ++slot) {
         out.slot_index.push_back(prims[slot].id);
     }
@@ -267,11 +267,10 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
 namespace {
 
 // The primitives in slot order.
-template <class T>
-std::vector<T> in_slot_order(std::span<const T> primitives, const std::vector<uint32_t>& slot_index)
+template <class T> HugeArray<T> in_slot_order(std::span<const T> primitives, const HugeArray<uint32_t>& slot_index)
 {
-    std::vector<T> out;
-    reserve_huge(out, primitives.size());
+    HugeArray<T> out;
+    out.reserve(primitives.size());
     for (size_t slot = 0; slot < primitives.size(); ++slot) {
         out.push_back(primitives[slot_index[slot]]);
     }

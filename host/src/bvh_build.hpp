@@ -2,6 +2,7 @@
 // built on the host by binned SAH, for both backends.
 #pragma once
 
+#include "huge_pages.hpp"
 #include "shared_types.hpp"
 
 #include <vkisect/seg2d.hpp>
@@ -41,8 +42,8 @@ static_assert(sizeof(shared::BvhRefitDispatch) == 32);
 // adjacent), and each slot's index in the caller's array (a leaf's `first`
 // and `count` are slots).
 struct BvhTree {
-    std::vector<shared::BvhNode> nodes;
-    std::vector<uint32_t> slot_index;
+    HugeArray<shared::BvhNode> nodes;
+    HugeArray<uint32_t> slot_index;
     uint32_t depth = 0; // of the deepest leaf, root = 0; at most BVH_MAX_DEPTH
 };
 
@@ -60,10 +61,10 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
 // Primitive per triangle, and the nodes of a subtree built on another
 // thread until they are appended (about half the tree's on two threads).
 struct BvhData {
-    std::vector<shared::BvhNode> nodes;
-    std::vector<Triangle3D> triangles; // slot order
-    std::vector<uint32_t> triangle_index; // slot -> index in the caller's array
-    uint32_t depth = 0;                // of the deepest leaf, root = 0; at most BVH_MAX_DEPTH
+    HugeArray<shared::BvhNode> nodes;
+    HugeArray<Triangle3D> triangles;    // slot order
+    HugeArray<uint32_t> triangle_index; // slot -> index in the caller's array
+    uint32_t depth = 0;                 // of the deepest leaf, root = 0; at most BVH_MAX_DEPTH
 };
 
 // Builds the BVH of `triangles` (finite coordinates; the caller validates)
@@ -77,9 +78,9 @@ BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads = 0);
 // same tree, each segment's box in the plane z = 0 (bvh_segment2d_box), the
 // segments in slot order. Memory: 16 + 4 bytes per segment, 32 per node.
 struct Bvh2D {
-    std::vector<shared::BvhNode> nodes;
-    std::vector<Segment2D> segments;      // slot order
-    std::vector<uint32_t> segment_index;  // slot -> index in the caller's array
+    HugeArray<shared::BvhNode> nodes;
+    HugeArray<Segment2D> segments;     // slot order
+    HugeArray<uint32_t> segment_index; // slot -> index in the caller's array
     uint32_t depth = 0;
 };
 

@@ -27,6 +27,11 @@ uint32_t find_memory_type(const VkPhysicalDeviceMemoryProperties& props, uint32_
                 "no host-visible, host-coherent memory type can hold a buffer of " + std::to_string(bytes) + " bytes");
 }
 
+VkDeviceSize round_up(VkDeviceSize value, VkDeviceSize multiple)
+{
+    return (value + multiple - 1) / multiple * multiple;
+}
+
 } // namespace
 
 GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&context)
@@ -49,19 +54,37 @@ GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&con
         buffer_ = buffer;
         VkMemoryRequirements req{};
         vk.vkGetBufferMemoryRequirements(context.device, buffer_, &req);
+        // A CPU device's (lavapipe's) memory is ordinary host memory, mapped
+        // where its allocator put it. A large buffer is placed at the first
+        // huge-page boundary of an allocation one huge page larger, so that
+        // all of it can be backed by huge pages (huge_pages.hpp): a huge
+        // page's first touch costs about 15 times a 4 KiB page's, for 512
+        // times the memory, and each unaligned end took up to 512 faults of
+        // 4 KiB pages (BENCHMARKS.md, "Huge pages from end to end").
+        const bool place_on_huge_pages =
+            context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU && req.size >= huge_placement_min_bytes;
         VkMemoryAllocateInfo alloc{};
         alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-        alloc.allocationSize = req.size;
-        alloc.memoryTypeIndex = find_memory_type(context.memory_properties, req.memoryTypeBits, req.size);
+        alloc.allocationSize = place_on_huge_pages ? round_up(req.size, huge_page_bytes) + huge_page_bytes : req.size;
+        alloc.memoryTypeIndex = find_memory_type(context.memory_properties, req.memoryTypeBits, alloc.allocationSize);
         VkDeviceMemory memory = VK_NULL_HANDLE;
         VK_CHECK_ON(context, vk.vkAllocateMemory(context.device, &alloc, context.allocator, &memory));
         memory_ = memory;
-        VK_CHECK_ON(context, vk.vkBindBufferMemory(context.device, buffer_, memory_, 0));
         void* mapped = nullptr;
         VK_CHECK_ON(context, vk.vkMapMemory(context.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped));
-        mapped_ = mapped;
+        mapped_ = mapped; // release() unmaps it from here on
+        VkDeviceSize offset = 0;
+        if (place_on_huge_pages) {
+            const auto at = reinterpret_cast<uintptr_t>(mapped);
+            offset = round_up(at, huge_page_bytes) - at;
+            if (offset % req.alignment != 0) {
+                offset = 0; // the device's alignment rules the boundary out: the plain placement
+            }
+        }
+        VK_CHECK_ON(context, vk.vkBindBufferMemory(context.device, buffer_, memory_, offset));
+        mapped_ = static_cast<char*>(mapped) + offset;
         if (context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
-            advise_huge_pages(mapped_, req.size);
+            advise_huge_pages(mapped_, place_on_huge_pages ? round_up(req.size, huge_page_bytes) : req.size);
         }
     } catch (...) {
         release();

@@ -169,8 +169,8 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
         }
     }
     auto min_slot = [&](uint32_t i) { return lower_slot_pairs ? plan.slot_of[i] + 1 : 0u; };
-    std::vector<shared::BvhBox> boxes(n);
-    std::vector<float> extents;
+    HugeArray<shared::BvhBox> boxes(n);
+    HugeArray<float> extents;
     extents.reserve(n);
     for (size_t i = 0; i < n; ++i) {
         boxes[i] = shared::bvh_segment2d_box(glm::vec2(a[i].x0, a[i].y0), glm::vec2(a[i].x1, a[i].y1));
@@ -186,10 +186,10 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
     }
     // A self query's BVH slot order, else the Morton order of the midpoints
     // (the boxes' centres).
-    const std::vector<uint32_t> order =
-        self ? std::vector<uint32_t>(b.segment_index, b.segment_index + n) : spatial_order(a, false);
+    const HugeArray<uint32_t> order =
+        self ? HugeArray<uint32_t>(b.segment_index, b.segment_index + n) : spatial_order(a, false);
 
-    std::vector<uint32_t> grouped, solos;
+    HugeArray<uint32_t> grouped, solos;
     for (uint32_t i : order) {
         const float e = std::max(boxes[i].hi.x - boxes[i].lo.x, boxes[i].hi.y - boxes[i].lo.y);
         (e > solo_extent ? solos : grouped).push_back(i);
@@ -430,8 +430,8 @@ uint32_t list_of(const Seg2DGroupPlan& plan, uint32_t p)
 // Every hit of each device position as B indices in B order, from the mask
 // kernel: hit_b[first[p], first[p + 1]) for position p.
 struct PositionHits {
-    std::vector<uint64_t> first;
-    std::vector<uint32_t> hit_b;
+    HugeArray<uint64_t> first;
+    HugeArray<uint32_t> hit_b;
 };
 
 PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b, const Seg2DGroupPlan& plan,
@@ -451,8 +451,8 @@ PositionHits mask_hits(Context::Impl& ctx, DeviceGroups& device, const Bvh2D& b,
     const uint64_t word_capacity = std::max<uint64_t>(4, limits.max_binding_bytes / sizeof(uint32_t));
     GpuBuffer mask_first(ctx, std::max<uint64_t>(16, uint64_t(positions) * sizeof(uint32_t)));
     GpuBuffer mask;
-    std::vector<uint32_t> counts(positions, 0);
-    std::vector<std::vector<uint32_t>> chunk_masks;
+    HugeArray<uint32_t> counts(positions, 0);
+    std::vector<HugeArray<uint32_t>> chunk_masks;
     std::vector<std::pair<uint32_t, uint32_t>> chunks;
     PositionHits out;
     for (uint32_t begin = 0; begin < positions;) {
@@ -574,8 +574,8 @@ std::vector<uint32_t> host_partners(const Bvh2DView& view, const Seg2DGroupPlan&
 // source): the threads take consecutive shares of the sources, and thread
 // t's entries of list k follow those of the threads before it.
 struct KeyedLists {
-    std::vector<uint64_t> first;
-    std::vector<uint32_t> values;
+    HugeArray<uint64_t> first;
+    HugeArray<uint32_t> values;
 
     std::span<const uint32_t> of(size_t k) const { return {values.data() + first[k], values.data() + first[k + 1]}; }
 };
@@ -586,7 +586,7 @@ KeyedLists keyed_lists(size_t count, size_t keys, Pairs&& pairs)
     // At most 4 threads: each keeps 8 bytes per list.
     const unsigned threads = std::max(1u, std::min({cpu_threads(0), 4u, static_cast<unsigned>(count / 4096 + 1)}));
     auto share = [&](unsigned t) { return std::make_pair(count * t / threads, count * (t + 1) / threads); };
-    std::vector<std::vector<uint64_t>> next(threads, std::vector<uint64_t>(keys, 0));
+    std::vector<HugeArray<uint64_t>> next(threads, HugeArray<uint64_t>(keys, 0));
     run_threads(threads, [&](unsigned t) {
         const auto [begin, end] = share(t);
         for (size_t s = begin; s < end; ++s) {
@@ -703,7 +703,7 @@ std::vector<Hit2D> seg2d_groups_hits(Context::Impl& ctx, const Bvh2D& b, const S
     const Bvh2DView view = view_of(b);
     const KeyedLists element = element_hits(b, plan, device_hits, query, options);
     auto hits_of = [&](size_t i) { return element.of(i); };
-    std::vector<uint64_t> first(n + 1, 0);
+    HugeArray<uint64_t> first(n + 1, 0);
     for (size_t i = 0; i < n; ++i) {
         first[i + 1] = first[i] + hits_of(i).size();
     }

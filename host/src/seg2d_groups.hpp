@@ -56,10 +56,10 @@ struct SlotRun {
 };
 
 struct Seg2DGroupPlan {
-    std::vector<uint32_t> position_index;  // position -> A index
-    std::vector<Segment2D> segments;       // A by position
-    std::vector<uint32_t> group_first_run; // per group its first run, and one past the last group
-    std::vector<SlotRun> runs;
+    HugeArray<uint32_t> position_index;  // position -> A index
+    HugeArray<Segment2D> segments;       // A by position
+    HugeArray<uint32_t> group_first_run; // per group its first run, and one past the last group
+    HugeArray<SlotRun> runs;
     uint32_t group_size = 1;
     uint32_t solo_first = 0;
     uint32_t device_end = 0;
@@ -70,7 +70,7 @@ struct Seg2DGroupPlan {
     // host then hands each hit to its smaller index. Hits only: a count
     // would have to add to the other element's.
     bool lower_slot_pairs = false;
-    std::vector<uint32_t> slot_of; // with lower_slot_pairs: each A index's BVH slot
+    HugeArray<uint32_t> slot_of; // with lower_slot_pairs: each A index's BVH slot
 };
 
 // The plan of a query of segments (not rays) `a` against the BVH `b` of B

@@ -38,7 +38,7 @@ uint32_t quantized(double x, double top)
 
 } // namespace
 
-std::vector<uint32_t> morton_order(std::span<const glm::vec3> points)
+HugeArray<uint32_t> morton_order(std::span<const glm::vec3> points)
 {
     const size_t n = points.size();
     // In double: finite floats may span more than FLT_MAX.
@@ -78,7 +78,7 @@ std::vector<uint32_t> morton_order(std::span<const glm::vec3> points)
     };
     // (code << 32 | index), sorted by the code's three 10-bit digits, least
     // significant first: each pass is stable, so equal codes keep index order.
-    std::vector<uint64_t> keys = huge_vector<uint64_t>(n), sorted = huge_vector<uint64_t>(n);
+    HugeArray<uint64_t> keys = huge_vector<uint64_t>(n), sorted = huge_vector<uint64_t>(n);
     for (size_t i = 0; i < n; ++i) {
         keys[i] = uint64_t(code_of(points[i])) << 32 | i;
     }
@@ -100,16 +100,16 @@ std::vector<uint32_t> morton_order(std::span<const glm::vec3> points)
         }
         keys.swap(sorted);
     }
-    std::vector<uint32_t> order = huge_vector<uint32_t>(n);
+    HugeArray<uint32_t> order = huge_vector<uint32_t>(n);
     for (size_t i = 0; i < n; ++i) {
         order[i] = static_cast<uint32_t>(keys[i]);
     }
     return order;
 }
 
-std::vector<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays)
+HugeArray<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays)
 {
-    std::vector<glm::vec3> points = huge_vector<glm::vec3>(elements.size());
+    HugeArray<glm::vec3> points = huge_vector<glm::vec3>(elements.size());
     for (size_t i = 0; i < elements.size(); ++i) {
         const Segment3D& s = elements[i];
         const glm::vec3 p0(s.x0, s.y0, s.z0);
@@ -119,9 +119,9 @@ std::vector<uint32_t> spatial_order(std::span<const Segment3D> elements, bool ra
     return morton_order(points);
 }
 
-std::vector<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays)
+HugeArray<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays)
 {
-    std::vector<glm::vec3> points = huge_vector<glm::vec3>(elements.size());
+    HugeArray<glm::vec3> points = huge_vector<glm::vec3>(elements.size());
     for (size_t i = 0; i < elements.size(); ++i) {
         const Segment2D& s = elements[i];
         const glm::vec2 p0(s.x0, s.y0);

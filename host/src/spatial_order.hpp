@@ -34,15 +34,15 @@ constexpr uint64_t spatial_order_min_primitives = 32768;
 // in 3D, 15 for points in a plane z = 0, a 2D set's), ties in index order
 // (a stable radix sort). NaN coordinates sort as the bounds' low corner.
 // O(n) time, 16 bytes per point of scratch.
-std::vector<uint32_t> morton_order(std::span<const glm::vec3> points);
+HugeArray<uint32_t> morton_order(std::span<const glm::vec3> points);
 
 // The elements' indices in the Morton order of a point of each: a
 // segment's midpoint, a ray's origin (rays from nearby origins share the
 // top of the tree whatever their directions: 200,000 rays against 100k 2D
 // walls, closest, 1.07 times faster by origin than by midpoint on the CPU
 // backend and 1.10 times on the GPU backend; BENCHMARKS.md).
-std::vector<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays);
-std::vector<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays);
+HugeArray<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays);
+HugeArray<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays);
 
 // A query's elements in spatial order, and the way back to the caller's
 // order: a query runs on `elements`, whose element k is the caller's
@@ -53,8 +53,8 @@ std::vector<uint32_t> spatial_order(std::span<const Segment2D> elements, bool ra
 // put back in order, 8 per element and a second copy of the records.
 template <class Element>
 struct SpatiallyOrdered {
-    std::vector<uint32_t> order; // position k -> the caller's index
-    std::vector<Element> elements;
+    HugeArray<uint32_t> order; // position k -> the caller's index
+    HugeArray<Element> elements;
 
     SpatiallyOrdered(std::span<const Element> in, bool rays)
         : order(spatial_order(in, rays)), elements(huge_vector<Element>(in.size()))
@@ -68,7 +68,9 @@ struct SpatiallyOrdered {
     template <class T>
     std::vector<T> per_element(const std::vector<T>& by_position) const
     {
-        std::vector<T> out = huge_vector<T>(by_position.size());
+        std::vector<T> out;
+        reserve_huge(out, by_position.size());
+        out.resize(by_position.size());
         for (size_t k = 0; k < by_position.size(); ++k) {
             out[order[k]] = by_position[k];
         }
@@ -81,14 +83,16 @@ struct SpatiallyOrdered {
     template <auto Index, class Record>
     std::vector<Record> records(const std::vector<Record>& by_position) const
     {
-        std::vector<size_t> first = huge_vector<size_t>(order.size() + 1);
+        HugeArray<size_t> first = huge_vector<size_t>(order.size() + 1);
         for (const Record& h : by_position) {
             ++first[order[h.*Index] + 1];
         }
         for (size_t i = 1; i < first.size(); ++i) {
             first[i] += first[i - 1];
         }
-        std::vector<Record> out = huge_vector<Record>(by_position.size());
+        std::vector<Record> out;
+        reserve_huge(out, by_position.size());
+        out.resize(by_position.size());
         for (Record h : by_position) {
             h.*Index = order[h.*Index];
             out[first[h.*Index]++] = h;
