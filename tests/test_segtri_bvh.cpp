@@ -389,7 +389,8 @@ TEST_F(SegTriBvhGpu, DeviceBuiltSceneEqualsAllPairsOnEverySet)
         const detail::GpuSceneView v = detail::gpu_scene_view(*scene, context().impl(), "test");
         const auto* all = static_cast<const shared::BvhNode*>(v.mapped_nodes);
         std::vector<uint32_t> seen(n, 0);
-        std::vector<uint32_t> order = detail::nodes_parents_first(std::span<const shared::BvhNode>(all, info.nodes));
+        detail::HugeArray<uint32_t> order =
+            detail::nodes_parents_first(std::span<const shared::BvhNode>(all, info.nodes));
         EXPECT_EQ(order.size(), info.nodes); // every node reached once from the root
         for (uint32_t i : order) {
             const shared::BvhNode& node = all[i];

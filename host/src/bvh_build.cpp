@@ -307,9 +307,9 @@ Bvh2D build_bvh_2d(std::span<const Segment2D> segments, unsigned threads)
     return out;
 }
 
-std::vector<uint32_t> nodes_parents_first(std::span<const shared::BvhNode> nodes)
+HugeArray<uint32_t> nodes_parents_first(std::span<const shared::BvhNode> nodes)
 {
-    std::vector<uint32_t> order;
+    HugeArray<uint32_t> order;
     if (nodes.empty()) {
         return order;
     }
@@ -335,7 +335,7 @@ void refit_bvh(std::span<shared::BvhNode> nodes, std::span<Triangle3D> slot_tria
     }
     // Children before their parents, whatever the node order (the device
     // build's is not depth first).
-    const std::vector<uint32_t> order = nodes_parents_first(nodes);
+    const HugeArray<uint32_t> order = nodes_parents_first(nodes);
     for (size_t k = order.size(); k-- > 0;) {
         shared::BvhNode& n = nodes[order[k]];
         Box box;

@@ -88,7 +88,7 @@ Bvh2D build_bvh_2d(std::span<const Segment2D> segments, unsigned threads = 0);
 
 // Every node index, each parent before its children (a walk from the root:
 // the node arrays need not be in that order).
-std::vector<uint32_t> nodes_parents_first(std::span<const shared::BvhNode> nodes);
+HugeArray<uint32_t> nodes_parents_first(std::span<const shared::BvhNode> nodes);
 
 // Refit: the same tree over moved triangles (same count, same order as the
 // build's input: `triangles[i]` replaces the build's triangle i). Writes each

@@ -95,6 +95,7 @@ protected:
     std::vector<SegTriHit> ordered_closest(const SceneQuery& q, const QueryOptions& options) override
     {
         std::vector<SegTriHit> out;
+        detail::reserve_huge(out, q.segments.size()); // at most one per segment; pages untouched stay unbacked
         device_.per_element(
             elements_of(q), detail::segtri_kernels(options.precision).bvh_closest, sizeof(shared::SegTriRecord),
             [&](uint64_t first, uint64_t n, const void* results) {
@@ -238,7 +239,9 @@ private:
     std::vector<uint32_t> flags(const SceneQuery& q, const QueryOptions& options, const detail::PairKernel& kernel,
                                 OnHost&& on_host)
     {
-        std::vector<uint32_t> out(q.segments.size(), 0);
+        std::vector<uint32_t> out;
+        detail::reserve_huge(out, q.segments.size());
+        out.resize(q.segments.size());
         device_.per_element(
             elements_of(q), kernel, sizeof(uint32_t),
             [&](uint64_t first, uint64_t n, const void* results) {
@@ -283,7 +286,7 @@ private:
     // (first entry, count): the device refit's order (children before parents).
     GpuBuffer node_levels(std::span<const shared::BvhNode> nodes, std::vector<std::pair<uint32_t, uint32_t>>& ranges)
     {
-        std::vector<uint32_t> depth(nodes.size(), 0);
+        detail::HugeArray<uint32_t> depth(nodes.size(), 0);
         uint32_t deepest = 0;
         for (uint32_t i : detail::nodes_parents_first(nodes)) {
             if (nodes[i].count == 0) {
@@ -291,16 +294,22 @@ private:
                 deepest = std::max(deepest, depth[i] + 1);
             }
         }
-        std::vector<std::vector<uint32_t>> by_depth(nodes.empty() ? 0 : deepest + 1);
+        // The nodes by depth, deepest first, each level in node order (a
+        // counting sort).
+        std::vector<uint32_t> level_size(nodes.empty() ? 0 : deepest + 1, 0), next(level_size.size(), 0);
         for (size_t i = 0; i < nodes.size(); ++i) {
-            by_depth[depth[i]].push_back(static_cast<uint32_t>(i));
+            ++level_size[depth[i]];
         }
-        std::vector<uint32_t> order;
-        order.reserve(nodes.size());
         ranges.clear();
-        for (size_t d = by_depth.size(); d-- > 0;) {
-            ranges.emplace_back(static_cast<uint32_t>(order.size()), static_cast<uint32_t>(by_depth[d].size()));
-            order.insert(order.end(), by_depth[d].begin(), by_depth[d].end());
+        uint32_t at = 0;
+        for (size_t d = level_size.size(); d-- > 0;) {
+            ranges.emplace_back(at, level_size[d]);
+            next[d] = at;
+            at += level_size[d];
+        }
+        detail::HugeArray<uint32_t> order(nodes.size());
+        for (size_t i = 0; i < nodes.size(); ++i) {
+            order[next[depth[i]]++] = static_cast<uint32_t>(i);
         }
         return upload(ctx_, order.data(), order.size() * sizeof(uint32_t));
     }
