@@ -174,6 +174,7 @@ public:
         if (detail::use_broad_phase(name(), query, options)) {
             return detail::closest_in_spatial_order(query, [&](const Seg2DQuery& q) {
                 std::vector<Hit2D> out;
+                detail::reserve_huge(out, q.a.size()); // at most one per element; pages untouched stay unbacked
                 BroadPhase bp(gpu_ctx_, q, detail::build_broad_phase(q, 0));
                 bp.device.per_element(
                     bp.elements, kernels.bvh_closest, sizeof(shared::Hit2DRecord),
