@@ -5,6 +5,8 @@
 // query's QueryStats, if asked for, are zero.
 #pragma once
 
+#include "huge_pages.hpp"
+
 #include <vkisect/query_options.hpp>
 
 #include <algorithm>
@@ -87,7 +89,7 @@ std::vector<T> concatenate(const std::vector<std::vector<T>>& parts)
         total += p.size();
     }
     std::vector<T> out;
-    out.reserve(total);
+    reserve_huge(out, total); // a result of up to gigabytes, faulted in once
     for (const auto& p : parts) {
         out.insert(out.end(), p.begin(), p.end());
     }

@@ -194,8 +194,13 @@ public:
             cpu_row.agreement = compare_hits(hits, reference, differs);
             add(cpu_row);
             // A second query, as the exact "gpu" row is (the first of a
-            // size pays for allocations the second reuses).
+            // size pays for allocations the second reuses), each with the
+            // memory of the previous result freed, as the exact rows have
+            // it: memory the machine never touched costs up to 20 times
+            // more to fault in (BENCHMARKS.md, "Huge pages from end to end").
+            hits = {};
             hits = gpu_->hits(query, o);
+            hits = {};
             QueryStats stats;
             o.stats = &stats;
             Scene2DBenchRow row = row_of(name, "gpu, float precision");
