@@ -37,14 +37,26 @@ struct Walk {
     shared::BvhNode bvh_node(uint i) const { return nodes[i]; }
     bool bvh_visit(uint slot) { return visitor.visit(slot); }
     float bvh_end() const { return visitor.end(); }
+    // The overlap walk's subtrees: all of them, unless the visitor has
+    // child_wanted(node).
+    bool bvh_child_wanted(uint node) const
+    {
+        if constexpr (requires { visitor.child_wanted(node); }) {
+            return visitor.child_wanted(node);
+        } else {
+            return true;
+        }
+    }
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
+#define BVH_OVERLAP_CHILD_WANTED
 #define BVH_UNROLL
 #undef VKISECT_BVH_TRAVERSE_GLSL
 #include "common/bvh_traverse.glsl"
 #undef VKISECT_BVH_OVERLAP_GLSL
 #include "common/bvh_overlap.glsl"
 #undef BVH_UNROLL
+#undef BVH_OVERLAP_CHILD_WANTED
 #pragma GCC diagnostic pop
 };
 

@@ -36,10 +36,15 @@ constexpr uint64_t finish_staging_bytes = uint64_t(32) << 20;
 struct RunCollector {
     std::vector<SlotRun>& runs;
     uint64_t budget;
-    uint32_t min_slot; // slots below it are left out
+    uint32_t min_slot;           // slots below it are left out
+    const uint32_t* subtree_end; // per node, one past its subtree's largest slot; or null
     uint64_t slots = 0;
     size_t first_run;
     bool over = false;
+
+    // A subtree wholly below min_slot is not walked (a group's box
+    // overlaps as many subtrees before its slots as after them).
+    bool child_wanted(shared::uint node) const { return subtree_end == nullptr || subtree_end[node] > min_slot; }
 
     bool visit(shared::uint slot)
     {
@@ -63,9 +68,10 @@ struct RunCollector {
 // visits (an element of its own). Appends to `runs`; returns the slots, or
 // nothing if the list passes the budget (then `runs` is as it was).
 std::optional<uint64_t> collect_runs(const Bvh2DView& b, const shared::BvhBox* box, const Segment2D* solo,
-                                     uint32_t min_slot, uint64_t budget, std::vector<SlotRun>& runs)
+                                     uint32_t min_slot, const uint32_t* subtree_end, uint64_t budget,
+                                     std::vector<SlotRun>& runs)
 {
-    RunCollector c{runs, budget, min_slot, 0, runs.size()};
+    RunCollector c{runs, budget, min_slot, subtree_end, 0, runs.size()};
     bvh_cpu::Walk<RunCollector> walk{b.nodes, c};
     if (box != nullptr) {
         walk.bvh_overlap_traverse(box->lo, box->hi, b.node_count, std::numeric_limits<uint32_t>::max());
@@ -169,6 +175,18 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
         }
     }
     auto min_slot = [&](uint32_t i) { return lower_slot_pairs ? plan.slot_of[i] + 1 : 0u; };
+    // With lower_slot_pairs, each node's end: one past the largest slot of
+    // its subtree (children before their parents).
+    HugeArray<uint32_t> subtree_end;
+    if (lower_slot_pairs && b.node_count != 0) {
+        subtree_end.resize(b.node_count);
+        const HugeArray<uint32_t> order = nodes_parents_first(std::span(b.nodes, b.node_count));
+        for (size_t k = order.size(); k-- > 0;) {
+            const shared::BvhNode& node = b.nodes[order[k]];
+            subtree_end[order[k]] = node.count != 0 ? node.first + node.count
+                                                    : std::max(subtree_end[node.first], subtree_end[node.first + 1]);
+        }
+    }
     HugeArray<shared::BvhBox> boxes(n);
     HugeArray<float> extents;
     extents.reserve(n);
@@ -206,7 +224,8 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
                 box.lo = glm::min(box.lo, boxes[grouped[k]].lo);
                 box.hi = glm::max(box.hi, boxes[grouped[k]].hi);
             }
-            return collect_runs(b, &box, nullptr, min_slot(grouped[g * group_size]), loop_budget, runs);
+            return collect_runs(b, &box, nullptr, min_slot(grouped[g * group_size]),
+                                subtree_end.empty() ? nullptr : subtree_end.data(), loop_budget, runs);
         },
         group_lists, group_runs);
 
@@ -235,7 +254,7 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
     plan_lists(
         solos.size(), threads,
         [&](size_t k, std::vector<SlotRun>& runs) {
-            return collect_runs(b, nullptr, &a[solos[k]], min_slot(solos[k]), loop_budget, runs);
+            return collect_runs(b, nullptr, &a[solos[k]], min_slot(solos[k]), nullptr, loop_budget, runs);
         },
         solo_lists, solo_runs);
     std::vector<uint32_t> on_host;

@@ -3,7 +3,8 @@
 // box, by comparisons alone (no division, nothing rounds), each inner
 // node's children tested side by side. Same includer contract and GLSL/C++
 // subset as bvh_traverse.glsl, which it includes (bvh_node, bvh_visit,
-// bvh_end, BVH_UNROLL). The C++ 2D broad phase walks it for the hits and counts of
+// bvh_end, BVH_UNROLL; and bvh_child_wanted where BVH_OVERLAP_CHILD_WANTED
+// is defined). The C++ 2D broad phase walks it for the hits and counts of
 // segments (host/src/bvh_traversal.hpp): 1.45 to 1.6 times faster there
 // than the slab test. shaders/seg2d_bvh.comp does not: on lavapipe it was
 // as fast on the 100k map and 1.3 times slower on the mixed-length set,
@@ -48,6 +49,13 @@ bool bvh_overlap_traverse(vec3 lo, vec3 hi, uint node_count, uint step_budget)
             ++steps;
             bool a = bvh_boxes_overlap(bvh_node(n.first), lo, hi);
             bool b = bvh_boxes_overlap(bvh_node(n.first + 1u), lo, hi);
+#if defined(BVH_OVERLAP_CHILD_WANTED)
+            // The includer's bvh_child_wanted(node) may leave out whole
+            // subtrees it wants nothing of (the C++ plan of the 2D groups:
+            // those wholly below a list's first slot).
+            a = a && bvh_child_wanted(n.first);
+            b = b && bvh_child_wanted(n.first + 1u);
+#endif
             if (a && b) {
                 stack_node[sp] = n.first + 1u;
                 ++sp;
