@@ -204,9 +204,9 @@ TEST(HugePages, LargeArraysStartOnHugePageBoundaries)
     auto offset_in_huge_page = [](const void* p) { return reinterpret_cast<uintptr_t>(p) % detail::huge_page_bytes; };
     detail::HugeArray<uint32_t> small(100);
     detail::HugeArray<uint32_t> large(detail::huge_placement_min_bytes / sizeof(uint32_t) + 1);
-#if defined(__linux__)
-    EXPECT_EQ(offset_in_huge_page(large.data()), 0u);
-#endif
+    if (detail::huge_placement_available) {
+        EXPECT_EQ(offset_in_huge_page(large.data()), 0u);
+    }
     for (size_t k = 0; k < large.size(); ++k) {
         large[k] = static_cast<uint32_t>(k * 7);
     }
@@ -215,10 +215,10 @@ TEST(HugePages, LargeArraysStartOnHugePageBoundaries)
     }
     large.resize(3 * large.size());                 // moves to a larger allocation
     small.resize(detail::huge_placement_min_bytes); // from operator new's memory to huge pages
-#if defined(__linux__)
-    EXPECT_EQ(offset_in_huge_page(large.data()), 0u);
-    EXPECT_EQ(offset_in_huge_page(small.data()), 0u);
-#endif
+    if (detail::huge_placement_available) {
+        EXPECT_EQ(offset_in_huge_page(large.data()), 0u);
+        EXPECT_EQ(offset_in_huge_page(small.data()), 0u);
+    }
     for (size_t k = 0; k < large.size() / 3; ++k) {
         ASSERT_EQ(large[k], static_cast<uint32_t>(k * 7)) << "at " << k;
     }
@@ -243,8 +243,8 @@ TEST(HugePages, LargeBuffersOfACpuDeviceStartOnHugePageBoundaries)
     EXPECT_EQ(reinterpret_cast<uintptr_t>(large.data()) % detail::huge_page_bytes, 0u);
     const detail::GpuBuffer small(context.impl(), 64);
     EXPECT_NE(small.data(), nullptr);
-    // 17,000 segments (272 KB) against themselves: every buffer of the
-    // pairs kernel past the placement size.
+    // 17,000 segments (272 KB) against themselves: the segments' and the
+    // results' buffers past the placement size.
     const std::vector<Segment2D> map = tools::fixed_length_segments(17000, 3, 0.05f);
     auto gpu = make_gpu_seg2d(context);
     auto cpu = make_cpu_seg2d();

@@ -4,6 +4,7 @@
 #include <vkisect/error.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
 #include <utility>
 

@@ -26,7 +26,7 @@ void advise_huge_pages(void* data, size_t bytes)
 #endif
 }
 
-#if defined(MADV_HUGEPAGE)
+#if defined(__linux__) // huge_placement_available
 namespace {
 
 size_t whole_huge_pages(size_t bytes) { return (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes; }
@@ -53,7 +53,7 @@ void* allocate_huge(size_t bytes)
     if (at + huge_page_bytes > begin) {
         (void)munmap(reinterpret_cast<void*>(begin + size), at + huge_page_bytes - begin);
     }
-    (void)madvise(reinterpret_cast<void*>(begin), size, MADV_HUGEPAGE);
+    advise_huge_pages(reinterpret_cast<void*>(begin), size);
     return reinterpret_cast<void*>(begin);
 }
 

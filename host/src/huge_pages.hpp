@@ -32,6 +32,15 @@ void reserve_huge(std::vector<T>& v, size_t n)
     advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 
+// Whether allocate_huge places large arrays on huge-page boundaries here
+// (Linux; the advice to back them by huge pages is taken where the kernel
+// has transparent huge pages); elsewhere it is operator new.
+#if defined(__linux__)
+constexpr bool huge_placement_available = true;
+#else
+constexpr bool huge_placement_available = false;
+#endif
+
 // Memory of `bytes` for a HugeArray: from huge_placement_min_bytes on, whole
 // huge pages of their own (mapped on a huge-page boundary and advised), else
 // operator new's. Throws std::bad_alloc when there is none.
@@ -47,6 +56,7 @@ void free_huge(void* data, size_t bytes) noexcept;
 // pages from end to end").
 template <class T>
 struct HugePageAllocator {
+    static_assert(alignof(T) <= __STDCPP_DEFAULT_NEW_ALIGNMENT__, "operator new's alignment, for small arrays");
     using value_type = T;
     HugePageAllocator() = default;
     template <class U>
