@@ -229,18 +229,18 @@ TEST(HugePages, LargeArraysStartOnHugePageBoundaries)
 }
 
 // On a CPU device (lavapipe), a large buffer's mapping starts on a
-// huge-page boundary too, and the device reads and writes it there: a
-// query whose buffers are all of that size equals the CPU reference.
+// huge-page boundary too (other devices map their memory where they map
+// it), and the device reads and writes it there: a query whose segment and
+// result buffers are of that size equals the CPU reference.
 TEST(HugePages, LargeBuffersOfACpuDeviceStartOnHugePageBoundaries)
 {
     ContextOptions options;
     options.validation = true;
     Context context(options);
-    if (context.impl().properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU) {
-        GTEST_SKIP() << "not a CPU device";
-    }
     const detail::GpuBuffer large(context.impl(), detail::huge_placement_min_bytes);
-    EXPECT_EQ(reinterpret_cast<uintptr_t>(large.data()) % detail::huge_page_bytes, 0u);
+    if (context.impl().properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+        EXPECT_EQ(reinterpret_cast<uintptr_t>(large.data()) % detail::huge_page_bytes, 0u);
+    }
     const detail::GpuBuffer small(context.impl(), 64);
     EXPECT_NE(small.data(), nullptr);
     // 17,000 segments (272 KB) against themselves: the segments' and the
