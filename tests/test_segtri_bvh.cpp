@@ -9,6 +9,7 @@
 #include "bvh_build.hpp"
 #include "bvh_traversal.hpp"
 #include "gpu_fixture.hpp"
+#include "scenes.hpp"
 #include "segtri_scene_gpu.hpp"
 #include "segtri_sets.hpp"
 #include "spatial_order.hpp"
@@ -146,6 +147,70 @@ TEST(SegTriBvhCpu, BuildKeepsItsContract)
         EXPECT_LE(info.depth, 60u);
         EXPECT_EQ(info.bytes, info.triangles * 40 + info.nodes * 32);
     }
+}
+
+// The tree's shape whatever the scale: every leaf holds 1 to BVH_MAX_LEAF
+// slots, each slot once; every inner node's children lie after it; and a
+// walk by the structure alone (nodes_parents_first, which the refit, the
+// scene's node levels and the 2D plan use) visits each node once. At
+// subnormal scale the bins' scale overflowed (and past FLT_MAX of extent
+// it would vanish): every centroid fell in one bin and the build made empty
+// leaves, which a walk by structure took for inner nodes, looping.
+void expect_well_formed(std::span<const shared::BvhNode> nodes, size_t primitives, const std::string& name)
+{
+    SCOPED_TRACE(name);
+    ASSERT_FALSE(nodes.empty());
+    std::vector<int> slot_seen(primitives, 0);
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        const shared::BvhNode& n = nodes[i];
+        if (n.count != 0) {
+            ASSERT_LE(n.count, shared::BVH_MAX_LEAF) << "node " << i;
+            ASSERT_LE(uint64_t(n.first) + n.count, primitives) << "node " << i;
+            for (uint32_t k = 0; k < n.count; ++k) {
+                ++slot_seen[n.first + k];
+            }
+        } else {
+            ASSERT_GT(n.first, i) << "inner node " << i << "'s children";
+            ASSERT_LT(uint64_t(n.first) + 1, nodes.size()) << "inner node " << i << "'s children";
+        }
+    }
+    EXPECT_EQ(std::count(slot_seen.begin(), slot_seen.end(), 1), static_cast<std::ptrdiff_t>(primitives));
+    const detail::HugeArray<uint32_t> order = detail::nodes_parents_first(nodes);
+    ASSERT_EQ(order.size(), nodes.size());
+    std::vector<int> node_seen(nodes.size(), 0);
+    for (uint32_t i : order) {
+        ++node_seen[i];
+    }
+    EXPECT_EQ(std::count(node_seen.begin(), node_seen.end(), 1), static_cast<std::ptrdiff_t>(nodes.size()));
+}
+
+TEST(SegTriBvhCpu, TreesAreWellFormedAtEveryScale)
+{
+    for (int exponent : {-149, -140, -130, -126, 0, 100, 126}) {
+        std::vector<Segment2D> segments = tools::adversarial_float_segments(300, 70 + exponent);
+        for (Segment2D& s : segments) {
+            s = {std::ldexp(s.x0, exponent), std::ldexp(s.y0, exponent), std::ldexp(s.x1, exponent),
+                 std::ldexp(s.y1, exponent)};
+        }
+        const detail::Bvh2D b = detail::build_bvh_2d(segments, 2);
+        expect_well_formed(b.nodes, segments.size(), "segments x 2^" + std::to_string(exponent));
+        std::vector<Triangle3D> mesh = tools::uv_sphere(20, 10, 0.0f, 0.0f, 0.0f, 1.0f);
+        for (Triangle3D& t : mesh) {
+            t = {std::ldexp(t.x0, exponent), std::ldexp(t.y0, exponent), std::ldexp(t.z0, exponent),
+                 std::ldexp(t.x1, exponent), std::ldexp(t.y1, exponent), std::ldexp(t.z1, exponent),
+                 std::ldexp(t.x2, exponent), std::ldexp(t.y2, exponent), std::ldexp(t.z2, exponent)};
+        }
+        const detail::BvhData d = detail::build_bvh(mesh, 2);
+        expect_well_formed(d.nodes, mesh.size(), "sphere x 2^" + std::to_string(exponent));
+    }
+    // Centroids of both signs near FLT_MAX: an extent past FLT_MAX.
+    std::vector<Segment2D> wide;
+    for (int k = 0; k < 200; ++k) {
+        const float x = (k % 2 == 0 ? 1.0f : -1.0f) * 3.0e38f * (0.5f + 0.0025f * k);
+        wide.push_back({x, float(k), x, float(k) + 1.0f});
+    }
+    const detail::Bvh2D b = detail::build_bvh_2d(wide, 2);
+    expect_well_formed(b.nodes, wide.size(), "segments near +-FLT_MAX");
 }
 
 // Every centroid at one point: the build halves by slot; a segment through

@@ -103,7 +103,14 @@ struct Builder {
         }
         vec3 extent = r.centroids.hi - r.centroids.lo;
         int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
-        if (extent[axis] <= 0.0f || depth >= sah_depth_limit) {
+        // The bins need a finite, nonzero scale: an extent below
+        // bin_count / FLT_MAX (subnormal coordinates) or past FLT_MAX
+        // (coordinates of both signs near it) would put every centroid in
+        // one bin and leave a side empty (an empty leaf, which looks like an
+        // inner node to nodes_parents_first and to the refit).
+        const float bin_scale = float(bin_count) / extent[axis];
+        const bool binnable = extent[axis] > 0.0f && std::isfinite(extent[axis]) && std::isfinite(bin_scale);
+        if (!binnable || depth >= sah_depth_limit) {
             // Every centroid at one point (halve by slot, or keep a small
             // leaf), or deep: the median of the largest centroid axis.
             if (extent[axis] <= 0.0f && n <= shared::BVH_MAX_LEAF) {
@@ -123,7 +130,7 @@ struct Builder {
             size_t n = 0;
         };
         std::array<Bin, bin_count> bins{};
-        const float scale = float(bin_count) / extent[axis];
+        const float scale = bin_scale;
         const float lo = r.centroids.lo[axis];
         auto bin_of = [&](const Primitive& p) {
             int b = int((p.centroid[axis] - lo) * scale);
