@@ -30,9 +30,11 @@ class Context;
 // them in device buffers (host-visible), a CPU scene in host memory; the
 // build needs about 60 bytes per triangle more, on the host, while it runs
 // (a 40-byte record each, and the nodes of the part of the tree built on
-// a second thread until they are appended). On Linux each of these arrays
-// and buffers from 256 KiB on is rounded up to whole 2 MiB huge pages (at
-// most 2 MiB more apiece), so that none of it is faulted in 4 KiB pages.
+// a second thread until they are appended). On Linux each of these host
+// arrays from 256 KiB on, and on a CPU device (lavapipe) each such buffer,
+// is rounded up to whole 2 MiB huge pages (at most 2 MiB more apiece, plus
+// 2 MiB of address space for a buffer), so that none of it is faulted in
+// 4 KiB pages.
 struct SceneInfo {
     uint64_t triangles = 0;
     uint64_t nodes = 0;
