@@ -28,11 +28,6 @@ uint32_t find_memory_type(const VkPhysicalDeviceMemoryProperties& props, uint32_
                 "no host-visible, host-coherent memory type can hold a buffer of " + std::to_string(bytes) + " bytes");
 }
 
-VkDeviceSize round_up(VkDeviceSize value, VkDeviceSize multiple)
-{
-    return (value + multiple - 1) / multiple * multiple;
-}
-
 } // namespace
 
 GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&context)
@@ -66,7 +61,7 @@ GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&con
             context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU && req.size >= huge_placement_min_bytes;
         VkMemoryAllocateInfo alloc{};
         alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-        alloc.allocationSize = place_on_huge_pages ? round_up(req.size, huge_page_bytes) + huge_page_bytes : req.size;
+        alloc.allocationSize = place_on_huge_pages ? whole_huge_pages(req.size) + huge_page_bytes : req.size;
         alloc.memoryTypeIndex = find_memory_type(context.memory_properties, req.memoryTypeBits, alloc.allocationSize);
         VkDeviceMemory memory = VK_NULL_HANDLE;
         VK_CHECK_ON(context, vk.vkAllocateMemory(context.device, &alloc, context.allocator, &memory));
@@ -77,7 +72,7 @@ GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&con
         VkDeviceSize offset = 0;
         if (place_on_huge_pages) {
             const auto at = reinterpret_cast<uintptr_t>(mapped);
-            offset = round_up(at, huge_page_bytes) - at;
+            offset = whole_huge_pages(at) - at;
             if (offset % req.alignment != 0) {
                 offset = 0; // the device's alignment rules the boundary out: the plain placement
             }
@@ -85,7 +80,7 @@ GpuBuffer::GpuBuffer(Context::Impl& context, VkDeviceSize bytes) : context_(&con
         VK_CHECK_ON(context, vk.vkBindBufferMemory(context.device, buffer_, memory_, offset));
         mapped_ = static_cast<char*>(mapped) + offset;
         if (context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
-            advise_huge_pages(mapped_, place_on_huge_pages ? round_up(req.size, huge_page_bytes) : req.size);
+            advise_huge_pages(mapped_, place_on_huge_pages ? whole_huge_pages(req.size) : req.size);
         }
     } catch (...) {
         release();

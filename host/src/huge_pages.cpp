@@ -27,12 +27,6 @@ void advise_huge_pages(void* data, size_t bytes)
 }
 
 #if defined(__linux__) // huge_placement_available
-namespace {
-
-size_t whole_huge_pages(size_t bytes) { return (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes; }
-
-} // namespace
-
 void* allocate_huge(size_t bytes)
 {
     if (bytes < huge_placement_min_bytes) {
@@ -46,13 +40,11 @@ void* allocate_huge(size_t bytes)
         throw std::bad_alloc();
     }
     const uintptr_t at = reinterpret_cast<uintptr_t>(mapped);
-    const uintptr_t begin = (at + huge_page_bytes - 1) & ~uintptr_t(huge_page_bytes - 1);
+    const uintptr_t begin = whole_huge_pages(at);
     if (begin > at) {
         (void)munmap(mapped, begin - at);
     }
-    if (at + huge_page_bytes > begin) {
-        (void)munmap(reinterpret_cast<void*>(begin + size), at + huge_page_bytes - begin);
-    }
+    (void)munmap(reinterpret_cast<void*>(begin + size), at + huge_page_bytes - begin); // never empty
     advise_huge_pages(reinterpret_cast<void*>(begin), size);
     return reinterpret_cast<void*>(begin);
 }

@@ -12,6 +12,12 @@ constexpr size_t huge_page_bytes = size_t(2) << 20;
 // 2 MiB as one huge page costs less than 64 faults of 4 KiB pages.
 constexpr size_t huge_placement_min_bytes = size_t(256) << 10;
 
+// `bytes` rounded up to whole huge pages.
+constexpr size_t whole_huge_pages(size_t bytes)
+{
+    return (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+}
+
 // Asks the kernel to back [data, data + bytes) with huge pages where it
 // can (Linux transparent huge pages in "madvise" mode; a no-op elsewhere and
 // for ranges smaller than a huge page). A hits query copies up to gigabytes
@@ -30,6 +36,16 @@ void reserve_huge(std::vector<T>& v, size_t n)
 {
     v.reserve(n);
     advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
+// A result of n value-initialized elements for the caller (a std::vector),
+// reserved as reserve_huge does.
+template <class T> std::vector<T> huge_result(size_t n)
+{
+    std::vector<T> v;
+    reserve_huge(v, n);
+    v.resize(n);
+    return v;
 }
 
 // Whether allocate_huge places large arrays on huge-page boundaries here

@@ -239,9 +239,7 @@ private:
     std::vector<uint32_t> flags(const SceneQuery& q, const QueryOptions& options, const detail::PairKernel& kernel,
                                 OnHost&& on_host)
     {
-        std::vector<uint32_t> out;
-        detail::reserve_huge(out, q.segments.size());
-        out.resize(q.segments.size());
+        std::vector<uint32_t> out = detail::huge_result<uint32_t>(q.segments.size());
         device_.per_element(
             elements_of(q), kernel, sizeof(uint32_t),
             [&](uint64_t first, uint64_t n, const void* results) {

@@ -68,9 +68,7 @@ struct SpatiallyOrdered {
     template <class T>
     std::vector<T> per_element(const std::vector<T>& by_position) const
     {
-        std::vector<T> out;
-        reserve_huge(out, by_position.size());
-        out.resize(by_position.size());
+        std::vector<T> out = huge_result<T>(by_position.size());
         for (size_t k = 0; k < by_position.size(); ++k) {
             out[order[k]] = by_position[k];
         }
@@ -90,9 +88,7 @@ struct SpatiallyOrdered {
         for (size_t i = 1; i < first.size(); ++i) {
             first[i] += first[i - 1];
         }
-        std::vector<Record> out;
-        reserve_huge(out, by_position.size());
-        out.resize(by_position.size());
+        std::vector<Record> out = huge_result<Record>(by_position.size());
         for (Record h : by_position) {
             h.*Index = order[h.*Index];
             out[first[h.*Index]++] = h;
