@@ -173,6 +173,30 @@ TEST(SegTriExact, HitsAgreeWithTheirKindsAndFeatures)
                 }
                 if (h.kind == SegTriKind::inside || h.kind == SegTriKind::edge || h.kind == SegTriKind::vertex) {
                     EXPECT_TRUE(h.r >= 0.0f && (set.rays || h.r <= 1.0f)) << set.name << ": " << describe(h);
+                    // r places the hit on the triangle: the point at r lies
+                    // in the triangle's BVH box (bvh_types.glsl, with the
+                    // traversal's pad for the segment), which a BVH's
+                    // pruning by r relies on. r once came out 2^-126 for a
+                    // vertex hit at 1/6 of a segment nearly parallel to the
+                    // plane, and a BVH's closest then depended on its order.
+                    const double px = double(s.x0) + double(h.r) * (double(s.x1) - double(s.x0));
+                    const double py = double(s.y0) + double(h.r) * (double(s.y1) - double(s.y0));
+                    const double pz = double(s.z0) + double(h.r) * (double(s.z1) - double(s.z0));
+                    const double lo[3] = {std::min({t.x0, t.x1, t.x2}), std::min({t.y0, t.y1, t.y2}),
+                                          std::min({t.z0, t.z1, t.z2})};
+                    const double hi[3] = {std::max({t.x0, t.x1, t.x2}), std::max({t.y0, t.y1, t.y2}),
+                                          std::max({t.z0, t.z1, t.z2})};
+                    const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+                    const double magnitude =
+                        std::max<double>({std::abs(s.x0), std::abs(s.y0), std::abs(s.z0), std::abs(s.x1),
+                                          std::abs(s.y1), std::abs(s.z1), std::abs(lo[0]), std::abs(lo[1]),
+                                          std::abs(lo[2]), std::abs(hi[0]), std::abs(hi[1]), std::abs(hi[2])});
+                    const double pad = extent * 0x1p-7 + magnitude * 0x1p-19;
+                    const double p[3] = {px, py, pz};
+                    for (int a = 0; a < 3; ++a) {
+                        EXPECT_TRUE(p[a] >= lo[a] - pad && p[a] <= hi[a] + pad)
+                            << set.name << ": axis " << a << " at " << p[a] << ": " << describe(h);
+                    }
                     if (h.r == 0.0f && h.kind != SegTriKind::vertex) {
                         EXPECT_TRUE(h.x == s.x0 && h.y == s.y0 && h.z == s.z0) << set.name << ": " << describe(h);
                     }

@@ -1054,8 +1054,8 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     SEGTRI_DECIDE(s_num, c.num, c.err_num, segtri_exact_orient3d_sign(v0, v1, v2, p0))
     int s_den = segtri_filter_sign(c.den, c.err_den);
     bool den_filtered = s_den != 2;
-    float den_ratio = 0.0f; // num / den where den is not filtered
 #if defined(SEGTRI_HAS_EXACT_STAGE)
+    double den_value = 0.0; // the exact den's, where computed
     if (!den_filtered && segtri_exact_cross_axis(v0, v1, v0, v2, f.n) == 3u) {
         // A degenerate triangle (exact normal 0, so den is exactly 0): the
         // exact 2D cross products decide it for less than den's expansion.
@@ -1064,7 +1064,7 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     if (!den_filtered) {
         segtri_exact_den(p0, p1, v0, v1, v2);
         s_den = segtri_exact_sign();
-        den_ratio = seg2d_exact_open_ratio(double(c.num) * double(s_den), segtri_exact_value() * double(s_den), ray);
+        den_value = segtri_exact_value();
     }
     if (s_den == 0) {
         return segtri_exact_in_plane(p0, p1, v0, v1, v2, f, s_num, ray);
@@ -1098,8 +1098,28 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     }
     // r: exactly 0 or 1 where the hit is an end; otherwise num / den as the
     // first pass computes it (segtri_filter), or where the filter left den
-    // undecided, over the exact den's value, in double.
-    float r_open = den_filtered ? segtri_open_r(c.num * float(s_den), abs(c.den), ray) : den_ratio;
+    // or num undecided, the exact num over the exact den, in double. (A
+    // float value within its error bound may have no correct digit: a
+    // segment nearly parallel to the plane once had num and den both
+    // there, and r came out 2^-126 for a vertex hit at 1/6 of the segment,
+    // which a BVH's pruning by r then could not reproduce. The GPU kernels
+    // leave such pairs undecided, to this code on the host.)
+    bool r_exact = false;
+    float exact_ratio = 0.0f;
+#if defined(SEGTRI_HAS_EXACT_STAGE)
+    if (s_num != 0 && (!den_filtered || segtri_filter_sign(c.num, c.err_num) == 2)) {
+        if (den_filtered) {
+            segtri_exact_den(p0, p1, v0, v1, v2);
+            den_value = segtri_exact_value();
+        }
+        segtri_exact_clear();
+        segtri_exact_add_orient3d(v0, v1, v2, p0, 1.0);
+        segtri_exact_normalize();
+        exact_ratio = seg2d_exact_open_ratio(segtri_exact_value() * double(s_den), den_value * double(s_den), ray);
+        r_exact = true;
+    }
+#endif
+    float r_open = r_exact ? exact_ratio : segtri_open_r(c.num * float(s_den), abs(c.den), ray);
     float r = s_num == 0 ? 0.0f : (s_dn == 0 ? 1.0f : r_open);
     precise vec3 at = p0 + r * d;
     vec3 p = s_num == 0 ? p0 : (s_dn == 0 ? p1 : at);
