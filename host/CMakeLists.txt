@@ -1,6 +1,7 @@
 add_library(vkisect
   src/bvh_build.cpp
   src/bvh_gpu.cpp
+  src/bvh_wide.cpp
   src/lbvh_build.cpp
   src/context.cpp
   src/error.cpp

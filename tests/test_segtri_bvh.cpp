@@ -145,7 +145,9 @@ TEST(SegTriBvhCpu, BuildKeepsItsContract)
         EXPECT_GE(info.nodes, 1u);
         EXPECT_LT(info.nodes, 2 * set.triangles.size());
         EXPECT_LE(info.depth, 60u);
-        EXPECT_EQ(info.bytes, info.triangles * 40 + info.nodes * 32);
+        EXPECT_GE(info.wide_nodes, 1u);
+        EXPECT_LT(info.wide_nodes, info.nodes / 2 + 1);
+        EXPECT_EQ(info.bytes, info.triangles * 40 + info.nodes * 32 + info.wide_nodes * 128);
     }
 }
 
@@ -211,6 +213,107 @@ TEST(SegTriBvhCpu, TreesAreWellFormedAtEveryScale)
     }
     const detail::Bvh2D b = detail::build_bvh_2d(wide, 2);
     expect_well_formed(b.nodes, wide.size(), "segments near +-FLT_MAX");
+}
+
+// The wide tree of a binary one (bvh_wide.hpp): every slot in exactly one
+// leaf of 1 to wide_leaf_max, arities 1 to 4 (1 only for a root that is a
+// leaf), inner children after their parent, each child's box holding its
+// triangles' padded boxes, and no deeper than the binary tree.
+void expect_wide_well_formed(const detail::BvhData& d, const std::string& name)
+{
+    SCOPED_TRACE(name);
+    const detail::HugeArray<detail::WideBvhNode> wide = detail::collapse_to_wide(d.nodes);
+    ASSERT_FALSE(wide.empty());
+    std::vector<int> slot_seen(d.triangles.size(), 0);
+    std::vector<uint32_t> depth(wide.size(), 0);
+    uint32_t deepest = 0;
+    for (size_t i = 0; i < wide.size(); ++i) {
+        const detail::WideBvhNode& n = wide[i];
+        ASSERT_GE(n.arity, i == 0 ? 1u : 2u) << "node " << i;
+        ASSERT_LE(n.arity, detail::wide_bvh_width) << "node " << i;
+        for (uint32_t k = 0; k < n.arity; ++k) {
+            if (n.count[k] == 0) {
+                ASSERT_GT(n.child[k], i) << "node " << i << " child " << k;
+                ASSERT_LT(n.child[k], wide.size()) << "node " << i << " child " << k;
+                depth[n.child[k]] = depth[i] + 1;
+                deepest = std::max(deepest, depth[i] + 1);
+                continue;
+            }
+            ASSERT_LE(n.count[k], detail::wide_leaf_max) << "node " << i << " child " << k;
+            ASSERT_LE(uint64_t(n.child[k]) + n.count[k], d.triangles.size()) << "node " << i << " child " << k;
+            for (uint32_t j = 0; j < n.count[k]; ++j) {
+                ++slot_seen[n.child[k] + j];
+                const Triangle3D& t = d.triangles[n.child[k] + j];
+                const shared::BvhBox b = shared::bvh_triangle_box(
+                    glm::vec3(t.x0, t.y0, t.z0), glm::vec3(t.x1, t.y1, t.z1), glm::vec3(t.x2, t.y2, t.z2));
+                EXPECT_TRUE(n.lo_x[k] <= b.lo.x && n.lo_y[k] <= b.lo.y && n.lo_z[k] <= b.lo.z && b.hi.x <= n.hi_x[k] &&
+                            b.hi.y <= n.hi_y[k] && b.hi.z <= n.hi_z[k])
+                    << "node " << i << " child " << k << " slot " << n.child[k] + j;
+            }
+        }
+    }
+    EXPECT_EQ(std::count(slot_seen.begin(), slot_seen.end(), 1), static_cast<std::ptrdiff_t>(d.triangles.size()));
+    EXPECT_LE(deepest, d.depth);
+}
+
+TEST(SegTriBvhCpu, WideTreesAreWellFormedAtEveryScale)
+{
+    for (int exponent : {-149, -130, 0, 126}) {
+        for (size_t triangles : {1, 2, 3, 5, 200, 4000}) {
+            std::vector<Triangle3D> mesh = tools::uv_sphere(40, 50, 0.0f, 0.0f, 0.0f, 1.0f);
+            mesh.resize(triangles);
+            for (Triangle3D& t : mesh) {
+                t = {std::ldexp(t.x0, exponent), std::ldexp(t.y0, exponent), std::ldexp(t.z0, exponent),
+                     std::ldexp(t.x1, exponent), std::ldexp(t.y1, exponent), std::ldexp(t.z1, exponent),
+                     std::ldexp(t.x2, exponent), std::ldexp(t.y2, exponent), std::ldexp(t.z2, exponent)};
+            }
+            expect_wide_well_formed(detail::build_bvh(mesh, 2),
+                                    std::to_string(triangles) + " triangles x 2^" + std::to_string(exponent));
+        }
+    }
+    expect_wide_well_formed(detail::build_bvh(std::vector<Triangle3D>(3000, Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0}), 2),
+                            "identical triangles");
+    EXPECT_TRUE(detail::collapse_to_wide({}).empty());
+}
+
+// The wide traversal (the CPU scene's in exact precision) against the
+// binary one (the GPU scene's host completion) on the same tree: the same
+// closest record, flags, counts and hits, segment for segment, on every
+// set. (Float precision's results may depend on the candidates, which
+// differ: the CPU scene traverses the binary tree there.)
+TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
+{
+    for (const Set& set : bvh_sets()) {
+        SCOPED_TRACE(set.name);
+        const detail::BvhData d = detail::build_bvh(set.triangles, 2);
+        const detail::HugeArray<detail::WideBvhNode> wide = detail::collapse_to_wide(d.nodes);
+        const detail::BvhView binary_view{d.nodes.data(), d.triangles.data(), d.triangle_index.data(),
+                                          static_cast<uint32_t>(d.nodes.size())};
+        detail::BvhView wide_view = binary_view;
+        wide_view.wide = wide.data();
+        {
+            const bool exact = true;
+            for (size_t i = 0; i < set.segments.size(); ++i) {
+                const Segment3D& seg = set.segments[i];
+                const uint32_t index = static_cast<uint32_t>(i);
+                const SegTriHit a = detail::to_public(detail::bvh_closest(wide_view, seg, set.rays, exact, index));
+                const SegTriHit b = detail::to_public(detail::bvh_closest(binary_view, seg, set.rays, exact, index));
+                ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "closest, segment " << i << " exact " << exact;
+                ASSERT_EQ(detail::bvh_any(wide_view, seg, set.rays, exact),
+                          detail::bvh_any(binary_view, seg, set.rays, exact))
+                    << "any, segment " << i;
+                ASSERT_EQ(detail::bvh_count(wide_view, seg, set.rays, exact),
+                          detail::bvh_count(binary_view, seg, set.rays, exact))
+                    << "count, segment " << i;
+                std::vector<SegTriHit> wide_hits, binary_hits;
+                detail::bvh_hits(wide_view, seg, set.rays, exact, index, wide_hits);
+                detail::bvh_hits(binary_view, seg, set.rays, exact, index, binary_hits);
+                ASSERT_EQ(wide_hits.size(), binary_hits.size()) << "hits, segment " << i;
+                ASSERT_EQ(std::memcmp(wide_hits.data(), binary_hits.data(), wide_hits.size() * sizeof(SegTriHit)), 0)
+                    << "hits, segment " << i;
+            }
+        }
+    }
 }
 
 // Every centroid at one point: the build halves by slot; a segment through

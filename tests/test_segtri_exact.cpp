@@ -243,16 +243,25 @@ TEST(SegTriExact, ExtremeScalesEqualTheExactOracle)
     }
 }
 
-// In exact precision the broad phase (the CPU BVH) finds exactly all pairs'
-// hits: its box tests are conservative.
+// In exact precision the broad phase (the CPU scene's wide BVH) answers
+// exactly as all pairs: the same hits, closest records, counts and flags.
+// Its box tests are conservative, and every hit's r puts its point in the
+// triangle's box, so pruning by the closest r so far drops no nearer hit.
 TEST(SegTriExact, BroadPhaseEqualsAllPairs)
 {
     auto cpu = make_cpu_segtri();
-    for (const FloatSet& set : float_sets()) {
+    std::vector<FloatSet> sets = float_sets();
+    sets.push_back(scaled(sets[0], -140));
+    sets.push_back(scaled(sets[1], -140));
+    for (const FloatSet& set : sets) {
         const SegTriQuery q = query_of(set);
-        const std::vector<SegTriHit> all = cpu->hits(q, with_precision(Precision::exact, Accel::all_pairs));
-        expect_same_segtri_hits(cpu->hits(q, with_precision(Precision::exact, Accel::bvh)), all, set.segments,
-                                set.triangles, (set.name + ", broad phase").c_str());
+        const QueryOptions all = with_precision(Precision::exact, Accel::all_pairs);
+        const QueryOptions bvh = with_precision(Precision::exact, Accel::bvh);
+        const std::string label = set.name + ", broad phase";
+        expect_same_segtri_hits(cpu->hits(q, bvh), cpu->hits(q, all), set.segments, set.triangles, label.c_str());
+        expect_same_segtri_hits(cpu->closest(q, bvh), cpu->closest(q, all), set.segments, set.triangles, label.c_str());
+        expect_same_elements<uint32_t>(cpu->count(q, bvh), cpu->count(q, all), label.c_str());
+        expect_same_elements<uint32_t>(cpu->any(q, bvh), cpu->any(q, all), label.c_str());
     }
 }
 

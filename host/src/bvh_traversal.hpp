@@ -6,6 +6,7 @@
 #pragma once
 
 #include "bvh_build.hpp"
+#include "bvh_wide.hpp"
 #include "shared_formulas.hpp"
 
 #include <algorithm>
@@ -15,12 +16,16 @@
 
 namespace vkisect::detail {
 
-// A BVH in memory (host vectors, or a mapped device buffer).
+// A BVH in memory (host vectors, or a mapped device buffer). With `wide`
+// (the CPU scene: bvh_wide.hpp's collapse of `nodes`), the queries below
+// traverse the wide tree; without it (the GPU scene's completion of
+// segments the device left unfinished) the binary one.
 struct BvhView {
     const shared::BvhNode* nodes = nullptr;
     const Triangle3D* triangles = nullptr; // slot order
     const uint32_t* triangle_index = nullptr;
     uint32_t node_count = 0;
+    const WideBvhNode* wide = nullptr;
 };
 
 namespace bvh_cpu {
@@ -60,14 +65,16 @@ struct Walk {
 #pragma GCC diagnostic pop
 };
 
-// The segment's pair with one slot, as segtri_bvh.comp's bvh_visit computes it.
+// The segment's pair with one slot, as segtri_bvh.comp computes it.
 struct SegmentVisit {
     const BvhView& bvh;
     vec3 p0, p1;
+    vec3 d; // p1 - p0, as segtri_intersect rounds it
     bool ray;
     bool exact; // exact precision (query_options.hpp)
     uint32_t seg;
 
+    // The pair's record.
     shared::SegTriRecord test(uint slot) const
     {
         const Triangle3D& t = bvh.triangles[slot];
@@ -77,16 +84,187 @@ struct SegmentVisit {
         h.tri = bvh.triangle_index[slot];
         return h;
     }
+    // Whether the pair hits, and its r, as the kernel's hits_slot decides:
+    // the branch-free first pass where it decides, segtri_intersect where it
+    // does not (their kinds and r agree, segtri.glsl).
+    bool hits(uint slot, float& r) const
+    {
+        const Triangle3D& t = bvh.triangles[slot];
+        const vec3 v0(t.x0, t.y0, t.z0);
+        const vec3 v1(t.x1, t.y1, t.z1);
+        const vec3 v2(t.x2, t.y2, t.z2);
+        const shared::SegTriFiltered q =
+            shared::segtri_first_pass(shared::segtri_frame(v0, v1, v2), v0, p0, p1, d, ray, exact);
+        if (!q.undecided) {
+            r = q.r;
+            return q.hit;
+        }
+        const shared::SegTriRecord h = shared::segtri_intersect_hit(p0, p1, v0, v1, v2, ray, exact);
+        r = h.r;
+        return shared::segtri_is_hit(h.kind);
+    }
 };
 
 inline SegmentVisit segment_visit(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg)
 {
-    return SegmentVisit{bvh, vec3(s.x0, s.y0, s.z0), vec3(s.x1, s.y1, s.z1), ray, exact, seg};
+    const vec3 p0(s.x0, s.y0, s.z0);
+    const vec3 p1(s.x1, s.y1, s.z1);
+    return SegmentVisit{bvh, p0, p1, p1 - p0, ray, exact, seg};
+}
+
+// bvh_traverse.glsl's box test on four boxes at once (GCC's vector
+// extensions: SSE on x86-64, NEON on AArch64), lane for lane the same
+// operations in the same order, so that each lane decides as the scalar
+// test would on its box.
+using Float4 = float __attribute__((vector_size(16)));
+using Mask4 = int32_t __attribute__((vector_size(16)));
+
+// The segment's part of the test, computed once per traversal.
+struct WideSegment {
+    vec3 p0, d, inv;
+    bool tiny[3]; // |d| below 2^-126: bvh_axis_interval's in-slab case
+    float pad;
+};
+
+inline void wide_axis_interval(Float4 lo, Float4 hi, float p, float d, float inv, bool tiny, Float4& near, Float4& far)
+{
+    const Float4 everything_lo = Float4{} - BVH_FAR;
+    const Float4 everything_hi = Float4{} + BVH_FAR;
+    if (tiny) {
+        const Mask4 above = d > 0.0f ? Mask4{} - 1 : (lo <= p);
+        const Mask4 below = d < 0.0f ? Mask4{} - 1 : (p <= hi);
+        const Mask4 in_slab = above & below;
+        near = in_slab ? everything_lo : everything_hi;
+        far = in_slab ? everything_hi : everything_lo;
+        return;
+    }
+    const Float4 t0 = (lo - p) * inv;
+    const Float4 t1 = (hi - p) * inv;
+    near = t1 < t0 ? t1 : t0; // glm::min(t0, t1)
+    far = t0 < t1 ? t1 : t0;  // glm::max(t0, t1)
+}
+
+// Each child's entry parameter (bvh_box_entry), and which children are
+// entered at or before `end`.
+inline Mask4 wide_box_entries(const WideBvhNode& n, const WideSegment& s, float end, Float4& entry)
+{
+    Float4 lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
+    __builtin_memcpy(&lo_x, n.lo_x, sizeof lo_x);
+    __builtin_memcpy(&lo_y, n.lo_y, sizeof lo_y);
+    __builtin_memcpy(&lo_z, n.lo_z, sizeof lo_z);
+    __builtin_memcpy(&hi_x, n.hi_x, sizeof hi_x);
+    __builtin_memcpy(&hi_y, n.hi_y, sizeof hi_y);
+    __builtin_memcpy(&hi_z, n.hi_z, sizeof hi_z);
+    Float4 nx, fx, ny, fy, nz, fz;
+    wide_axis_interval(lo_x - s.pad, hi_x + s.pad, s.p0.x, s.d.x, s.inv.x, s.tiny[0], nx, fx);
+    wide_axis_interval(lo_y - s.pad, hi_y + s.pad, s.p0.y, s.d.y, s.inv.y, s.tiny[1], ny, fy);
+    wide_axis_interval(lo_z - s.pad, hi_z + s.pad, s.p0.z, s.d.z, s.inv.z, s.tiny[2], nz, fz);
+    // max(x, max(y, z)) and min(x, min(y, z)) as glm computes them.
+    const Float4 near_yz = ny < nz ? nz : ny;
+    Float4 t_near = nx < near_yz ? near_yz : nx;
+    const Float4 far_yz = fz < fy ? fz : fy;
+    Float4 t_far = far_yz < fx ? far_yz : fx;
+    // bvh_widen
+    const Float4 below = Float4{} + (1.0f - BVH_T_SLACK);
+    const Float4 above = Float4{} + (1.0f + BVH_T_SLACK);
+    t_near = t_near * (t_near >= 0.0f ? below : above);
+    t_far = t_far * (t_far >= 0.0f ? above : below);
+    entry = t_near < 0.0f ? Float4{} : t_near; // glm::max(t_near, 0)
+    const Mask4 lanes = Mask4{0, 1, 2, 3} < static_cast<int32_t>(n.arity);
+    return (entry <= t_far) & (entry <= end) & lanes;
+}
+
+// bvh_traverse on the wide tree: the same segments' boxes and stops, each
+// node's entered children visited nearer entry first (ties: in child
+// order), the others stacked with their entries and skipped when popped
+// past end().
+template <class Visitor>
+void wide_traverse(const WideBvhNode* nodes, const SegmentVisit& v, Visitor& visitor)
+{
+    WideSegment s;
+    s.p0 = v.p0;
+    s.d = v.p1 - v.p0;
+    for (int a = 0; a < 3; ++a) {
+        s.inv[a] = s.d[a] != 0.0f ? 1.0f / s.d[a] : 0.0f;
+        s.tiny[a] = abs(s.d[a]) < 1.17549435e-38f;
+    }
+    const vec3 m = max(abs(v.p0), abs(v.p1));
+    s.pad = max(m.x, max(m.y, m.z)) * BVH_SEGMENT_PAD_MAGNITUDE;
+    const float fixed_end = v.ray ? BVH_FAR : 1.0f;
+
+    struct Entry {
+        uint32_t child;
+        uint32_t count; // 0: an inner node
+        float entry;
+    };
+    // Each step pushes at most three entries and the wide tree is no deeper
+    // than the binary one (BVH_MAX_DEPTH).
+    Entry stack[(wide_bvh_width - 1) * BVH_MAX_DEPTH + 1];
+    uint32_t sp = 0;
+    Entry at{0, 0, 0.0f};
+    for (;;) {
+        if (at.count == 0) {
+            Float4 entry;
+            const Mask4 entered = wide_box_entries(nodes[at.child], s, min(fixed_end, visitor.end()), entry);
+            const WideBvhNode& n = nodes[at.child];
+            // The entered children, nearest first (insertion sort of at most four).
+            Entry near[wide_bvh_width];
+            uint32_t found = 0;
+            for (uint32_t k = 0; k < wide_bvh_width; ++k) {
+                if (entered[k] != 0) {
+                    Entry e{n.child[k], n.count[k], entry[k]};
+                    // Node loads are where the traversal waits: fetch the
+                    // children now (about 8% faster on the sphere).
+                    if (e.count == 0) {
+                        __builtin_prefetch(&nodes[e.child]);
+                        __builtin_prefetch(reinterpret_cast<const char*>(&nodes[e.child]) + 64);
+                    } else {
+                        __builtin_prefetch(&v.bvh.triangles[e.child]);
+                    }
+                    uint32_t j = found++;
+                    for (; j > 0 && near[j - 1].entry > e.entry; --j) {
+                        near[j] = near[j - 1];
+                    }
+                    near[j] = e;
+                }
+            }
+            if (found != 0) {
+                for (uint32_t j = found; j-- > 1;) {
+                    stack[sp++] = near[j];
+                }
+                at = near[0];
+                continue;
+            }
+        } else {
+            for (uint32_t k = 0; k < at.count; ++k) {
+                if (visitor.visit(at.child + k)) {
+                    return;
+                }
+            }
+        }
+        // The nearest stacked entry still wanted.
+        for (;;) {
+            if (sp == 0) {
+                return;
+            }
+            at = stack[--sp];
+            if (at.entry <= min(fixed_end, visitor.end())) {
+                break;
+            }
+        }
+    }
 }
 
 template <class Visitor>
 void traverse(const BvhView& bvh, const SegmentVisit& v, Visitor& visitor)
 {
+    if (bvh.node_count == 0) {
+        return;
+    }
+    if (bvh.wide != nullptr) {
+        wide_traverse(bvh.wide, v, visitor);
+        return;
+    }
     Walk<Visitor> walk{bvh.nodes, visitor};
     walk.bvh_traverse(v.p0, v.p1, v.ray, bvh.node_count, std::numeric_limits<uint32_t>::max());
 }
@@ -98,21 +276,32 @@ inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, 
 {
     struct Closest {
         const bvh_cpu::SegmentVisit& v;
-        shared::SegTriRecord best = shared::segtri_no_hit(shared::SEGTRI_KIND_DISJOINT);
+        uint32_t best_slot = std::numeric_limits<uint32_t>::max(); // none yet
+        uint32_t best_tri = 0;
+        float best_r = 0.0f;
+        // segtri_is_closer_any_order on (r, triangle index).
         bool visit(shared::uint slot)
         {
-            shared::SegTriRecord h = v.test(slot);
-            if (shared::segtri_is_closer_any_order(h, best)) {
-                best = h;
+            float r;
+            if (v.hits(slot, r)) {
+                const uint32_t tri = v.bvh.triangle_index[slot];
+                if (best_slot == std::numeric_limits<uint32_t>::max() || r < best_r ||
+                    (r == best_r && tri < best_tri)) {
+                    best_slot = slot;
+                    best_tri = tri;
+                    best_r = r;
+                }
             }
             return false;
         }
-        float end() const { return shared::segtri_is_hit(best.kind) ? best.r : shared::BVH_FAR; }
+        float end() const { return best_slot != std::numeric_limits<uint32_t>::max() ? best_r : shared::BVH_FAR; }
     };
     const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, seg);
     Closest c{v};
     bvh_cpu::traverse(bvh, v, c);
-    return c.best;
+    // The record of the closest hit, computed once, as the kernel does.
+    return c.best_slot != std::numeric_limits<uint32_t>::max() ? v.test(c.best_slot)
+                                                               : shared::segtri_no_hit(shared::SEGTRI_KIND_DISJOINT);
 }
 
 // Whether the segment hits any triangle.
@@ -123,7 +312,8 @@ inline bool bvh_any(const BvhView& bvh, const Segment3D& s, bool ray, bool exact
         bool found = false;
         bool visit(shared::uint slot)
         {
-            found = shared::segtri_is_hit(v.test(slot).kind);
+            float r;
+            found = v.hits(slot, r);
             return found;
         }
         float end() const { return shared::BVH_FAR; }
@@ -166,7 +356,8 @@ inline uint32_t bvh_count(const BvhView& bvh, const Segment3D& s, bool ray, bool
         uint32_t n = 0;
         bool visit(shared::uint slot)
         {
-            n += shared::segtri_is_hit(v.test(slot).kind) ? 1u : 0u;
+            float r;
+            n += v.hits(slot, r) ? 1u : 0u;
             return false;
         }
         float end() const { return shared::BVH_FAR; }

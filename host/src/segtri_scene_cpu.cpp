@@ -1,5 +1,12 @@
 // The CPU scene: the host-built BVH traversed in C++ (bvh_traversal.hpp) on
-// every core.
+// every core; in exact precision collapsed to a 4-wide tree (bvh_wide.hpp).
+// In float precision a query traverses the binary tree, as the GPU scene
+// does: the float formula may accept a pair outside the boxes (a broad
+// phase can differ from all pairs there, README), so its results depend on
+// the candidates, and the binary traversal's are the GPU scene's. Exact
+// results do not: every pair the exact formula accepts has its point at r
+// inside the triangle's box (tests/test_segtri_exact.cpp checks it on its
+// adversarial scenes).
 #include "bvh_traversal.hpp"
 #include "parallel_rows.hpp"
 #include "segtri_scene_common.hpp"
@@ -17,9 +24,10 @@ public:
     {
         detail::SceneTimer timer;
         bvh_ = detail::build_scene_bvh(triangles, threads_);
-        view_ = detail::BvhView{bvh_.nodes.data(), bvh_.triangles.data(), bvh_.triangle_index.data(),
-                                static_cast<uint32_t>(bvh_.nodes.size())};
+        collapse();
         info_ = detail::scene_info(bvh_, timer.seconds());
+        info_.wide_nodes = wide_.size();
+        info_.bytes += wide_.size() * sizeof(detail::WideBvhNode);
     }
 
     std::string_view backend() const override { return "cpu"; }
@@ -30,7 +38,7 @@ protected:
     {
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i) {
-            detail::bvh_hits(view_, q.segments[i], q.rays, options.precision == Precision::exact,
+            detail::bvh_hits(view(options), q.segments[i], q.rays, options.precision == Precision::exact,
                              static_cast<uint32_t>(i), per_chunk[chunk]);
         });
         return detail::concatenate(per_chunk);
@@ -41,7 +49,7 @@ protected:
         std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
         rows(q, options, [&](size_t chunk, size_t i) {
             shared::SegTriRecord best = detail::bvh_closest(
-                view_, q.segments[i], q.rays, options.precision == Precision::exact, static_cast<uint32_t>(i));
+                view(options), q.segments[i], q.rays, options.precision == Precision::exact, static_cast<uint32_t>(i));
             if (shared::segtri_is_hit(best.kind)) {
                 per_chunk[chunk].push_back(detail::to_public(best));
             }
@@ -53,7 +61,8 @@ protected:
     {
         std::vector<uint32_t> found(q.segments.size(), 0);
         rows(q, options, [&](size_t, size_t i) {
-            found[i] = detail::bvh_any(view_, q.segments[i], q.rays, options.precision == Precision::exact) ? 1u : 0u;
+            found[i] =
+                detail::bvh_any(view(options), q.segments[i], q.rays, options.precision == Precision::exact) ? 1u : 0u;
         });
         return found;
     }
@@ -62,7 +71,7 @@ protected:
     {
         std::vector<uint32_t> counts(q.segments.size(), 0);
         rows(q, options, [&](size_t, size_t i) {
-            counts[i] = detail::bvh_count(view_, q.segments[i], q.rays, options.precision == Precision::exact);
+            counts[i] = detail::bvh_count(view(options), q.segments[i], q.rays, options.precision == Precision::exact);
         });
         return counts;
     }
@@ -72,9 +81,27 @@ public:
     {
         detail::validate_refit(triangles, bvh_.triangles.size());
         detail::refit_bvh(bvh_.nodes, bvh_.triangles, bvh_.triangle_index, triangles);
+        collapse();
     }
 
 private:
+    // The wide tree of the binary one's boxes (after the build, and after
+    // each refit: the binary tree is refit, then collapsed again).
+    void collapse()
+    {
+        wide_ = detail::collapse_to_wide(bvh_.nodes);
+        binary_view_ = detail::BvhView{bvh_.nodes.data(), bvh_.triangles.data(), bvh_.triangle_index.data(),
+                                       static_cast<uint32_t>(bvh_.nodes.size())};
+        wide_view_ = binary_view_;
+        wide_view_.wide = wide_.data();
+    }
+
+    // The tree a query traverses (above).
+    const detail::BvhView& view(const QueryOptions& options) const
+    {
+        return options.precision == Precision::exact ? wide_view_ : binary_view_;
+    }
+
     // row(chunk, i) for every segment i, on every thread; progress counts
     // segments as pairs with every triangle decided.
     template <class RowFn>
@@ -86,7 +113,9 @@ private:
 
     unsigned threads_;
     detail::BvhData bvh_;
-    detail::BvhView view_;
+    detail::HugeArray<detail::WideBvhNode> wide_;
+    detail::BvhView binary_view_;
+    detail::BvhView wide_view_;
     SceneInfo info_;
 };
 

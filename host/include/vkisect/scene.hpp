@@ -26,7 +26,10 @@ class Context;
 // What a scene holds. Memory: each triangle 36 bytes (a copy, in BVH order)
 // plus 4 (its index in the caller's array), each node 32 bytes, fewer than
 // two nodes per triangle (measured: 1.12 per triangle on the 998,000-triangle
-// sphere, 76 bytes per triangle in all; BENCHMARKS.md). A GPU scene keeps
+// sphere, 76 bytes per triangle in all; BENCHMARKS.md). A CPU scene also
+// keeps the tree collapsed to 4 children per node, which its exact queries
+// traverse: 128 bytes per wide node, about one per seven triangles (18
+// bytes per triangle on the sphere, 94 in all). A GPU scene keeps
 // them in device buffers (host-visible), a CPU scene in host memory; the
 // build needs about 60 bytes per triangle more, on the host, while it runs
 // (a 40-byte record each, and the nodes of the part of the tree built on
@@ -39,6 +42,7 @@ struct SceneInfo {
     uint64_t triangles = 0;
     uint64_t nodes = 0;
     uint32_t depth = 0;      // of the deepest leaf (root: 0)
+    uint64_t wide_nodes = 0; // a CPU scene's 4-wide nodes (a GPU scene: 0)
     uint64_t bytes = 0;      // of the BVH and its triangles, as above
     double build_seconds = 0; // host time of the build (and, on the GPU, the upload)
 };
@@ -124,7 +128,12 @@ enum class BvhBuilder : uint32_t {
 // lavapipe); more throws Error(invalid_input).
 std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles,
                                              BvhBuilder builder = BvhBuilder::host_sah);
-// The same BVH, traversed in C++ on `threads` threads (0: every core).
+// The same BVH, traversed in C++ on `threads` threads (0: every core): in
+// exact precision (the default) collapsed to 4 children per node, whose
+// boxes one step tests together (1.5 to 1.8 times faster on the sphere
+// workload, BENCHMARKS.md); in float precision the binary tree, so that
+// its results are the GPU scene's (float32 may accept a pair outside the
+// boxes, where a broad phase differs from all pairs).
 std::unique_ptr<SegTriScene> make_cpu_scene(std::span<const Triangle3D> triangles, unsigned threads = 0);
 // From an indexed mesh (an index past the vertices, a bad stride or an index
 // count not a multiple of 3 throws Error(invalid_input) naming it). A GPU

@@ -1,0 +1,147 @@
+#include "bvh_wide.hpp"
+
+#include <array>
+
+namespace vkisect::detail {
+namespace {
+
+static_assert(shared::BVH_MAX_LEAF <= wide_leaf_max && wide_leaf_max <= 255); // a leaf's count is a uint8_t
+
+float half_area(const shared::BvhNode& n)
+{
+    const glm::vec3 e = n.hi - n.lo;
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+}
+
+// The slots of the subtree at `node`, if it holds at most `limit` triangles
+// in consecutive slots (build_bvh splits ranges in place: always); count 0
+// otherwise.
+struct SlotRange {
+    uint32_t first = 0;
+    uint32_t count = 0;
+};
+
+SlotRange small_subtree(std::span<const shared::BvhNode> binary, uint32_t node, uint32_t limit)
+{
+    const shared::BvhNode& n = binary[node];
+    if (n.count != 0) {
+        return n.count <= limit ? SlotRange{n.first, n.count} : SlotRange{};
+    }
+    if (limit < 2) {
+        return {}; // two leaves of at least one triangle each
+    }
+    const SlotRange left = small_subtree(binary, n.first, limit - 1);
+    if (left.count == 0) {
+        return {};
+    }
+    const SlotRange right = small_subtree(binary, n.first + 1, limit - left.count);
+    if (right.count == 0 || right.first != left.first + left.count) {
+        return {};
+    }
+    return {left.first, left.count + right.count};
+}
+
+} // namespace
+
+HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
+{
+    HugeArray<WideBvhNode> wide;
+    if (binary.empty()) {
+        return wide;
+    }
+    // Each wide node but the root takes the place of a binary inner node
+    // with a parent, of which there are fewer than binary.size() / 2 (an
+    // address-space bound: only the nodes written are resident).
+    wide.reserve(binary.size() / 2 + 1);
+    // (binary node, wide node to fill), depth first: a node's inner
+    // children are allocated together, then the first one's subtree.
+    struct Pending {
+        uint32_t binary;
+        uint32_t wide;
+    };
+    HugeArray<Pending> pending;
+    pending.reserve(binary.size() / 2 + 1);
+    wide.emplace_back();
+    pending.push_back({0, 0});
+    while (!pending.empty()) {
+        const Pending p = pending.back();
+        pending.pop_back();
+        // The children: the node's two, each inner one of largest area
+        // opened in turn until there are four, or only leaves (binary
+        // leaves, and subtrees small enough to be one). A root that is a
+        // leaf stands alone.
+        struct Child {
+            uint32_t binary;
+            SlotRange leaf; // count 0: an inner node
+        };
+        auto child_of = [&](uint32_t b) {
+            const shared::BvhNode& n = binary[b];
+            return Child{b, n.count != 0 ? SlotRange{n.first, n.count} : small_subtree(binary, b, wide_leaf_max)};
+        };
+        std::array<Child, wide_bvh_width> kids{};
+        uint32_t arity = 0;
+        const shared::BvhNode& top = binary[p.binary];
+        if (top.count != 0) {
+            kids[arity++] = child_of(p.binary);
+        } else {
+            kids[arity++] = child_of(top.first);
+            kids[arity++] = child_of(top.first + 1);
+        }
+        while (arity < wide_bvh_width) {
+            int open = -1;
+            float open_area = -1.0f;
+            for (uint32_t k = 0; k < arity; ++k) {
+                if (kids[k].leaf.count == 0 && half_area(binary[kids[k].binary]) > open_area) {
+                    open = static_cast<int>(k);
+                    open_area = half_area(binary[kids[k].binary]);
+                }
+            }
+            if (open < 0) {
+                break;
+            }
+            const uint32_t first = binary[kids[open].binary].first;
+            kids[open] = child_of(first);
+            kids[arity++] = child_of(first + 1);
+        }
+        // Children are written (and their wide nodes allocated) in order;
+        // the pending stack takes them last first, so that the first
+        // child's subtree comes next.
+        WideBvhNode node{};
+        node.arity = arity;
+        std::array<uint32_t, wide_bvh_width> inner_children{};
+        uint32_t inner = 0;
+        for (uint32_t k = 0; k < wide_bvh_width; ++k) {
+            if (k >= arity) {
+                // Never entered (the lane is masked by arity); an empty
+                // box all the same.
+                node.lo_x[k] = node.lo_y[k] = node.lo_z[k] = shared::BVH_FAR;
+                node.hi_x[k] = node.hi_y[k] = node.hi_z[k] = -shared::BVH_FAR;
+                continue;
+            }
+            const shared::BvhNode& n = binary[kids[k].binary];
+            node.lo_x[k] = n.lo.x;
+            node.lo_y[k] = n.lo.y;
+            node.lo_z[k] = n.lo.z;
+            node.hi_x[k] = n.hi.x;
+            node.hi_y[k] = n.hi.y;
+            node.hi_z[k] = n.hi.z;
+            if (kids[k].leaf.count != 0) {
+                node.child[k] = kids[k].leaf.first;
+                node.count[k] = static_cast<uint8_t>(kids[k].leaf.count);
+            } else {
+                node.child[k] = static_cast<uint32_t>(wide.size());
+                node.count[k] = 0;
+                wide.emplace_back();
+                inner_children[inner++] = k;
+            }
+        }
+        for (uint32_t j = inner; j-- > 0;) {
+            const uint32_t k = inner_children[j];
+            pending.push_back({kids[k].binary, node.child[k]});
+        }
+        wide[p.wide] = node;
+    }
+    return wide;
+}
+
+} // namespace vkisect::detail

@@ -1,0 +1,60 @@
+// A 4-wide BVH collapsed from the binary tree of bvh_build.hpp, for the C++
+// traversal of the CPU scene (bvh_traversal.hpp): each node holds up to
+// four children's boxes, stored axis by axis, that one step tests together
+// with 4-lane vector arithmetic (Wald et al. 2008, "Getting Rid of Packets";
+// Embree's BVH4). The kernels keep the binary tree: on lavapipe a step that
+// tests four boxes costs every SIMD lane those four tests (BENCHMARKS.md,
+// "Two levels per step").
+//
+// The boxes are the binary tree's (conservative, bvh_types.glsl), and the
+// box test is bvh_traverse.glsl's, lane by lane, so a segment reaches every
+// leaf whose box the binary traversal could reach it in: the same pairs are
+// decided by the same formula, and the results are the binary traversal's.
+#pragma once
+
+#include "bvh_build.hpp"
+#include "huge_pages.hpp"
+
+#include <cstdint>
+#include <span>
+
+namespace vkisect::detail {
+
+constexpr uint32_t wide_bvh_width = 4;
+#ifndef WIDE_LEAF
+#define WIDE_LEAF 3
+#endif
+constexpr uint32_t wide_leaf_max = WIDE_LEAF;
+
+// One node, 128 bytes: two cache lines where the array starts on one (a
+// HugeArray of 256 KiB or more starts on a huge page). Child k < arity is an inner node
+// (count[k] == 0, child[k] its node index) or a leaf (count[k] triangles,
+// 1 to wide_leaf_max, from slot child[k]); the lanes from arity on hold an
+// empty box and are never entered.
+struct WideBvhNode {
+    float lo_x[wide_bvh_width];
+    float lo_y[wide_bvh_width];
+    float lo_z[wide_bvh_width];
+    float hi_x[wide_bvh_width];
+    float hi_y[wide_bvh_width];
+    float hi_z[wide_bvh_width];
+    uint32_t child[wide_bvh_width];
+    uint8_t count[wide_bvh_width];
+    uint32_t arity; // 1 to 4 (1 only for a root that is a leaf)
+    uint32_t reserved[2];
+};
+static_assert(sizeof(WideBvhNode) == 128);
+
+// The wide tree of a binary one (build_bvh's: children after their parent,
+// each subtree's slots consecutive): each wide node takes a binary inner
+// node's two children and opens the inner one of largest surface area
+// until it has four, or only leaves and subtrees of at most wide_leaf_max
+// triangles, which become leaves (node 0 is the root; an empty binary tree
+// gives none). Its depth is at most the binary tree's, so the traversal's
+// stack bound holds. Memory: 128 bytes per node, about an eighth as many
+// nodes as the binary tree's (142,888 for the 998,000-triangle sphere's
+// 1,122,319: 18.3 MB, 18 bytes per triangle), in huge pages. O(nodes), on
+// one thread (21 to 26 ms for the sphere).
+HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary);
+
+} // namespace vkisect::detail
