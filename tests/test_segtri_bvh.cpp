@@ -219,10 +219,10 @@ TEST(SegTriBvhCpu, TreesAreWellFormedAtEveryScale)
 // leaf of 1 to wide_leaf_max, arities 1 to 4 (1 only for a root that is a
 // leaf), inner children after their parent, each child's box holding its
 // triangles' padded boxes, and no deeper than the binary tree.
-void expect_wide_well_formed(const detail::BvhData& d, const std::string& name)
+void expect_wide_well_formed(std::span<const detail::WideBvhNode> wide, const detail::BvhData& d,
+                             const std::string& name)
 {
     SCOPED_TRACE(name);
-    const detail::HugeArray<detail::WideBvhNode> wide = detail::collapse_to_wide(d.nodes);
     ASSERT_FALSE(wide.empty());
     std::vector<int> slot_seen(d.triangles.size(), 0);
     std::vector<uint32_t> depth(wide.size(), 0);
@@ -267,13 +267,66 @@ TEST(SegTriBvhCpu, WideTreesAreWellFormedAtEveryScale)
                      std::ldexp(t.x1, exponent), std::ldexp(t.y1, exponent), std::ldexp(t.z1, exponent),
                      std::ldexp(t.x2, exponent), std::ldexp(t.y2, exponent), std::ldexp(t.z2, exponent)};
             }
-            expect_wide_well_formed(detail::build_bvh(mesh, 2),
+            const detail::BvhData d = detail::build_bvh(mesh, 2);
+            expect_wide_well_formed(detail::collapse_to_wide(d.nodes), d,
                                     std::to_string(triangles) + " triangles x 2^" + std::to_string(exponent));
         }
     }
-    expect_wide_well_formed(detail::build_bvh(std::vector<Triangle3D>(3000, Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0}), 2),
-                            "identical triangles");
+    const detail::BvhData same =
+        detail::build_bvh(std::vector<Triangle3D>(3000, Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0}), 2);
+    expect_wide_well_formed(detail::collapse_to_wide(same.nodes), same, "identical triangles");
     EXPECT_TRUE(detail::collapse_to_wide({}).empty());
+}
+
+// A refit in place (refit_wide after refit_bvh): the same tree, each box
+// exactly the union of its subtree's moved triangles' padded boxes.
+TEST(SegTriBvhCpu, WideTreesRefitInPlace)
+{
+    const std::vector<Triangle3D> mesh = tools::uv_sphere(60, 30, 0.5f, 0.5f, 0.5f, 0.35f);
+    detail::BvhData d = detail::build_bvh(mesh, 2);
+    detail::HugeArray<detail::WideBvhNode> wide = detail::collapse_to_wide(d.nodes);
+    std::vector<Triangle3D> moved = mesh;
+    for (Triangle3D& t : moved) {
+        tools::move_smoothly(t.x0, t.y0, t.z0, 0.7f);
+        tools::move_smoothly(t.x1, t.y1, t.z1, 0.7f);
+        tools::move_smoothly(t.x2, t.y2, t.z2, 0.7f);
+    }
+    detail::refit_bvh(d.nodes, d.triangles, d.triangle_index, moved);
+    const detail::HugeArray<detail::WideBvhNode> before = wide;
+    detail::refit_wide(wide, d.triangles);
+    expect_wide_well_formed(wide, d, "refit");
+    // The union of the padded boxes below child k of node i.
+    std::function<shared::BvhBox(size_t, uint32_t)> subtree_box = [&](size_t i, uint32_t k) {
+        shared::BvhBox box{glm::vec3(shared::BVH_FAR), glm::vec3(-shared::BVH_FAR)};
+        const detail::WideBvhNode& n = wide[i];
+        for (uint32_t j = 0; j < (n.count[k] != 0 ? n.count[k] : wide[n.child[k]].arity); ++j) {
+            shared::BvhBox b;
+            if (n.count[k] != 0) {
+                const Triangle3D& t = d.triangles[n.child[k] + j];
+                b = shared::bvh_triangle_box(glm::vec3(t.x0, t.y0, t.z0), glm::vec3(t.x1, t.y1, t.z1),
+                                             glm::vec3(t.x2, t.y2, t.z2));
+            } else {
+                b = subtree_box(n.child[k], j);
+            }
+            box.lo = glm::min(box.lo, b.lo);
+            box.hi = glm::max(box.hi, b.hi);
+        }
+        return box;
+    };
+    size_t moved_boxes = 0;
+    for (size_t i = 0; i < wide.size(); ++i) {
+        ASSERT_EQ(wide[i].arity, before[i].arity);
+        for (uint32_t k = 0; k < wide[i].arity; ++k) {
+            ASSERT_EQ(wide[i].child[k], before[i].child[k]);
+            ASSERT_EQ(wide[i].count[k], before[i].count[k]);
+            moved_boxes += wide[i].lo_x[k] != before[i].lo_x[k];
+            const shared::BvhBox b = subtree_box(i, k);
+            ASSERT_TRUE(b.lo == glm::vec3(wide[i].lo_x[k], wide[i].lo_y[k], wide[i].lo_z[k]) &&
+                        b.hi == glm::vec3(wide[i].hi_x[k], wide[i].hi_y[k], wide[i].hi_z[k]))
+                << "node " << i << " child " << k;
+        }
+    }
+    EXPECT_GT(moved_boxes, wide.size()) << "the refit should move the boxes";
 }
 
 // The wide traversal (the CPU scene's in exact precision) against the

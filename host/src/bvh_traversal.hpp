@@ -271,12 +271,15 @@ void traverse(const BvhView& bvh, const SegmentVisit& v, Visitor& visitor)
 
 } // namespace bvh_cpu
 
-// Segment `seg`'s closest hit (kind disjoint if none), as SegTriBackend::closest.
-inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg)
+constexpr uint32_t bvh_no_slot = std::numeric_limits<uint32_t>::max();
+
+// The slot of the segment's closest hit (the smallest r, ties to the
+// smaller triangle index), or bvh_no_slot if none.
+inline uint32_t bvh_closest_slot(const BvhView& bvh, const Segment3D& s, bool ray, bool exact)
 {
     struct Closest {
         const bvh_cpu::SegmentVisit& v;
-        uint32_t best_slot = std::numeric_limits<uint32_t>::max(); // none yet
+        uint32_t best_slot = bvh_no_slot;
         uint32_t best_tri = 0;
         float best_r = 0.0f;
         // segtri_is_closer_any_order on (r, triangle index).
@@ -285,8 +288,7 @@ inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, 
             float r;
             if (v.hits(slot, r)) {
                 const uint32_t tri = v.bvh.triangle_index[slot];
-                if (best_slot == std::numeric_limits<uint32_t>::max() || r < best_r ||
-                    (r == best_r && tri < best_tri)) {
+                if (best_slot == bvh_no_slot || r < best_r || (r == best_r && tri < best_tri)) {
                     best_slot = slot;
                     best_tri = tri;
                     best_r = r;
@@ -294,14 +296,28 @@ inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, 
             }
             return false;
         }
-        float end() const { return best_slot != std::numeric_limits<uint32_t>::max() ? best_r : shared::BVH_FAR; }
+        float end() const { return best_slot != bvh_no_slot ? best_r : shared::BVH_FAR; }
     };
-    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, seg);
+    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, 0);
     Closest c{v};
     bvh_cpu::traverse(bvh, v, c);
-    // The record of the closest hit, computed once, as the kernel does.
-    return c.best_slot != std::numeric_limits<uint32_t>::max() ? v.test(c.best_slot)
-                                                               : shared::segtri_no_hit(shared::SEGTRI_KIND_DISJOINT);
+    return c.best_slot;
+}
+
+// The record of segment `seg`'s pair with `slot`.
+inline shared::SegTriRecord bvh_record(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg,
+                                       uint32_t slot)
+{
+    return bvh_cpu::segment_visit(bvh, s, ray, exact, seg).test(slot);
+}
+
+// Segment `seg`'s closest hit (kind disjoint if none), as SegTriBackend::closest:
+// the record computed once, as the kernel does.
+inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg)
+{
+    const uint32_t slot = bvh_closest_slot(bvh, s, ray, exact);
+    return slot != bvh_no_slot ? bvh_record(bvh, s, ray, exact, seg, slot)
+                               : shared::segtri_no_hit(shared::SEGTRI_KIND_DISJOINT);
 }
 
 // Whether the segment hits any triangle.

@@ -144,4 +144,37 @@ HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
     return wide;
 }
 
+void refit_wide(std::span<WideBvhNode> wide, std::span<const Triangle3D> slot_triangles)
+{
+    // Children after their parent: from the last node back, each inner
+    // child's node is done before its box is taken.
+    for (size_t i = wide.size(); i-- > 0;) {
+        WideBvhNode& n = wide[i];
+        for (uint32_t k = 0; k < n.arity; ++k) {
+            glm::vec3 lo(shared::BVH_FAR), hi(-shared::BVH_FAR);
+            if (n.count[k] != 0) {
+                for (uint32_t j = 0; j < n.count[k]; ++j) {
+                    const Triangle3D& t = slot_triangles[n.child[k] + j];
+                    const shared::BvhBox b = shared::bvh_triangle_box(
+                        glm::vec3(t.x0, t.y0, t.z0), glm::vec3(t.x1, t.y1, t.z1), glm::vec3(t.x2, t.y2, t.z2));
+                    lo = glm::min(lo, b.lo);
+                    hi = glm::max(hi, b.hi);
+                }
+            } else {
+                const WideBvhNode& c = wide[n.child[k]];
+                for (uint32_t j = 0; j < c.arity; ++j) {
+                    lo = glm::min(lo, glm::vec3(c.lo_x[j], c.lo_y[j], c.lo_z[j]));
+                    hi = glm::max(hi, glm::vec3(c.hi_x[j], c.hi_y[j], c.hi_z[j]));
+                }
+            }
+            n.lo_x[k] = lo.x;
+            n.lo_y[k] = lo.y;
+            n.lo_z[k] = lo.z;
+            n.hi_x[k] = hi.x;
+            n.hi_y[k] = hi.y;
+            n.hi_z[k] = hi.z;
+        }
+    }
+}
+
 } // namespace vkisect::detail

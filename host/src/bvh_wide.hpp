@@ -57,4 +57,12 @@ static_assert(sizeof(WideBvhNode) == 128);
 // one thread (21 to 26 ms for the sphere).
 HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary);
 
+// Refit: every child box from the moved triangles in `slot_triangles` (slot
+// order), in place, the tree kept: a leaf's box is the union of its
+// triangles' padded boxes (bvh_triangle_box), an inner child's the union of
+// its node's children's, as refit_bvh computes the binary tree's (so each
+// box equals that of the binary node it was collapsed from). O(nodes +
+// triangles).
+void refit_wide(std::span<WideBvhNode> wide, std::span<const Triangle3D> slot_triangles);
+
 } // namespace vkisect::detail

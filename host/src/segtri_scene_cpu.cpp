@@ -46,15 +46,32 @@ protected:
 
     std::vector<SegTriHit> ordered_closest(const SceneQuery& q, const QueryOptions& options) override
     {
-        std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
+        const bool exact = options.precision == Precision::exact;
+        const detail::BvhView& bvh = view(options);
+        // Each segment's closest slot, counted per chunk; then the records
+        // of the hits, each computed once, written from their chunk's
+        // offset. (Per-chunk lists, grown and then joined, faulted in their
+        // heap pages 4 KiB at a time: a process's first query took 0.48 s
+        // against 0.33 s for the next, BENCHMARKS.md.)
+        const size_t n = q.segments.size();
+        detail::HugeArray<uint32_t> best(n);
+        detail::HugeArray<size_t> offsets((n + chunk_rows - 1) / chunk_rows + 1, 0);
         rows(q, options, [&](size_t chunk, size_t i) {
-            shared::SegTriRecord best = detail::bvh_closest(
-                view(options), q.segments[i], q.rays, options.precision == Precision::exact, static_cast<uint32_t>(i));
-            if (shared::segtri_is_hit(best.kind)) {
-                per_chunk[chunk].push_back(detail::to_public(best));
-            }
+            best[i] = detail::bvh_closest_slot(bvh, q.segments[i], q.rays, exact);
+            offsets[chunk + 1] += best[i] != detail::bvh_no_slot ? 1 : 0; // a chunk is one thread's
         });
-        return detail::concatenate(per_chunk);
+        for (size_t c = 1; c < offsets.size(); ++c) {
+            offsets[c] += offsets[c - 1];
+        }
+        std::vector<SegTriHit> out = detail::huge_result<SegTriHit>(offsets.back());
+        detail::for_each_row(
+            n, 0, false, threads_, QueryOptions{}, chunk_rows, [&](size_t chunk, size_t i, size_t, size_t) {
+                if (best[i] != detail::bvh_no_slot) {
+                    out[offsets[chunk]++] = detail::to_public(
+                        detail::bvh_record(bvh, q.segments[i], q.rays, exact, static_cast<uint32_t>(i), best[i]));
+                }
+            });
+        return out;
     }
 
     std::vector<uint32_t> ordered_any(const SceneQuery& q, const QueryOptions& options) override
@@ -81,12 +98,11 @@ public:
     {
         detail::validate_refit(triangles, bvh_.triangles.size());
         detail::refit_bvh(bvh_.nodes, bvh_.triangles, bvh_.triangle_index, triangles);
-        collapse();
+        detail::refit_wide(wide_, bvh_.triangles);
     }
 
 private:
-    // The wide tree of the binary one's boxes (after the build, and after
-    // each refit: the binary tree is refit, then collapsed again).
+    // The wide tree of the built binary one (a refit refits both in place).
     void collapse()
     {
         wide_ = detail::collapse_to_wide(bvh_.nodes);
