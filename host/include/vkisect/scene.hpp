@@ -130,7 +130,7 @@ std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Tr
                                              BvhBuilder builder = BvhBuilder::host_sah);
 // The same BVH, traversed in C++ on `threads` threads (0: every core): in
 // exact precision (the default) collapsed to 4 children per node, whose
-// boxes one step tests together (1.5 to 1.8 times faster on the sphere
+// boxes one step tests together (1.4 to 1.8 times faster on the sphere
 // workload, BENCHMARKS.md); in float precision the binary tree, so that
 // its results are the GPU scene's (float32 may accept a pair outside the
 // boxes, where a broad phase differs from all pairs).
