@@ -50,9 +50,8 @@ protected:
         const detail::BvhView& bvh = view(options);
         // Each segment's closest slot, counted per chunk; then the records
         // of the hits, each computed once, written from their chunk's
-        // offset. (Per-chunk lists, grown and then joined, faulted in their
-        // heap pages 4 KiB at a time: a process's first query took 0.48 s
-        // against 0.33 s for the next, BENCHMARKS.md.)
+        // offset. (Per-chunk lists, grown on the heap and then joined, made
+        // a process's first closest query 0.03 s slower, BENCHMARKS.md.)
         const size_t n = q.segments.size();
         detail::HugeArray<uint32_t> best(n);
         detail::HugeArray<size_t> offsets((n + chunk_rows - 1) / chunk_rows + 1, 0);
