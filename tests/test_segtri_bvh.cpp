@@ -336,6 +336,7 @@ TEST(SegTriBvhCpu, WideTreesRefitInPlace)
 // differ: the CPU scene traverses the binary tree there.)
 TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
 {
+    const bool exact = true;
     for (const Set& set : bvh_sets()) {
         SCOPED_TRACE(set.name);
         const detail::BvhData d = detail::build_bvh(set.triangles, 2);
@@ -344,27 +345,24 @@ TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
                                           static_cast<uint32_t>(d.nodes.size())};
         detail::BvhView wide_view = binary_view;
         wide_view.wide = wide.data();
-        {
-            const bool exact = true;
-            for (size_t i = 0; i < set.segments.size(); ++i) {
-                const Segment3D& seg = set.segments[i];
-                const uint32_t index = static_cast<uint32_t>(i);
-                const SegTriHit a = detail::to_public(detail::bvh_closest(wide_view, seg, set.rays, exact, index));
-                const SegTriHit b = detail::to_public(detail::bvh_closest(binary_view, seg, set.rays, exact, index));
-                ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "closest, segment " << i << " exact " << exact;
-                ASSERT_EQ(detail::bvh_any(wide_view, seg, set.rays, exact),
-                          detail::bvh_any(binary_view, seg, set.rays, exact))
-                    << "any, segment " << i;
-                ASSERT_EQ(detail::bvh_count(wide_view, seg, set.rays, exact),
-                          detail::bvh_count(binary_view, seg, set.rays, exact))
-                    << "count, segment " << i;
-                std::vector<SegTriHit> wide_hits, binary_hits;
-                detail::bvh_hits(wide_view, seg, set.rays, exact, index, wide_hits);
-                detail::bvh_hits(binary_view, seg, set.rays, exact, index, binary_hits);
-                ASSERT_EQ(wide_hits.size(), binary_hits.size()) << "hits, segment " << i;
-                ASSERT_EQ(std::memcmp(wide_hits.data(), binary_hits.data(), wide_hits.size() * sizeof(SegTriHit)), 0)
-                    << "hits, segment " << i;
-            }
+        for (size_t i = 0; i < set.segments.size(); ++i) {
+            const Segment3D& seg = set.segments[i];
+            const uint32_t index = static_cast<uint32_t>(i);
+            const SegTriHit a = detail::to_public(detail::bvh_closest(wide_view, seg, set.rays, exact, index));
+            const SegTriHit b = detail::to_public(detail::bvh_closest(binary_view, seg, set.rays, exact, index));
+            ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "closest, segment " << i;
+            ASSERT_EQ(detail::bvh_any(wide_view, seg, set.rays, exact),
+                      detail::bvh_any(binary_view, seg, set.rays, exact))
+                << "any, segment " << i;
+            ASSERT_EQ(detail::bvh_count(wide_view, seg, set.rays, exact),
+                      detail::bvh_count(binary_view, seg, set.rays, exact))
+                << "count, segment " << i;
+            std::vector<SegTriHit> wide_hits, binary_hits;
+            detail::bvh_hits(wide_view, seg, set.rays, exact, index, wide_hits);
+            detail::bvh_hits(binary_view, seg, set.rays, exact, index, binary_hits);
+            ASSERT_EQ(wide_hits.size(), binary_hits.size()) << "hits, segment " << i;
+            ASSERT_EQ(std::memcmp(wide_hits.data(), binary_hits.data(), wide_hits.size() * sizeof(SegTriHit)), 0)
+                << "hits, segment " << i;
         }
     }
 }

@@ -19,7 +19,9 @@ namespace vkisect::detail {
 // A BVH in memory (host vectors, or a mapped device buffer). With `wide`
 // (the CPU scene: bvh_wide.hpp's collapse of `nodes`), the queries below
 // traverse the wide tree; without it (the GPU scene's completion of
-// segments the device left unfinished) the binary one.
+// segments the device left unfinished) the binary one. Only a built tree
+// is collapsed: the wide traversal has no inverted root (a GPU scene made
+// for recording, before its build runs) to stand for an empty tree.
 struct BvhView {
     const shared::BvhNode* nodes = nullptr;
     const Triangle3D* triangles = nullptr; // slot order
@@ -183,7 +185,7 @@ void wide_traverse(const WideBvhNode* nodes, const SegmentVisit& v, Visitor& vis
 {
     WideSegment s;
     s.p0 = v.p0;
-    s.d = v.p1 - v.p0;
+    s.d = v.d;
     for (int a = 0; a < 3; ++a) {
         s.inv[a] = s.d[a] != 0.0f ? 1.0f / s.d[a] : 0.0f;
         s.tiny[a] = abs(s.d[a]) < 1.17549435e-38f;

@@ -59,8 +59,11 @@ HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
         uint32_t binary;
         uint32_t wide;
     };
-    HugeArray<Pending> pending;
-    pending.reserve(binary.size() / 2 + 1);
+    // At most three entries more per level than the level above (a node's
+    // inner children but the first go on waiting), over at most
+    // BVH_MAX_DEPTH levels.
+    std::vector<Pending> pending;
+    pending.reserve((wide_bvh_width - 1) * shared::BVH_MAX_DEPTH + 1);
     wide.emplace_back();
     pending.push_back({0, 0});
     while (!pending.empty()) {

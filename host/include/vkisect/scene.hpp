@@ -42,9 +42,9 @@ struct SceneInfo {
     uint64_t triangles = 0;
     uint64_t nodes = 0;
     uint32_t depth = 0;      // of the deepest leaf (root: 0)
-    uint64_t wide_nodes = 0; // a CPU scene's 4-wide nodes (a GPU scene: 0)
     uint64_t bytes = 0;      // of the BVH and its triangles, as above
     double build_seconds = 0; // host time of the build (and, on the GPU, the upload)
+    uint64_t wide_nodes = 0;  // a CPU scene's 4-wide nodes (a GPU scene: 0)
 };
 
 // An engine's indexed mesh in host memory: vertex v's position is the three
@@ -130,7 +130,7 @@ std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Tr
                                              BvhBuilder builder = BvhBuilder::host_sah);
 // The same BVH, traversed in C++ on `threads` threads (0: every core): in
 // exact precision (the default) collapsed to 4 children per node, whose
-// boxes one step tests together (1.4 to 1.8 times faster on the sphere
+// boxes one step tests together (1.3 to 1.8 times faster on the sphere
 // workload, BENCHMARKS.md); in float precision the binary tree, so that
 // its results are the GPU scene's (float32 may accept a pair outside the
 // boxes, where a broad phase differs from all pairs).
