@@ -8,8 +8,11 @@
 //
 // The boxes are the binary tree's (conservative, bvh_types.glsl), and the
 // box test is bvh_traverse.glsl's, lane by lane, so a segment reaches every
-// leaf whose box the binary traversal could reach it in: the same pairs are
-// decided by the same formula, and the results are the binary traversal's.
+// leaf the binary traversal could reach, and more (the tree skips the
+// binary levels between its own). The extra candidates change no exact
+// result where each hit's point at its r lies in its triangle's box (the
+// tests check it on their scenes); float precision's may, and the CPU
+// scene traverses the binary tree there.
 #pragma once
 
 #include "bvh_build.hpp"
