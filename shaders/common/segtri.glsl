@@ -1112,9 +1112,7 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
             segtri_exact_den(p0, p1, v0, v1, v2);
             den_value = segtri_exact_value();
         }
-        segtri_exact_clear();
-        segtri_exact_add_orient3d(v0, v1, v2, p0, 1.0);
-        segtri_exact_normalize();
+        segtri_exact_orient3d(v0, v1, v2, p0); // num
         exact_ratio = seg2d_exact_open_ratio(segtri_exact_value() * double(s_den), den_value * double(s_den), ray);
         r_exact = true;
     }

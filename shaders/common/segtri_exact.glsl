@@ -207,12 +207,19 @@ double segtri_exact_value()
     return v;
 }
 
-// The sign of orient3d(a, b, c, d), exactly.
-int segtri_exact_orient3d_sign(vec3 a, vec3 b, vec3 c, vec3 d)
+// orient3d(a, b, c, d) exactly, left normalized in the accumulator
+// (segtri_exact_sign, segtri_exact_value).
+void segtri_exact_orient3d(vec3 a, vec3 b, vec3 c, vec3 d)
 {
     segtri_exact_clear();
     segtri_exact_add_orient3d(a, b, c, d, 1.0);
     segtri_exact_normalize();
+}
+
+// The sign of orient3d(a, b, c, d), exactly.
+int segtri_exact_orient3d_sign(vec3 a, vec3 b, vec3 c, vec3 d)
+{
+    segtri_exact_orient3d(a, b, c, d);
     return segtri_exact_sign();
 }
 
