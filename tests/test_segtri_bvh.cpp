@@ -361,7 +361,9 @@ TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
             detail::bvh_hits(wide_view, seg, set.rays, exact, index, wide_hits);
             detail::bvh_hits(binary_view, seg, set.rays, exact, index, binary_hits);
             ASSERT_EQ(wide_hits.size(), binary_hits.size()) << "hits, segment " << i;
-            ASSERT_EQ(std::memcmp(wide_hits.data(), binary_hits.data(), wide_hits.size() * sizeof(SegTriHit)), 0)
+            // (memcmp takes no null pointers, which empty vectors may give.)
+            ASSERT_TRUE(wide_hits.empty() ||
+                        std::memcmp(wide_hits.data(), binary_hits.data(), wide_hits.size() * sizeof(SegTriHit)) == 0)
                 << "hits, segment " << i;
         }
     }
