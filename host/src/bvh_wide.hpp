@@ -25,15 +25,16 @@ namespace vkisect::detail {
 
 constexpr uint32_t wide_bvh_width = 4;
 // A binary subtree of at most this many triangles becomes one leaf (its
-// slots are consecutive): leaves of up to 3 or 4 query as fast as the
-// binary tree's of 1 or 2 here, and 4 halves the wide tree (BENCHMARKS.md).
+// slots are consecutive). Leaves of up to 3 or 4 query as fast as a wide
+// tree that keeps the binary leaves of 1 or 2; 4 halves the node count
+// (BENCHMARKS.md, "A 4-wide tree for the CPU scene").
 constexpr uint32_t wide_leaf_max = 4;
 
 // One node, 128 bytes: two cache lines where the array starts on one (a
 // HugeArray of 256 KiB or more starts on a huge page). Child k < arity is
-// an inner node (count[k] == 0, child[k] its node index) or a leaf (count[k] triangles,
-// 1 to wide_leaf_max, from slot child[k]); the lanes from arity on hold an
-// empty box and are never entered.
+// an inner node (count[k] == 0, child[k] its node index) or a leaf
+// (count[k] triangles, 1 to wide_leaf_max, from slot child[k]); the lanes
+// from arity on hold an empty box and are never entered.
 struct WideBvhNode {
     float lo_x[wide_bvh_width];
     float lo_y[wide_bvh_width];
