@@ -37,11 +37,17 @@ std::vector<uint32_t> reference_count(const Scene2D& s)
 }
 
 // vkisect's closest() as one (triangle, r) per segment.
+// In float precision, the loops' method: exact precision's closest hits
+// are the same triangles here, but its r is the exact ratio where num or
+// den is small against its error bound (segtri_r_from_filter), a few ulps
+// from the float ratio on this scene.
 void reference_closest(const Scene3D& s, std::vector<uint32_t>& tri, std::vector<float>& r)
 {
     tri.assign(s.segments.size(), no_triangle);
     r.assign(s.segments.size(), 0.0f);
-    for (const SegTriHit& h : make_cpu_segtri()->closest({s.segments, s.triangles})) {
+    QueryOptions float_precision;
+    float_precision.precision = Precision::float32;
+    for (const SegTriHit& h : make_cpu_segtri()->closest({s.segments, s.triangles}, float_precision)) {
         tri[h.seg] = h.tri;
         r[h.seg] = h.r;
     }

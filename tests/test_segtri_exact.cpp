@@ -54,6 +54,47 @@ std::vector<FloatSet> float_sets()
     return sets;
 }
 
+// Segments nearly parallel to a triangle's plane, crossing it well inside
+// the triangle at angles 2^-3 to 2^-22: their den (and, starting near the
+// plane, their num) is small against its error bound, where the float ratio
+// num / den loses its digits. Random triangles in the unit cube, each with
+// segments of length 1/4 through random interior points, rounded to
+// float32.
+FloatSet grazing_set()
+{
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    FloatSet set;
+    set.name = "grazing";
+    while (set.triangles.size() < 12) {
+        const glm::dvec3 a(unit(rng), unit(rng), unit(rng)), b(unit(rng), unit(rng), unit(rng)),
+            c(unit(rng), unit(rng), unit(rng));
+        const glm::dvec3 normal = glm::cross(b - a, c - a);
+        if (glm::length(normal) < 0.2) {
+            continue; // small or thin: few interior points far from its edges
+        }
+        const Triangle3D t{float(a.x), float(a.y), float(a.z), float(b.x), float(b.y),
+                           float(b.z), float(c.x), float(c.y), float(c.z)};
+        set.triangles.push_back(t);
+        const glm::dvec3 n = glm::normalize(normal);
+        for (int k = 3; k <= 22; ++k) {
+            for (int j = 0; j < 4; ++j) {
+                const double l = 0.2 + 0.3 * unit(rng), m = 0.2 + 0.3 * unit(rng);
+                const glm::dvec3 at = a + (b - a) * l + (c - a) * m; // barycentric weights of at least 0.2
+                const glm::dvec3 w(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+                const glm::dvec3 along = glm::normalize(w - n * glm::dot(w, n));
+                const double angle = std::ldexp(1.0, -k) * (j % 2 == 0 ? 1.0 : -1.0);
+                const glm::dvec3 d = (along * std::cos(angle) + n * std::sin(angle)) * 0.25;
+                const double before = 0.1 + 0.8 * unit(rng);
+                const glm::dvec3 p0 = at - d * before, p1 = at + d * (1.0 - before);
+                set.segments.push_back({float(p0.x), float(p0.y), float(p0.z), float(p1.x), float(p1.y), float(p1.z)});
+            }
+        }
+    }
+    set.first_through = set.segments.size();
+    return set;
+}
+
 // The set scaled by 2^e (exact away from overflow and underflow; at 2^-140
 // the coordinates are subnormal and the oracle reads what is left).
 FloatSet scaled(const FloatSet& set, int e)
@@ -208,6 +249,56 @@ TEST(SegTriExact, HitsAgreeWithTheirKindsAndFeatures)
     }
 }
 
+// Every exact hit strictly between the segment's ends has its r within
+// 2^-10 of the exact parameter of the plane crossing, relatively
+// (SEGTRI_R_RELATIVE), or 2^-126 absolutely below 2^-126: the bound the
+// BVH's pruning relies on (segtri_closest_end). The grazing set puts num
+// and den near their error bounds, where the float ratio is off by more.
+TEST(SegTriExact, HitParametersAreWithinTheirBoundOfTheExactOnes)
+{
+    auto cpu = make_cpu_segtri();
+    std::vector<FloatSet> sets = float_sets();
+    sets.push_back(grazing_set());
+    sets.push_back(scaled(sets[0], -140));
+    const double bound = shared::SEGTRI_R_RELATIVE;
+    for (const FloatSet& set : sets) {
+        const SegTriQuery q = query_of(set);
+        for (Accel accel : {Accel::all_pairs, Accel::bvh}) {
+            size_t checked = 0;
+            for (const SegTriHit& h : cpu->hits(q, with_precision(Precision::exact, accel))) {
+                const bool crossing =
+                    h.kind == SegTriKind::inside || h.kind == SegTriKind::edge || h.kind == SegTriKind::vertex;
+                if (!crossing || h.r == 0.0f || h.r == 1.0f) {
+                    continue; // an end on the plane: r is exactly 0 or 1 (HitsAgreeWithTheirKindsAndFeatures)
+                }
+                const double want = tools::exact_plane_parameter_3d(set.segments[h.seg], set.triangles[h.tri]);
+                const double error = std::abs(double(h.r) - want);
+                EXPECT_LE(error, bound * want + 0x1p-126) << set.name << ": exact r " << want << ", " << describe(h);
+                ++checked;
+            }
+            EXPECT_GT(checked, 500u) << set.name;
+            if (set.name == "grazing") {
+                // The float ratio of this set's hits is off by more than the
+                // bound (the set reaches the case the exact r is for); the
+                // reported r is not.
+                size_t ratio_outside = 0;
+                for (const Segment3D& s : set.segments) {
+                    for (const Triangle3D& t : set.triangles) {
+                        const glm::vec3 p0(s.x0, s.y0, s.z0), v0(t.x0, t.y0, t.z0);
+                        const shared::SegTriFrame f =
+                            shared::segtri_frame(v0, glm::vec3(t.x1, t.y1, t.z1), glm::vec3(t.x2, t.y2, t.z2));
+                        const shared::SegTriSides c = shared::segtri_sides(f, v0, p0, glm::vec3(s.x1, s.y1, s.z1) - p0);
+                        const double want = tools::exact_plane_parameter_3d(s, t);
+                        const double ratio = double(c.num / c.den);
+                        ratio_outside += want > 0.0 && want < 1.0 && std::abs(ratio - want) > bound * want;
+                    }
+                }
+                EXPECT_GT(ratio_outside, 10u) << "the float ratio stays within the bound: the set tests little";
+            }
+        }
+    }
+}
+
 // The segments exactly through the closed mesh's shared vertices and edge
 // midpoints: exact precision reports every triangle they touch, so none
 // passes through; every kind as the oracle's.
@@ -245,14 +336,15 @@ TEST(SegTriExact, ExtremeScalesEqualTheExactOracle)
 
 // In exact precision the broad phase (the CPU scene's wide BVH) answers
 // exactly as all pairs: the same hits, closest records, counts and flags.
-// Its box tests are conservative, and every hit's r puts its point in the
-// triangle's box, so pruning by the closest r so far drops no nearer hit.
+// Its box tests are conservative, and every hit's r is within its bound of
+// the exact r, which closest's pruning allows for (segtri_closest_end).
 TEST(SegTriExact, BroadPhaseEqualsAllPairs)
 {
     auto cpu = make_cpu_segtri();
     std::vector<FloatSet> sets = float_sets();
     sets.push_back(scaled(sets[0], -140));
     sets.push_back(scaled(sets[1], -140));
+    sets.push_back(grazing_set());
     for (const FloatSet& set : sets) {
         const SegTriQuery q = query_of(set);
         const QueryOptions all = with_precision(Precision::exact, Accel::all_pairs);
@@ -432,6 +524,7 @@ TEST_F(SegTriExactGpu, EqualsTheCpuInBothPrecisions)
     auto cpu = make_cpu_segtri();
     std::vector<FloatSet> sets = float_sets();
     sets.push_back(scaled(sets[0], -140));
+    sets.push_back(grazing_set());
     for (const FloatSet& set : sets) {
         const SegTriQuery q = query_of(set);
         for (Precision p : {Precision::exact, Precision::float32}) {

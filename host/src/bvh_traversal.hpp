@@ -298,7 +298,7 @@ inline uint32_t bvh_closest_slot(const BvhView& bvh, const Segment3D& s, bool ra
             }
             return false;
         }
-        float end() const { return best_slot != bvh_no_slot ? best_r : shared::BVH_FAR; }
+        float end() const { return best_slot != bvh_no_slot ? shared::segtri_closest_end(best_r) : shared::BVH_FAR; }
     };
     const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, 0);
     Closest c{v};

@@ -10,9 +10,11 @@
 // box test is bvh_traverse.glsl's, lane by lane, so a segment reaches every
 // leaf the binary traversal could reach, and more (the tree skips the
 // binary levels between its own). The extra candidates change no exact
-// result where each hit's point at its r lies in its triangle's box (the
-// tests check it on their scenes); float precision's may, and the CPU
-// scene traverses the binary tree there.
+// result: every exact r is within 2^-10 of the exact one
+// (segtri_r_from_filter), and a closest query prunes by its best r widened
+// past that (segtri_closest_end), so the boxes it drops hold no hit that
+// all pairs would pick. Float precision's r has no such bound, its results
+// may change, and the CPU scene traverses the binary tree there.
 #pragma once
 
 #include "bvh_build.hpp"

@@ -4,11 +4,9 @@
 // does: the float formula may accept a pair outside the boxes (a broad
 // phase can differ from all pairs there, README), so its results depend on
 // the candidates, and the binary traversal's are the GPU scene's. Exact
-// results do not, where every pair the exact formula accepts has its point
-// at r inside the triangle's box (tests/test_segtri_exact.cpp checks it on
-// its adversarial scenes; r is exact where the filter leaves num or den
-// undecided, and otherwise the float ratio, whose error the filter bounds
-// only loosely in nearly parallel cases).
+// results do not: every candidate is decided exactly, and a closest query's
+// pruning keeps every box that may hold a nearer hit (bvh_wide.hpp says
+// why).
 #include "bvh_traversal.hpp"
 #include "parallel_rows.hpp"
 #include "segtri_scene_common.hpp"

@@ -797,6 +797,31 @@ float segtri_open_r(float num, float den, bool ray)
     return ray ? max(r, 1.17549435e-38f) : clamp(r, 1.17549435e-38f, 0.99999994f);
 }
 
+// Whether exact precision reports r as the float ratio of num and den
+// (segtri_open_r): where each is at least SEGTRI_R_CONDITION times its
+// error bound, each is within 2^-12 of its exact value, so the ratio is
+// within 2^-11 + 2^-23 of the exact r, relatively, before the division
+// (correctly rounded it adds 2^-24; Vulkan's 2.5 ulp, 2^-21.6; the clamp
+// to the open interval moves r toward the exact one, and a clamp at the
+// smallest normal float only raises an r below it). Elsewhere (a segment nearly
+// parallel to the plane, or starting nearly in it: 6 more pairs left
+// undecided by the first pass for 200,000 segments of the sphere workload,
+// 56,648 of which hit; 10 of 600 random segments' closest hits among 800
+// random triangles, tests/test_bench_peers.cpp) the
+// float ratio may have no correct digit, and the host computes r from the
+// exact num and den (segtri_intersect_exact; the GPU kernels leave the pair
+// undecided). So every exact-precision r is
+// within SEGTRI_R_RELATIVE of the exact one, or 2^-126 absolutely below
+// 2^-126 (ACCURACY.md), which the BVH's pruning relies on
+// (segtri_closest_end). An infinite or NaN bound (segtri_sides beyond its
+// size limit) fails the test: the exact stage decides.
+const float SEGTRI_R_CONDITION = 4096.0f;      // 2^12
+const float SEGTRI_R_RELATIVE = 9.765625e-4f;  // 2^-10
+bool segtri_r_from_filter(SegTriSides c)
+{
+    return abs(c.num) >= SEGTRI_R_CONDITION * c.err_num && abs(c.den) >= SEGTRI_R_CONDITION * c.err_den;
+}
+
 // Exact precision's decision for the kernels' first pass over every pair:
 // whether the filter alone proves a hit of kind inside (den, num, dn for a
 // segment, and every w_e certainly of one sign, so that r and the
@@ -865,7 +890,8 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 p0, vec3 d, bool ray)
     SegTriFiltered q;
     // (A triangle whose D rounds to 0 is left undecided: segtri_located_hit
     // reports its s and t from the host's double.)
-    q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f;
+    // (Nor one whose r the float ratio may get wrong: segtri_r_from_filter.)
+    q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f && segtri_r_from_filter(c);
     // (No box test: branch-free or in a branch it cost lavapipe as much as
     // the rest of the filter, BENCHMARKS.md. The pairs only boxes settle, a
     // segment in the plane or along a degenerate triangle, go to
@@ -1097,17 +1123,18 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
         return segtri_no_hit(SEGTRI_KIND_DISJOINT);
     }
     // r: exactly 0 or 1 where the hit is an end; otherwise num / den as the
-    // first pass computes it (segtri_filter), or where the filter left den
-    // or num undecided, the exact num over the exact den, in double. (A
-    // float value within its error bound may have no correct digit: a
+    // first pass computes it (segtri_filter) where both are far enough from
+    // their error bounds for the ratio to be close (segtri_r_from_filter),
+    // and the exact num over the exact den, in double, where they are not.
+    // (A float value within its error bound may have no correct digit: a
     // segment nearly parallel to the plane once had num and den both
     // there, and r came out 2^-126 for a vertex hit at 1/6 of the segment,
     // which a BVH's pruning by r then could not reproduce. The GPU kernels
     // leave such pairs undecided, to this code on the host.)
     bool r_exact = false;
     float exact_ratio = 0.0f;
+    if (s_num != 0 && s_dn != 0 && !segtri_r_from_filter(c)) {
 #if defined(SEGTRI_HAS_EXACT_STAGE)
-    if (s_num != 0 && (!den_filtered || segtri_filter_sign(c.num, c.err_num) == 2)) {
         if (den_filtered) {
             segtri_exact_den(p0, p1, v0, v1, v2);
             den_value = segtri_exact_value();
@@ -1115,8 +1142,10 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
         segtri_exact_orient3d(v0, v1, v2, p0); // num
         exact_ratio = seg2d_exact_open_ratio(segtri_exact_value() * double(s_den), den_value * double(s_den), ray);
         r_exact = true;
-    }
+#else
+        return segtri_no_hit(SEGTRI_KIND_UNDECIDED);
 #endif
+    }
     float r_open = r_exact ? exact_ratio : segtri_open_r(c.num * float(s_den), abs(c.den), ray);
     float r = s_num == 0 ? 0.0f : (s_dn == 0 ? 1.0f : r_open);
     precise vec3 at = p0 + r * d;
@@ -1170,6 +1199,20 @@ bool segtri_is_hit(uint kind)
 bool segtri_is_closer(SegTriRecord h, SegTriRecord best)
 {
     return segtri_is_hit(h.kind) && (!segtri_is_hit(best.kind) || h.r < best.r);
+}
+
+// The largest parameter a closest query's traversal still needs to enter,
+// its best hit's r so far widened by 2^-9: a hit whose r is at most best_r
+// has its exact r at most best_r (1 + 2^-10) (SEGTRI_R_RELATIVE, in exact
+// precision), and the conservative box test enters every box around that
+// exact point by then (bvh_traverse.glsl). So pruning drops no hit that
+// all pairs would pick. (Float precision's r has no such bound; it takes
+// the same end.) Infinite for a ray's r near FLT_MAX, which the traversal
+// caps at BVH_FAR.
+float segtri_closest_end(float best_r)
+{
+    precise float end = best_r * 1.00195312f; // 1 + 2^-9
+    return end;
 }
 
 // The same order for pairs visited in any order (BVH traversal): a smaller

@@ -9,6 +9,8 @@
 
 #include <CGAL/Exact_rational.h>
 
+#include <limits>
+
 namespace vkisect::tools {
 
 namespace detail {
@@ -51,6 +53,26 @@ inline ExactSegTri exact_oracle_3d(const Segment3D& segment, const Triangle3D& t
         rational_point(segment.x0, segment.y0, segment.z0), rational_point(segment.x1, segment.y1, segment.z1),
         rational_point(triangle.x0, triangle.y0, triangle.z0), rational_point(triangle.x1, triangle.y1, triangle.z1),
         rational_point(triangle.x2, triangle.y2, triangle.z2), ray);
+}
+
+// The exact parameter at which the segment's line crosses the triangle's
+// plane, r = n.(V0 - P0) / n.(P1 - P0) with n = (V1 - V0) x (V2 - V0), on the
+// rationals, rounded to double; NaN where the line does not cross the
+// plane at one point (n.(P1 - P0) == 0).
+inline double exact_plane_parameter_3d(const Segment3D& segment, const Triangle3D& triangle)
+{
+    using detail::rational_point;
+    using C = detail::RationalClassifier;
+    const C::V3 p0 = rational_point(segment.x0, segment.y0, segment.z0);
+    const C::V3 p1 = rational_point(segment.x1, segment.y1, segment.z1);
+    const C::V3 v0 = rational_point(triangle.x0, triangle.y0, triangle.z0);
+    const C::V3 n = C::cross(rational_point(triangle.x1, triangle.y1, triangle.z1) - v0,
+                             rational_point(triangle.x2, triangle.y2, triangle.z2) - v0);
+    const CGAL::Exact_rational den = C::dot(n, p1 - p0);
+    if (den == 0) {
+        return std::numeric_limits<double>::quiet_NaN();
+    }
+    return CGAL::to_double(C::dot(n, v0 - p0) / den);
 }
 
 } // namespace vkisect::tools

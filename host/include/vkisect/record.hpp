@@ -114,7 +114,9 @@ struct SceneBuffers {
     bool rays = false;
     // Exact (the default): a segment that meets a pair the device cannot
     // decide exactly (within its filter's bound, about 1 in a million pairs
-    // on random input) is marked scene_unfinished, for the host API.
+    // on random input), or a hit whose r needs the exact num and den (a
+    // segment nearly parallel to the plane: 6 of 200,000 segments on the
+    // sphere workload), is marked scene_unfinished, for the host API.
     Precision precision = Precision::exact;
 };
 
