@@ -184,7 +184,13 @@ TEST(SegTriExact, KindsEqualTheExactOracleWhereFloatPrecisionMisjudges)
 TEST(SegTriExact, HitsAgreeWithTheirKindsAndFeatures)
 {
     auto cpu = make_cpu_segtri();
-    for (const FloatSet& set : float_sets()) {
+    std::vector<FloatSet> sets = float_sets();
+    // Where the filter's values may overflow (from 2^31, segtri_sides) and
+    // where the frame's products do (s and t were NaN at 2^100).
+    for (int e : {35, 100}) {
+        sets.push_back(scaled(sets[0], e));
+    }
+    for (const FloatSet& set : sets) {
         const SegTriQuery q = query_of(set);
         for (Accel accel : {Accel::all_pairs, Accel::bvh}) {
             std::vector<SegTriHit> hits = cpu->hits(q, with_precision(Precision::exact, accel));
@@ -259,7 +265,9 @@ TEST(SegTriExact, HitParametersAreWithinTheirBoundOfTheExactOnes)
     auto cpu = make_cpu_segtri();
     std::vector<FloatSet> sets = float_sets();
     sets.push_back(grazing_set());
-    sets.push_back(scaled(sets[0], -140));
+    for (int e : {-140, 35, 100}) {
+        sets.push_back(scaled(sets[0], e));
+    }
     const double bound = shared::SEGTRI_R_RELATIVE;
     for (const FloatSet& set : sets) {
         const SegTriQuery q = query_of(set);
@@ -460,7 +468,7 @@ struct FlushSubnormals {
 // three edge volumes) is the exact sign on the input points, computed on
 // CGAL's rationals, also where float32 subnormals flush to 0 (inputs
 // included, as on devices that flush them). The set is hard enough that
-// float32 signs are wrong for some values, and the filter decides most.
+// float32 signs are wrong for some values, and the filter decides many.
 TEST(SegTriExact, FilterDecidesOnlyExactSigns)
 {
     using R = CGAL::Exact_rational;
@@ -509,7 +517,9 @@ TEST(SegTriExact, FilterDecidesOnlyExactSigns)
         }
         EXPECT_EQ(wrong, 0u) << "flush " << flush;
         EXPECT_GT(float_wrong, values / 200) << "flush " << flush << ": the set should reach float32's failures";
-        EXPECT_GT(decided, values / 2) << "flush " << flush << ": the filter should decide most values";
+        // (The set's largest scales pass the filter's size limit, 2^31,
+        // where it decides nothing.)
+        EXPECT_GT(decided, values * 2 / 5) << "flush " << flush << ": the filter should decide most values";
     }
 }
 
@@ -524,10 +534,14 @@ TEST_F(SegTriExactGpu, EqualsTheCpuInBothPrecisions)
     auto cpu = make_cpu_segtri();
     std::vector<FloatSet> sets = float_sets();
     sets.push_back(scaled(sets[0], -140));
+    sets.push_back(scaled(sets[0], 35)); // exact: the filter's bounds infinite, every pair the host's
     sets.push_back(grazing_set());
     for (const FloatSet& set : sets) {
         const SegTriQuery q = query_of(set);
         for (Precision p : {Precision::exact, Precision::float32}) {
+            if (p == Precision::float32 && set.name.ends_with("2^35")) {
+                continue; // float precision's s and t overflow there (NaN), on both backends
+            }
             const std::string label = set.name + (p == Precision::exact ? ", exact" : ", float");
             const QueryOptions all = with_precision(p, Accel::all_pairs);
             expect_same_elements<SegTriKind>(gpu->pairs(q, all), cpu->pairs(q, all), label.c_str());

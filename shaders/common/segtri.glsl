@@ -257,15 +257,26 @@ SegTriLocation segtri_locate(SegTriFrame f, vec3 v0, vec3 p)
     return loc;
 }
 
+// Whether segtri_locate's s and t for reporting need double: where D
+// rounds to 0 (a triangle that exact precision keeps, however thin), or in
+// exact precision where the frame's float32 products overflow (coordinates
+// about 2^32 apart or more: D, and then s or t, infinite or NaN; float
+// precision reports those as the GPU kernels compute them).
+bool segtri_location_needs_double(SegTriFrame f, SegTriLocation loc, bool exact)
+{
+    const float largest = 3.40282347e38f;
+    return f.D == 0.0f || (exact && !(abs(loc.s) <= largest && abs(loc.t) <= largest));
+}
+
 // segtri_locate's s and t for a point p of the plane, for reporting: the
-// seed's, or where D rounds to 0 (a triangle that exact precision keeps,
-// however thin) the barycentric coordinates of p's projection along axis k
-// (where the exact normal is not 0), computed in double.
-SegTriLocation segtri_locate_reported(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p, uint k)
+// seed's, or where segtri_location_needs_double the barycentric
+// coordinates of p's projection along axis k (where the exact normal is
+// not 0), computed in double.
+SegTriLocation segtri_locate_reported(SegTriFrame f, vec3 v0, vec3 v1, vec3 v2, vec3 p, uint k, bool exact)
 {
     SegTriLocation loc = segtri_locate(f, v0, p);
 #if defined(SEGTRI_HAS_EXACT_STAGE)
-    if (f.D == 0.0f) {
+    if (segtri_location_needs_double(f, loc, exact)) {
         dvec2 a = seg2d_exact_point(segtri_project(v0, k));
         dvec2 b = seg2d_exact_point(segtri_project(v1, k));
         dvec2 c = seg2d_exact_point(segtri_project(v2, k));
@@ -433,8 +444,8 @@ SegTriRecord segtri_coplanar(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, SegTri
     if (!span.found) {
         return segtri_no_hit(SEGTRI_KIND_COPLANAR_APART);
     }
-    SegTriLocation lo = segtri_locate_reported(f, v0, v1, v2, span.lo_point, k);
-    SegTriLocation hi = segtri_locate_reported(f, v0, v1, v2, span.hi_point, k);
+    SegTriLocation lo = segtri_locate_reported(f, v0, v1, v2, span.lo_point, k, exact);
+    SegTriLocation hi = segtri_locate_reported(f, v0, v1, v2, span.hi_point, k, exact);
     SegTriRecord h = segtri_point_hit(SEGTRI_KIND_COPLANAR, SEGTRI_NO_FEATURE, span.lo, lo.s, lo.t, span.lo_point);
     return segtri_with_end(h, span.hi, hi.s, hi.t, span.hi_point);
 }
@@ -723,13 +734,17 @@ struct SegTriEdgeVolumes {
 // w_1's subtractions flushing to 0), with size |u|_1 + |v|_1 + 3 (|a|_inf +
 // |d|_inf), at least every value's. Every value and every intermediate
 // result is at most size^3 in magnitude (|n_i| <= |u|_1 |v|_1 <= size^2 / 4,
-// for one), below float32's 2^128 while size < 2^42; from size 2^40 on
-// (coordinates about 10^11 apart) a value may overflow where its bound would
-// not, so every bound is infinite (or NaN) there, and the exact stage
-// decides.
+// for one), and the frame's D and a hit's location numerators
+// (segtri_coords, products of four differences, w = P - V0 within
+// |w|_1 <= 3 size) at most 1.5 size^4, below float32's 2^128 while
+// size < 2^31; from size 2^31 on (coordinates about 10^9 apart) a value
+// may overflow where its bound would not, so every bound is infinite (or
+// NaN) there, and the exact stage decides (its s and t in double:
+// segtri_location_needs_double). So a hit the filter decides has finite
+// s and t wherever D does not round to 0.
 const float SEGTRI_FILTER_RELATIVE = 9.53674316e-7f;  // 16 * 2^-24
 const float SEGTRI_FILTER_ABSOLUTE = 3.08148791e-33f; // 2^-108
-const float SEGTRI_FILTER_SIZE_LIMIT = 1.09951163e12f; // 2^40
+const float SEGTRI_FILTER_SIZE_LIMIT = 2147483648.0f; // 2^31
 
 float segtri_inf_norm(vec3 a)
 {
@@ -814,12 +829,14 @@ float segtri_open_r(float num, float den, bool ray)
 // within SEGTRI_R_RELATIVE of the exact one, or 2^-126 absolutely below
 // 2^-126 (ACCURACY.md), which the BVH's pruning relies on
 // (segtri_closest_end). An infinite or NaN bound (segtri_sides beyond its
-// size limit) fails the test: the exact stage decides.
+// size limit, where num and den may be infinite too) fails the test: the
+// exact stage decides.
 const float SEGTRI_R_CONDITION = 4096.0f;      // 2^12
 const float SEGTRI_R_RELATIVE = 9.765625e-4f;  // 2^-10
 bool segtri_r_from_filter(SegTriSides c)
 {
-    return abs(c.num) >= SEGTRI_R_CONDITION * c.err_num && abs(c.den) >= SEGTRI_R_CONDITION * c.err_den;
+    return abs(c.num) >= SEGTRI_R_CONDITION * c.err_num && abs(c.den) >= SEGTRI_R_CONDITION * c.err_den &&
+           c.err_dn <= 3.40282347e38f;
 }
 
 // Exact precision's decision for the kernels' first pass over every pair:
@@ -986,7 +1003,7 @@ vec2 segtri_snap_coordinates(float s, float t, uint kind, uint feature)
 // triangle that the exact signs put on the edges on0 (V0V1), on1 (V1V2) and
 // on2 (V2V0): none -> inside; one -> that edge; two -> the vertex they share,
 // whose input point the record reports. s and t are the seed's for the point
-// (segtri_locate_reported, projection k where D rounds to 0), snapped to the
+// (segtri_locate_reported, projection k where it needs double), snapped to the
 // kind (segtri_snap_coordinates).
 SegTriRecord segtri_located_hit(vec3 p, float r, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, uint k, bool on0, bool on1,
                                 bool on2)
@@ -996,12 +1013,12 @@ SegTriRecord segtri_located_hit(vec3 p, float r, vec3 v0, vec3 v1, vec3 v2, SegT
     // At a vertex, the edge not through it is the one p is off: V1V2 -> V0, V2V0 -> V1, V0V1 -> V2.
     uint feature = on == 1u ? (on0 ? 0u : (on1 ? 1u : 2u)) : (on == 2u ? (!on1 ? 0u : (!on2 ? 1u : 2u)) : SEGTRI_NO_FEATURE);
     vec3 x = kind == SEGTRI_KIND_VERTEX ? (feature == 0u ? v0 : (feature == 1u ? v1 : v2)) : p;
+    SegTriLocation loc = segtri_locate_reported(f, v0, v1, v2, x, k, true);
 #if !defined(SEGTRI_HAS_EXACT_STAGE)
-    if (f.D == 0.0f) {
+    if (segtri_location_needs_double(f, loc, true)) {
         return segtri_no_hit(SEGTRI_KIND_UNDECIDED); // s and t need segtri_locate_reported's double
     }
 #endif
-    SegTriLocation loc = segtri_locate_reported(f, v0, v1, v2, x, k);
     vec2 st = segtri_snap_coordinates(loc.s, loc.t, kind, feature);
     return segtri_point_hit(kind, feature, r, st.x, st.y, x);
 }
