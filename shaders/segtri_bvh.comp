@@ -200,6 +200,9 @@ void main()
         best.kind = BVH_UNFINISHED;
     } else if (g_best_slot != NO_SLOT) {
         best = record_of(g_best_slot);
+        // A record the device cannot complete (its s and t need the host's
+        // double, segtri_located_hit) leaves the segment to the host too.
+        best.kind = segtri_is_undecided(best.kind) ? BVH_UNFINISHED : best.kind;
     }
     closest[i] = best;
 #elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)

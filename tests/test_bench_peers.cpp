@@ -114,6 +114,11 @@ TEST(BenchPeers, SegTriLoopsEqualReference)
     bench::loop_segtri_closest(data, tri, r);
     reference_closest(s, want_tri, want_r);
     EXPECT_EQ(tri, want_tri);
+    std::vector<uint32_t> exact_tri(s.segments.size(), no_triangle);
+    for (const SegTriHit& h : cpu->closest(q)) { // exact precision, the default
+        exact_tri[h.seg] = h.tri;
+    }
+    EXPECT_EQ(tri, exact_tri);
     for (size_t i = 0; i < r.size(); ++i) {
         EXPECT_EQ(std::bit_cast<uint32_t>(r[i]), std::bit_cast<uint32_t>(want_r[i])) << "segment " << i;
     }

@@ -222,10 +222,10 @@ TEST(SegTriExact, HitsAgreeWithTheirKindsAndFeatures)
                     EXPECT_TRUE(h.r >= 0.0f && (set.rays || h.r <= 1.0f)) << set.name << ": " << describe(h);
                     // r places the hit on the triangle: the point at r lies
                     // in the triangle's BVH box (bvh_types.glsl, with the
-                    // traversal's pad for the segment), which a BVH's
-                    // pruning by r relies on. r once came out 2^-126 for a
-                    // vertex hit at 1/6 of a segment nearly parallel to the
-                    // plane, and a BVH's closest then depended on its order.
+                    // traversal's pad for the segment) on these scenes. r
+                    // once came out 2^-126 for a vertex hit at 1/6 of a
+                    // segment nearly parallel to the plane (its bound:
+                    // HitParametersAreWithinTheirBoundOfTheExactOnes).
                     const double px = double(s.x0) + double(h.r) * (double(s.x1) - double(s.x0));
                     const double py = double(s.y0) + double(h.r) * (double(s.y1) - double(s.y0));
                     const double pz = double(s.z0) + double(h.r) * (double(s.z1) - double(s.z0));
@@ -285,25 +285,55 @@ TEST(SegTriExact, HitParametersAreWithinTheirBoundOfTheExactOnes)
                 ++checked;
             }
             EXPECT_GT(checked, 500u) << set.name;
-            if (set.name == "grazing") {
-                // The float ratio of this set's hits is off by more than the
-                // bound (the set reaches the case the exact r is for); the
-                // reported r is not.
-                size_t ratio_outside = 0;
-                for (const Segment3D& s : set.segments) {
-                    for (const Triangle3D& t : set.triangles) {
-                        const glm::vec3 p0(s.x0, s.y0, s.z0), v0(t.x0, t.y0, t.z0);
-                        const shared::SegTriFrame f =
-                            shared::segtri_frame(v0, glm::vec3(t.x1, t.y1, t.z1), glm::vec3(t.x2, t.y2, t.z2));
-                        const shared::SegTriSides c = shared::segtri_sides(f, v0, p0, glm::vec3(s.x1, s.y1, s.z1) - p0);
-                        const double want = tools::exact_plane_parameter_3d(s, t);
-                        const double ratio = double(c.num / c.den);
-                        ratio_outside += want > 0.0 && want < 1.0 && std::abs(ratio - want) > bound * want;
-                    }
-                }
-                EXPECT_GT(ratio_outside, 10u) << "the float ratio stays within the bound: the set tests little";
-            }
         }
+    }
+    // The grazing set reaches the case the exact r is for: hits whose num
+    // and den the filter decides, but too near their bounds for the float
+    // ratio (segtri_r_from_filter false), and the ratio is off by more than
+    // the bound for some of them.
+    const FloatSet& grazing = sets[float_sets().size()];
+    size_t near_bounds = 0, ratio_outside = 0;
+    for (const Segment3D& s : grazing.segments) {
+        for (const Triangle3D& t : grazing.triangles) {
+            const glm::vec3 p0(s.x0, s.y0, s.z0), v0(t.x0, t.y0, t.z0);
+            const shared::SegTriFrame f =
+                shared::segtri_frame(v0, glm::vec3(t.x1, t.y1, t.z1), glm::vec3(t.x2, t.y2, t.z2));
+            const shared::SegTriSides c = shared::segtri_sides(f, v0, p0, glm::vec3(s.x1, s.y1, s.z1) - p0);
+            const bool decided = std::abs(c.num) > c.err_num && std::abs(c.den) > c.err_den;
+            const double want = tools::exact_plane_parameter_3d(s, t);
+            if (!decided || shared::segtri_r_from_filter(c) || !(want > 0.0 && want < 1.0)) {
+                continue;
+            }
+            const SegTriKind kind = tools::exact_oracle_3d(s, t, false).kind;
+            if (kind != SegTriKind::inside && kind != SegTriKind::edge && kind != SegTriKind::vertex) {
+                continue;
+            }
+            ++near_bounds;
+            ratio_outside += std::abs(double(c.num / c.den) - want) > bound * want;
+        }
+    }
+    EXPECT_GT(near_bounds, 100u) << "the grazing set should reach the filter-decided hits near their bounds";
+    EXPECT_GT(ratio_outside, 10u) << "the float ratio stays within the bound there: the set tests little";
+}
+
+// Where the triangle frame's float32 products overflow (coordinates 2^34
+// apart: D infinite) but the location's numerators do not, s and t came out
+// 0 before the snap (2^-126 after it): they are the exact ones, from the
+// host's double.
+TEST(SegTriExact, HitCoordinatesWhereTheFrameOverflows)
+{
+    const float e = 0x1p34f;
+    const std::vector<Triangle3D> triangles = {{0, 0, 0, e, 0, 0, 0, e, 0}};
+    const std::vector<Segment3D> segments = {{0x1p20f, 0x1p21f, 1, 0x1p20f, 0x1p21f, -1}};
+    auto cpu = make_cpu_segtri();
+    for (Accel accel : {Accel::all_pairs, Accel::bvh}) {
+        const std::vector<SegTriHit> hits =
+            cpu->hits({segments, triangles, false}, with_precision(Precision::exact, accel));
+        ASSERT_EQ(hits.size(), 1u);
+        EXPECT_EQ(hits[0].kind, SegTriKind::inside) << describe(hits[0]);
+        EXPECT_EQ(hits[0].r, 0.5f) << describe(hits[0]);
+        EXPECT_EQ(hits[0].s, 0x1p-14f) << describe(hits[0]);
+        EXPECT_EQ(hits[0].t, 0x1p-13f) << describe(hits[0]);
     }
 }
 
@@ -519,7 +549,7 @@ TEST(SegTriExact, FilterDecidesOnlyExactSigns)
         EXPECT_GT(float_wrong, values / 200) << "flush " << flush << ": the set should reach float32's failures";
         // (The set's largest scales pass the filter's size limit, 2^31,
         // where it decides nothing.)
-        EXPECT_GT(decided, values * 2 / 5) << "flush " << flush << ": the filter should decide most values";
+        EXPECT_GT(decided, values * 2 / 5) << "flush " << flush << ": the filter should decide many values";
     }
 }
 
@@ -534,6 +564,7 @@ TEST_F(SegTriExactGpu, EqualsTheCpuInBothPrecisions)
     auto cpu = make_cpu_segtri();
     std::vector<FloatSet> sets = float_sets();
     sets.push_back(scaled(sets[0], -140));
+    sets.push_back(scaled(sets[0], 26)); // the filter's size just below its limit, 2^31
     sets.push_back(scaled(sets[0], 35)); // exact: the filter's bounds infinite, every pair the host's
     sets.push_back(grazing_set());
     for (const FloatSet& set : sets) {

@@ -140,13 +140,18 @@ protected:
             elements_of(q), detail::segtri_kernels(options.precision).bvh_count,
             detail::segtri_kernels(options.precision).bvh_fill, sizeof(shared::SegTriRecord),
             [&](uint64_t i, bool on_device, const void* records, uint64_t n) {
-                if (!on_device) {
+                const auto* r = static_cast<const shared::SegTriRecord*>(records);
+                // A record the device could not complete (segtri_located_hit:
+                // its s and t need the host's double) sends the segment to
+                // the host as well.
+                if (!on_device || std::any_of(r, r + n, [](const shared::SegTriRecord& h) {
+                        return shared::segtri_is_undecided(h.kind);
+                    })) {
                     detail::bvh_hits(view_, q.segments[i], q.rays, options.precision == Precision::exact,
                                      static_cast<uint32_t>(i), out);
                     return;
                 }
                 const size_t first = out.size();
-                const auto* r = static_cast<const shared::SegTriRecord*>(records);
                 for (uint64_t k = 0; k < n; ++k) {
                     out.push_back(detail::to_public(r[k]));
                 }

@@ -260,12 +260,14 @@ SegTriLocation segtri_locate(SegTriFrame f, vec3 v0, vec3 p)
 // Whether segtri_locate's s and t for reporting need double: where D
 // rounds to 0 (a triangle that exact precision keeps, however thin), or in
 // exact precision where the frame's float32 products overflow (coordinates
-// about 2^32 apart or more: D, and then s or t, infinite or NaN; float
-// precision reports those as the GPU kernels compute them).
+// about 2^32 apart or more: D infinite or NaN, which may leave s or t a
+// finite 0, or s or t infinite or NaN; float precision reports those as
+// the GPU kernels compute them).
 bool segtri_location_needs_double(SegTriFrame f, SegTriLocation loc, bool exact)
 {
     const float largest = 3.40282347e38f;
-    return f.D == 0.0f || (exact && !(abs(loc.s) <= largest && abs(loc.t) <= largest));
+    bool finite = abs(f.D) <= largest && abs(loc.s) <= largest && abs(loc.t) <= largest;
+    return f.D == 0.0f || (exact && !finite);
 }
 
 // segtri_locate's s and t for a point p of the plane, for reporting: the
@@ -829,14 +831,14 @@ float segtri_open_r(float num, float den, bool ray)
 // within SEGTRI_R_RELATIVE of the exact one, or 2^-126 absolutely below
 // 2^-126 (ACCURACY.md), which the BVH's pruning relies on
 // (segtri_closest_end). An infinite or NaN bound (segtri_sides beyond its
-// size limit, where num and den may be infinite too) fails the test: the
-// exact stage decides.
+// size limit, where num and den may be infinite too) fails the strict test:
+// the exact stage decides. (A ray's exact r beyond FLT_MAX is reported as
+// FLT_MAX.)
 const float SEGTRI_R_CONDITION = 4096.0f;      // 2^12
 const float SEGTRI_R_RELATIVE = 9.765625e-4f;  // 2^-10
 bool segtri_r_from_filter(SegTriSides c)
 {
-    return abs(c.num) >= SEGTRI_R_CONDITION * c.err_num && abs(c.den) >= SEGTRI_R_CONDITION * c.err_den &&
-           c.err_dn <= 3.40282347e38f;
+    return abs(c.num) > SEGTRI_R_CONDITION * c.err_num && abs(c.den) > SEGTRI_R_CONDITION * c.err_den;
 }
 
 // Exact precision's decision for the kernels' first pass over every pair:
@@ -895,20 +897,21 @@ SegTriFiltered segtri_filter(SegTriFrame f, vec3 v0, vec3 p0, vec3 d, bool ray)
     // time: BENCHMARKS.md, "Exact 3D precision").
     SegTriEdgeVolumes e = segtri_edge_volumes(f, c, d);
     float sd = c.den < 0.0f ? -1.0f : 1.0f; // exact: a sign flip
-    bool den_certain = abs(c.den) > c.err_den;
     float num = c.num * sd;
     float dn = c.dn * sd;
     vec3 w = e.w * sd;
-    bool num_positive = num > c.err_num;
+    // den certain and num certainly positive, both far enough from their
+    // bounds for r = num / den (segtri_r_from_filter, with num's sign).
+    bool r_certain = abs(c.den) > SEGTRI_R_CONDITION * c.err_den && num > SEGTRI_R_CONDITION * c.err_num;
     bool dn_positive = ray || dn > c.err_dn;
     bool inside = w.x > e.err.x && w.y > e.err.y && w.z > e.err.z;
     bool any_positive = e.w.x > e.err.x || e.w.y > e.err.y || e.w.z > e.err.z;
     bool any_negative = e.w.x < -e.err.x || e.w.y < -e.err.y || e.w.z < -e.err.z;
     SegTriFiltered q;
     // (A triangle whose D rounds to 0 is left undecided: segtri_located_hit
-    // reports its s and t from the host's double.)
-    // (Nor one whose r the float ratio may get wrong: segtri_r_from_filter.)
-    q.hit = den_certain && num_positive && dn_positive && inside && f.D != 0.0f && segtri_r_from_filter(c);
+    // reports its s and t from the host's double. So is a hit whose r the
+    // float ratio may get wrong.)
+    q.hit = r_certain && dn_positive && inside && f.D != 0.0f;
     // (No box test: branch-free or in a branch it cost lavapipe as much as
     // the rest of the filter, BENCHMARKS.md. The pairs only boxes settle, a
     // segment in the plane or along a degenerate triangle, go to

@@ -115,8 +115,9 @@ struct SceneBuffers {
     // Exact (the default): a segment that meets a pair the device cannot
     // decide exactly (within its filter's bound, about 1 in a million pairs
     // on random input), or a hit whose r needs the exact num and den (a
-    // segment nearly parallel to the plane: 6 of 200,000 segments on the
-    // sphere workload), is marked scene_unfinished, for the host API.
+    // segment nearly parallel to the plane or starting nearly in it: 6
+    // pairs for 200,000 segments of the sphere workload), is marked
+    // scene_unfinished, for the host API.
     Precision precision = Precision::exact;
 };
 
@@ -211,7 +212,10 @@ public:
     // them by triangle, this does not). A count pass, the offsets on the
     // device, a fill pass. If a segment is left unfinished (see
     // scene_unfinished) the counter's hits is scene_unfinished and the
-    // records are incomplete: use the host API for that query.
+    // records are incomplete: use the host API for that query. In exact
+    // precision a record may also come back with kind undecided (its s
+    // and t overflow float32 and need the host's double: possible only for
+    // a very thin triangle), which the host API completes.
     void scene_hits(VkCommandBuffer cb, SegTriScene& scene, const SceneBuffers& in, BufferSpan hits,
                     uint32_t capacity, BufferSpan counter);
 
