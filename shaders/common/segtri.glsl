@@ -742,8 +742,10 @@ struct SegTriEdgeVolumes {
 // size < 2^31; from size 2^31 on (coordinates about 10^9 apart) a value
 // may overflow where its bound would not, so every bound is infinite (or
 // NaN) there, and the exact stage decides (its s and t in double:
-// segtri_location_needs_double). So a hit the filter decides has finite
-// s and t wherever D does not round to 0.
+// segtri_location_needs_double). So a hit the filter decides has a finite
+// D and finite location numerators (its s and t = sn / D may still
+// overflow for a very thin triangle, whose D is tiny: segtri_located_hit
+// leaves such a record to the host).
 const float SEGTRI_FILTER_RELATIVE = 9.53674316e-7f;  // 16 * 2^-24
 const float SEGTRI_FILTER_ABSOLUTE = 3.08148791e-33f; // 2^-108
 const float SEGTRI_FILTER_SIZE_LIMIT = 2147483648.0f; // 2^31
@@ -815,25 +817,24 @@ float segtri_open_r(float num, float den, bool ray)
 }
 
 // Whether exact precision reports r as the float ratio of num and den
-// (segtri_open_r): where each is at least SEGTRI_R_CONDITION times its
+// (segtri_open_r): where each is more than SEGTRI_R_CONDITION times its
 // error bound, each is within 2^-12 of its exact value, so the ratio is
 // within 2^-11 + 2^-23 of the exact r, relatively, before the division
 // (correctly rounded it adds 2^-24; Vulkan's 2.5 ulp, 2^-21.6; the clamp
 // to the open interval moves r toward the exact one, and a clamp at the
-// smallest normal float only raises an r below it). Elsewhere (a segment nearly
-// parallel to the plane, or starting nearly in it: 6 more pairs left
-// undecided by the first pass for 200,000 segments of the sphere workload,
-// 56,648 of which hit; 10 of 600 random segments' closest hits among 800
-// random triangles, tests/test_bench_peers.cpp) the
-// float ratio may have no correct digit, and the host computes r from the
-// exact num and den (segtri_intersect_exact; the GPU kernels leave the pair
-// undecided). So every exact-precision r is
-// within SEGTRI_R_RELATIVE of the exact one, or 2^-126 absolutely below
-// 2^-126 (ACCURACY.md), which the BVH's pruning relies on
-// (segtri_closest_end). An infinite or NaN bound (segtri_sides beyond its
-// size limit, where num and den may be infinite too) fails the strict test:
-// the exact stage decides. (A ray's exact r beyond FLT_MAX is reported as
-// FLT_MAX.)
+// smallest normal float only raises an r below it). Elsewhere (a segment
+// nearly parallel to the plane, or starting nearly in it: 6 more pairs
+// left undecided by the first pass for 200,000 segments of the sphere
+// workload, 56,648 of which hit; 10 of 600 random segments' closest hits
+// among 800 random triangles, tests/test_bench_peers.cpp) the float ratio
+// may have no correct digit, and the host computes r from the exact num
+// and den (segtri_intersect_exact; the GPU kernels leave the pair
+// undecided). So every exact-precision r is within SEGTRI_R_RELATIVE of
+// the exact one, or 2^-126 absolutely below 2^-126 (ACCURACY.md), which the
+// BVH's pruning relies on (segtri_closest_end). An infinite or NaN bound
+// (segtri_sides beyond its size limit, where num and den may be infinite
+// too) fails the strict test: the exact stage decides. (A ray's exact r
+// beyond FLT_MAX is reported as FLT_MAX.)
 const float SEGTRI_R_CONDITION = 4096.0f;      // 2^12
 const float SEGTRI_R_RELATIVE = 9.765625e-4f;  // 2^-10
 bool segtri_r_from_filter(SegTriSides c)
@@ -1223,12 +1224,12 @@ bool segtri_is_closer(SegTriRecord h, SegTriRecord best)
 
 // The largest parameter a closest query's traversal still needs to enter,
 // its best hit's r so far widened by 2^-9: a hit whose r is at most best_r
-// has its exact r at most best_r (1 + 2^-10) (SEGTRI_R_RELATIVE, in exact
-// precision), and the conservative box test enters every box around that
-// exact point by then (bvh_traverse.glsl). So pruning drops no hit that
-// all pairs would pick. (Float precision's r has no such bound; it takes
-// the same end.) Infinite for a ray's r near FLT_MAX, which the traversal
-// caps at BVH_FAR.
+// has its exact r at most best_r / (1 - 2^-10) (SEGTRI_R_RELATIVE, in
+// exact precision), below the widened end, and the conservative box test
+// enters every box around that exact point by then (bvh_traverse.glsl).
+// So pruning drops no hit that all pairs would pick. (Float precision's r
+// has no such bound; it takes the same end.) Infinite for a ray's r near
+// FLT_MAX, which the traversal caps at BVH_FAR.
 float segtri_closest_end(float best_r)
 {
     precise float end = best_r * 1.00195312f; // 1 + 2^-9
