@@ -69,7 +69,7 @@ const uint NO_SLOT = 0xffffffffu;
 float bvh_end()
 {
 #if defined(SEG2D_BVH_MODE_CLOSEST)
-    return g_best_slot != NO_SLOT ? g_best_t : BVH_FAR;
+    return g_best_slot != NO_SLOT ? seg2d_closest_end(g_best_t, SEG2D_EXACT) : BVH_FAR;
 #else
     return BVH_FAR;
 #endif

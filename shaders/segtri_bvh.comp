@@ -104,7 +104,7 @@ uint triangle_index(uint slot)
 float bvh_end()
 {
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
-    return g_best_slot != NO_SLOT ? segtri_closest_end(g_best_r) : BVH_FAR;
+    return g_best_slot != NO_SLOT ? segtri_closest_end(g_best_r, SEGTRI_EXACT) : BVH_FAR;
 #else
     return BVH_FAR;
 #endif

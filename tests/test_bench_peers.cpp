@@ -68,10 +68,15 @@ TEST(BenchPeers, Seg2DLoopCountEqualsReference)
     EXPECT_GT(total, 1000u); // the scene is not trivially empty
 }
 
+// In float precision, the loops' method: exact precision's hits are the
+// same pairs here (Seg2DLoopCountEqualsReference), but its t and u come from
+// the exact stage where d or tn is small against its error bound.
 TEST(BenchPeers, Seg2DLoopHitsEqualReferenceBitForBit)
 {
     Scene2D s;
-    const std::vector<Hit2D> want = make_cpu_seg2d()->hits(Seg2DQuery::between(s.a, s.b));
+    QueryOptions float_precision;
+    float_precision.precision = Precision::float32;
+    const std::vector<Hit2D> want = make_cpu_seg2d()->hits(Seg2DQuery::between(s.a, s.b), float_precision);
     std::vector<bench::LoopHit2D> got;
     bench::loop_seg2d_hits(bench::prepare_seg2d(s.a, s.b), got);
     ASSERT_EQ(got.size(), want.size());
@@ -81,6 +86,11 @@ TEST(BenchPeers, Seg2DLoopHitsEqualReferenceBitForBit)
         EXPECT_EQ(got[k].b, want[k].b);
         EXPECT_EQ(std::bit_cast<uint32_t>(got[k].t), std::bit_cast<uint32_t>(want[k].t));
         EXPECT_EQ(std::bit_cast<uint32_t>(got[k].u), std::bit_cast<uint32_t>(want[k].u));
+    }
+    const std::vector<Hit2D> exact = make_cpu_seg2d()->hits(Seg2DQuery::between(s.a, s.b)); // the default
+    ASSERT_EQ(exact.size(), got.size());
+    for (size_t k = 0; k < got.size(); ++k) {
+        EXPECT_TRUE(exact[k].a == got[k].a && exact[k].b == got[k].b) << "hit " << k;
     }
 }
 

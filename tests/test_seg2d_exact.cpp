@@ -22,6 +22,8 @@
 #include <cstring>
 
 #include <map>
+#include <numbers>
+#include <random>
 #include <set>
 #include <string>
 
@@ -37,6 +39,34 @@ std::vector<Set> adversarial_float_sets()
     sets.push_back({"adversarial float rays x segments", tools::adversarial_float_segments(400, 24),
                     tools::adversarial_float_segments(900, 25), true});
     return sets;
+}
+
+// Segments of A crossing segments of B nearly parallel to them, at angles
+// 2^-3 to 2^-22, at random points of both (some near A's start): d is
+// small against its error bound, where the float ratio tn / d loses its
+// digits. B: 40 random segments of length 1/2 in the unit
+// square; A: 20 segments of length 1/4 through each, rounded to float32.
+Set grazing_set()
+{
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    Set set{"grazing", {}, {}, false};
+    for (int j = 0; j < 40; ++j) {
+        const double angle = 2.0 * std::numbers::pi * unit(rng);
+        const glm::dvec2 dir(std::cos(angle), std::sin(angle));
+        const glm::dvec2 q0 = glm::dvec2(0.25 + 0.5 * unit(rng), 0.25 + 0.5 * unit(rng)) - dir * 0.25;
+        const glm::dvec2 q1 = q0 + dir * 0.5;
+        set.b.push_back({float(q0.x), float(q0.y), float(q1.x), float(q1.y)});
+        for (int k = 3; k <= 22; ++k) {
+            const double tilt = std::ldexp(1.0, -k) * (k % 2 == 0 ? 1.0 : -1.0);
+            const glm::dvec2 along(std::cos(angle + tilt), std::sin(angle + tilt));
+            const glm::dvec2 at = q0 + (q1 - q0) * (0.2 + 0.6 * unit(rng));
+            const double before = k % 3 == 0 ? 1e-3 * unit(rng) : 0.1 + 0.8 * unit(rng); // some near A's start
+            const glm::dvec2 p0 = at - along * (0.25 * before), p1 = p0 + along * 0.25;
+            set.a.push_back({float(p0.x), float(p0.y), float(p1.x), float(p1.y)});
+        }
+    }
+    return set;
 }
 
 // Calls f(i, j, a_i, b_j) for every pair of the query, in pairs() order.
@@ -254,10 +284,61 @@ TEST(Seg2DExact, ExtremeScalesEqualTheExactOracle)
 // precision. (In float precision they may differ on these sets: float32 may
 // judge a pair to meet whose boxes are apart, say by one ulp, and only all
 // pairs tests it.)
+// Every exact crossing's t within 2^-10 of max(1, the exact parameter)
+// (SEG2D_T_BOUND), all pairs and through the broad phase: the bound the
+// BVH's closest pruning relies on (seg2d_closest_end). The grazing set
+// puts d near its error bound, where the float ratio is off by more.
+TEST(Seg2DExact, HitParametersAreWithinTheirBoundOfTheExactOnes)
+{
+    auto cpu = make_cpu_seg2d();
+    std::vector<Set> sets = adversarial_float_sets();
+    sets.push_back(grazing_set());
+    const double bound = shared::SEG2D_T_BOUND;
+    for (const Set& set : sets) {
+        const Seg2DQuery q = query_of(set);
+        const std::vector<Segment2D>& b_side = set.b.empty() ? set.a : set.b;
+        for (Accel accel : {Accel::all_pairs, Accel::bvh}) {
+            size_t checked = 0;
+            for (const Hit2D& h : cpu->hits(q, with_precision(Precision::exact, accel))) {
+                if (h.kind != Kind2D::cross && h.kind != Kind2D::touch) {
+                    continue;
+                }
+                const double want = tools::exact_parameter_2d(set.a[h.a], b_side[h.b]);
+                if (h.t == 0.0f || h.t == 1.0f || !(want > 0.0)) {
+                    continue; // an end of A: exactly 0 or 1 (HitsAgreeWithTheirKinds)
+                }
+                EXPECT_LE(std::abs(double(h.t) - want), bound * std::max(1.0, want))
+                    << set.name << ": exact t " << want << ", " << describe(h);
+                ++checked;
+            }
+            EXPECT_GT(checked, 300u) << set.name;
+        }
+    }
+    // The grazing set reaches the case: crossings the filter's old test
+    // (d and the margins above err) settled, whose float ratio is off by
+    // more than the bound.
+    const Set grazing = grazing_set();
+    size_t ratio_outside = 0;
+    for (const Segment2D& a : grazing.a) {
+        for (const Segment2D& b : grazing.b) {
+            const glm::vec2 r(a.x1 - a.x0, a.y1 - a.y0), s(b.x1 - b.x0, b.y1 - b.y0), qp(b.x0 - a.x0, b.y0 - a.y0);
+            const shared::Seg2DCrossing c = shared::seg2d_crossing(r, s, qp);
+            if (!(c.d > c.err && shared::seg2d_crossing_margin(c, false) > c.err)) {
+                continue;
+            }
+            const double want = tools::exact_parameter_2d(a, b);
+            ratio_outside += std::abs(double(c.tn / c.d) - want) > bound * std::max(1.0, want);
+        }
+    }
+    EXPECT_GT(ratio_outside, 10u) << "the float ratio stays within the bound: the set tests little";
+}
+
 TEST(Seg2DExact, BroadPhaseEqualsAllPairs)
 {
     auto cpu = make_cpu_seg2d();
-    for (const Set& set : adversarial_float_sets()) {
+    std::vector<Set> sets = adversarial_float_sets();
+    sets.push_back(grazing_set());
+    for (const Set& set : sets) {
         const Seg2DQuery q = query_of(set);
         const QueryOptions all = with_precision(Precision::exact, Accel::all_pairs);
         const QueryOptions bvh = with_precision(Precision::exact, Accel::bvh);
@@ -301,6 +382,7 @@ TEST_F(Seg2DExactGpu, EqualsTheCpuInBothPrecisions)
     for (Set& s : float_and_integer_sets()) {
         sets.push_back(std::move(s));
     }
+    sets.push_back(grazing_set());
     for (const Set& set : sets) {
         const Seg2DQuery q = query_of(set);
         for (Precision p : {Precision::exact, Precision::float32}) {

@@ -298,7 +298,10 @@ inline uint32_t bvh_closest_slot(const BvhView& bvh, const Segment3D& s, bool ra
             }
             return false;
         }
-        float end() const { return best_slot != bvh_no_slot ? shared::segtri_closest_end(best_r) : shared::BVH_FAR; }
+        float end() const
+        {
+            return best_slot != bvh_no_slot ? shared::segtri_closest_end(best_r, v.exact) : shared::BVH_FAR;
+        }
     };
     const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, 0);
     Closest c{v};
@@ -489,7 +492,11 @@ inline shared::Hit2DRecord bvh2d_closest(const Bvh2DView& bvh, const Segment2D& 
             }
             return false;
         }
-        float end() const { return shared::seg2d_is_hit(best.kind) ? best.t : shared::BVH_FAR; }
+        float end() const
+        {
+            return shared::seg2d_is_hit(best.kind) ? shared::seg2d_closest_end(best.t, v.filter.exact)
+                                                   : shared::BVH_FAR;
+        }
     };
     const bvh_cpu::Seg2DVisit v = bvh_cpu::seg2d_visit(bvh, a, ray, filter);
     Closest c{v};

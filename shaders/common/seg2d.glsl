@@ -145,6 +145,23 @@ Seg2DCrossing seg2d_crossing(vec2 r, vec2 s, vec2 qp)
 // c.d >= 0: certainly a crossing (the exact d, tn, d - tn, un, d - un all
 // positive: a cross, never a touch), or certainly no hit of any kind. Neither
 // (a pair within the bound, d == 0 included): the exact stage decides.
+//
+// A certain crossing also has d more than SEG2D_T_CONDITION times err: d
+// and tn are then within d / 2^12 of their exact values, so t = tn / d is
+// within 2^-12 (1 + t) (1 + 2^-11) of the exact t before the division
+// (correctly rounded it adds 2^-24 t; Vulkan's 2.5 ulp, 2^-21.6 t; the
+// clamps of seg2d_certain_crossing_record move t toward the exact one or,
+// below 2^-126, up): within SEG2D_T_BOUND of max(1, t), the exact t's.
+// Elsewhere (segments nearly parallel: 133 of the 17.5M pairs the 100k
+// map's broad phase tests, where 91 were undecided before; BENCHMARKS.md)
+// the float ratio may have no correct digit and the exact stage decides,
+// t from the exact tn and d. (Conditioning tn too, for a relative bound on
+// t, sent 36,136 of the map's pairs there, crossings near A's start, and
+// tripled the map's hits time on lavapipe.) The BVH's closest pruning
+// allows for the bound (seg2d_closest_end). An infinite or NaN err fails
+// the strict test.
+const float SEG2D_T_CONDITION = 4096.0f;  // 2^12
+const float SEG2D_T_BOUND = 9.765625e-4f; // 2^-10
 float seg2d_crossing_margin(Seg2DCrossing c, bool a_ray)
 {
     precise float t_margin = c.d - c.tn;
@@ -155,7 +172,24 @@ float seg2d_crossing_margin(Seg2DCrossing c, bool a_ray)
 
 bool seg2d_crossing_certainly_crosses(Seg2DCrossing c, bool a_ray)
 {
-    return c.d > c.err && seg2d_crossing_margin(c, a_ray) > c.err;
+    precise float d_needed = SEG2D_T_CONDITION * c.err;
+    return c.d > d_needed && seg2d_crossing_margin(c, a_ray) > c.err;
+}
+
+// The largest parameter a closest query's traversal still needs to enter:
+// its best hit's t so far, widened by 2^-9 of it and by 2^-9. A hit whose
+// t is at most best_t has its exact t at most best_t + 2^-10 (an exact t
+// up to 1) or best_t / (1 - 2^-10) (beyond 1) in exact precision
+// (SEG2D_T_BOUND), below the widened end, and the conservative box test
+// enters B's box around that exact point by then (bvh_traverse.glsl). So
+// pruning drops no hit that all pairs would pick. Float precision's t has
+// no such bound, and its end stays best_t (widened, it made 200,000 rays'
+// closest walls 1.05 times slower, BENCHMARKS.md). Infinite for a ray's t
+// near FLT_MAX, which the traversal caps at BVH_FAR.
+float seg2d_closest_end(float best_t, bool exact)
+{
+    precise float end = best_t * 1.00195312f + 0.001953125f; // (1 + 2^-9) best_t + 2^-9
+    return exact ? end : best_t;
 }
 
 // A miss where d is certain and a margin certainly negative, or where

@@ -1227,13 +1227,13 @@ bool segtri_is_closer(SegTriRecord h, SegTriRecord best)
 // has its exact r at most best_r / (1 - 2^-10) (SEGTRI_R_RELATIVE, in
 // exact precision), below the widened end, and the conservative box test
 // enters every box around that exact point by then (bvh_traverse.glsl).
-// So pruning drops no hit that all pairs would pick. (Float precision's r
-// has no such bound; it takes the same end.) Infinite for a ray's r near
+// So pruning drops no hit that all pairs would pick. Float precision's r
+// has no such bound, and its end stays best_r. Infinite for a ray's r near
 // FLT_MAX, which the traversal caps at BVH_FAR.
-float segtri_closest_end(float best_r)
+float segtri_closest_end(float best_r, bool exact)
 {
     precise float end = best_r * 1.00195312f; // 1 + 2^-9
-    return end;
+    return exact ? end : best_r;
 }
 
 // The same order for pairs visited in any order (BVH traversal): a smaller

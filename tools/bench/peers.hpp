@@ -32,8 +32,9 @@ namespace vkisect::bench {
 // vkisect's float precision (shaders/common/seg2d.glsl, segtri.glsl), bit
 // for bit, with the same operations in the same order (compiled with
 // -ffp-contract=off, the counterpart of `precise`); exact precision's kinds
-// agree there, and its 3D r where num and den are far from their error
-// bounds (segtri_r_from_filter). The special cases vkisect classifies on their own
+// agree there, and its parameters where their numerators and denominators
+// are far from their error bounds (seg2d_crossing_certainly_crosses,
+// segtri_r_from_filter). The special cases vkisect classifies on their own
 // paths count as no hit here: 2D pairs with d = cross(r, s) == 0 (parallel,
 // collinear, a zero-length segment); 3D pairs with n.(P1 - P0) == 0 (parallel
 // to the plane, in it, a zero-length segment) and degenerate triangles

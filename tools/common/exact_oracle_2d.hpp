@@ -16,6 +16,7 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/intersections.h>
 
+#include <limits>
 #include <optional>
 
 namespace vkisect::tools {
@@ -79,6 +80,23 @@ inline OracleAnswer exact_oracle_2d(const Segment2D& a, const Segment2D& b, bool
         answer.kind = Kind2D::parallel;
     }
     return answer;
+}
+
+// The exact parameter along A of the point where the lines of A and B meet,
+// t = cross(q0 - p0, s) / cross(r, s) with r = p1 - p0, s = q1 - q0, on the
+// rationals, rounded to double; NaN where the lines are parallel or one
+// (cross(r, s) == 0).
+inline double exact_parameter_2d(const Segment2D& a, const Segment2D& b)
+{
+    using FT = CGAL::Exact_predicates_exact_constructions_kernel::FT;
+    const FT rx = FT(a.x1) - FT(a.x0), ry = FT(a.y1) - FT(a.y0);
+    const FT sx = FT(b.x1) - FT(b.x0), sy = FT(b.y1) - FT(b.y0);
+    const FT qx = FT(b.x0) - FT(a.x0), qy = FT(b.y0) - FT(a.y0);
+    const FT d = rx * sy - ry * sx;
+    if (d == 0) {
+        return std::numeric_limits<double>::quiet_NaN();
+    }
+    return CGAL::to_double((qx * sy - qy * sx) / d);
 }
 
 } // namespace vkisect::tools
