@@ -7,8 +7,9 @@
 //                             formula; true ends the traversal (any hit)
 //   float bvh_end()           the largest parameter still wanted: 1 for a
 //                             segment, BVH_FAR for a ray, and for closest
-//                             queries the best hit's r so far, widened
-//                             (segtri_closest_end: r's error bound)
+//                             queries the best hit's parameter so far,
+//                             widened in exact precision by its error
+//                             bound (segtri_closest_end, seg2d_closest_end)
 //   BVH_UNROLL                [[unroll]] in GLSL, nothing in C++
 //
 // Conservative by construction (bvh_types.glsl): the boxes hold every point
