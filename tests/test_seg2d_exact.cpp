@@ -292,6 +292,7 @@ TEST(Seg2DExact, HitParametersAreWithinTheirBoundOfTheExactOnes)
 {
     auto cpu = make_cpu_seg2d();
     std::vector<Set> sets = adversarial_float_sets();
+    const size_t grazing_index = sets.size();
     sets.push_back(grazing_set());
     const double bound = shared::SEG2D_T_BOUND;
     for (const Set& set : sets) {
@@ -317,7 +318,7 @@ TEST(Seg2DExact, HitParametersAreWithinTheirBoundOfTheExactOnes)
     // The grazing set reaches the case: crossings the filter's old test
     // (d and the margins above err) settled, whose float ratio is off by
     // more than the bound.
-    const Set grazing = grazing_set();
+    const Set& grazing = sets[grazing_index];
     size_t ratio_outside = 0;
     for (const Segment2D& a : grazing.a) {
         for (const Segment2D& b : grazing.b) {

@@ -264,6 +264,7 @@ TEST(SegTriExact, HitParametersAreWithinTheirBoundOfTheExactOnes)
 {
     auto cpu = make_cpu_segtri();
     std::vector<FloatSet> sets = float_sets();
+    const size_t grazing_index = sets.size();
     sets.push_back(grazing_set());
     for (int e : {-140, 35, 100}) {
         sets.push_back(scaled(sets[0], e));
@@ -291,7 +292,7 @@ TEST(SegTriExact, HitParametersAreWithinTheirBoundOfTheExactOnes)
     // and den the filter decides, but too near their bounds for the float
     // ratio (segtri_r_from_filter false), and the ratio is off by more than
     // the bound for some of them.
-    const FloatSet& grazing = sets[float_sets().size()];
+    const FloatSet& grazing = sets[grazing_index];
     size_t near_bounds = 0, ratio_outside = 0;
     for (const Segment3D& s : grazing.segments) {
         for (const Triangle3D& t : grazing.triangles) {
