@@ -345,13 +345,13 @@ inline bool bvh_any(const BvhView& bvh, const Segment3D& s, bool ray, bool exact
     return a.found;
 }
 
-// Appends every hit of segment `seg` to `out`, in triangle order.
-inline void bvh_hits(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg,
-                     std::vector<SegTriHit>& out)
+// Appends every hit of segment `seg` to `out` (a vector of SegTriHit), in
+// triangle order.
+template <class Out> void bvh_hits(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg, Out& out)
 {
     struct Hits {
         const bvh_cpu::SegmentVisit& v;
-        std::vector<SegTriHit>& out;
+        Out& out;
         bool visit(shared::uint slot)
         {
             shared::SegTriRecord h = v.test(slot);

@@ -26,33 +26,31 @@ inline unsigned cpu_threads(unsigned requested)
     return requested != 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
 }
 
-template <class RowFn>
-void for_each_row(size_t n_a, size_t n_b, bool self, unsigned threads, const QueryOptions& options, size_t chunk_rows,
-                  RowFn&& row)
+// chunk_fn(worker, chunk, begin, end) for every chunk of rows [begin, end)
+// of n_a (chunk = begin / chunk_rows), on `threads` threads (worker: the
+// thread's number, 0 to threads - 1; each thread takes its chunks in
+// increasing order); chunk_fn returns the pairs it decided, which progress
+// reports out of `total`.
+template <class ChunkFn>
+void for_each_chunk(size_t n_a, uint64_t total, unsigned threads, const QueryOptions& options, size_t chunk_rows,
+                    ChunkFn&& chunk_fn)
 {
     if (options.stats != nullptr) {
         *options.stats = QueryStats{}; // nothing runs on a device
     }
-    const uint64_t total = self ? (n_a == 0 ? 0 : uint64_t(n_a) * (n_a - 1) / 2) : uint64_t(n_a) * n_b;
     std::atomic<size_t> next_chunk{0};
     std::atomic<uint64_t> pairs_done{0};
     std::atomic<unsigned> running{threads};
     std::mutex mutex;
     std::condition_variable finished;
-    auto worker = [&] {
+    auto worker = [&](unsigned w) {
         for (;;) {
             size_t chunk = next_chunk.fetch_add(1);
             size_t begin = chunk * chunk_rows;
             if (begin >= n_a) {
                 break;
             }
-            size_t end = std::min(n_a, begin + chunk_rows);
-            uint64_t pairs = 0;
-            for (size_t i = begin; i < end; ++i) {
-                size_t j_begin = self ? i + 1 : 0;
-                row(chunk, i, j_begin, n_b);
-                pairs += n_b - std::min(n_b, j_begin);
-            }
+            const uint64_t pairs = chunk_fn(w, chunk, begin, std::min(n_a, begin + chunk_rows));
             pairs_done.fetch_add(pairs, std::memory_order_relaxed);
         }
         if (running.fetch_sub(1) == 1) {
@@ -62,7 +60,7 @@ void for_each_row(size_t n_a, size_t n_b, bool self, unsigned threads, const Que
     };
     std::vector<std::thread> pool;
     for (unsigned t = 0; t < threads; ++t) {
-        pool.emplace_back(worker);
+        pool.emplace_back(worker, t);
     }
     {
         std::unique_lock lock(mutex);
@@ -78,6 +76,67 @@ void for_each_row(size_t n_a, size_t n_b, bool self, unsigned threads, const Que
     if (options.progress) {
         options.progress(total, total);
     }
+}
+
+// row(chunk, i, j_begin, n_b) for every row i (above).
+template <class RowFn>
+void for_each_row(size_t n_a, size_t n_b, bool self, unsigned threads, const QueryOptions& options, size_t chunk_rows,
+                  RowFn&& row)
+{
+    const uint64_t total = self ? (n_a == 0 ? 0 : uint64_t(n_a) * (n_a - 1) / 2) : uint64_t(n_a) * n_b;
+    for_each_chunk(n_a, total, threads, options, chunk_rows, [&](unsigned, size_t chunk, size_t begin, size_t end) {
+        uint64_t pairs = 0;
+        for (size_t i = begin; i < end; ++i) {
+            size_t j_begin = self ? i + 1 : 0;
+            row(chunk, i, j_begin, n_b);
+            pairs += n_b - std::min(n_b, j_begin);
+        }
+        return pairs;
+    });
+}
+
+// row(i, out) for every row i of n_a, appending its records to `out`, on
+// `threads` threads in chunks as above; the records come back in row order
+// (each row's in the order it appended them). Each thread appends to a list
+// of its own and the lists are joined at the end in chunk order: no list
+// per chunk, and a row's records are written while what it read is still
+// in cache (computed in a second pass instead, the CPU scene's closest
+// records cost 0.045 to 0.06 s of its 0.33 s query; BENCHMARKS.md).
+// Progress counts n_b pairs per row.
+template <class T, class RowFn>
+std::vector<T> gather_rows(size_t n_a, size_t n_b, unsigned threads, const QueryOptions& options, size_t chunk_rows,
+                           RowFn&& row)
+{
+    const size_t chunks = (n_a + chunk_rows - 1) / chunk_rows;
+    struct ChunkRecords {
+        uint32_t worker;
+        size_t first; // in the worker's list
+        size_t count;
+    };
+    HugeArray<ChunkRecords> per_chunk(chunks);
+    std::vector<HugeArray<T>> lists(threads);
+    for_each_chunk(n_a, uint64_t(n_a) * n_b, threads, options, chunk_rows,
+                   [&](unsigned w, size_t chunk, size_t begin, size_t end) {
+                       HugeArray<T>& list = lists[w];
+                       const size_t first = list.size();
+                       for (size_t i = begin; i < end; ++i) {
+                           row(i, list);
+                       }
+                       per_chunk[chunk] = ChunkRecords{w, first, list.size() - first};
+                       return uint64_t(end - begin) * n_b;
+                   });
+    size_t total = 0;
+    for (const HugeArray<T>& list : lists) {
+        total += list.size();
+    }
+    std::vector<T> out;
+    reserve_huge(out, total); // a result of up to gigabytes, faulted in once
+    for (const ChunkRecords& c : per_chunk) {
+        const HugeArray<T>& list = lists[c.worker];
+        out.insert(out.end(), list.begin() + static_cast<std::ptrdiff_t>(c.first),
+                   list.begin() + static_cast<std::ptrdiff_t>(c.first + c.count));
+    }
+    return out;
 }
 
 // Concatenates per-chunk result lists in chunk order.

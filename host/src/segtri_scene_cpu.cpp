@@ -36,41 +36,25 @@ public:
 protected:
     std::vector<SegTriHit> ordered_hits(const SceneQuery& q, const QueryOptions& options) override
     {
-        std::vector<std::vector<SegTriHit>> per_chunk((q.segments.size() + chunk_rows - 1) / chunk_rows);
-        rows(q, options, [&](size_t chunk, size_t i) {
-            detail::bvh_hits(view(options), q.segments[i], q.rays, options.precision == Precision::exact,
-                             static_cast<uint32_t>(i), per_chunk[chunk]);
+        const bool exact = options.precision == Precision::exact;
+        return records(q, options, [&](size_t i, detail::HugeArray<SegTriHit>& out) {
+            detail::bvh_hits(view(options), q.segments[i], q.rays, exact, static_cast<uint32_t>(i), out);
         });
-        return detail::concatenate(per_chunk);
     }
 
     std::vector<SegTriHit> ordered_closest(const SceneQuery& q, const QueryOptions& options) override
     {
         const bool exact = options.precision == Precision::exact;
         const detail::BvhView& bvh = view(options);
-        // Each segment's closest slot, counted per chunk; then the records
-        // of the hits, each computed once, written from their chunk's
-        // offset. (Per-chunk lists, grown on the heap and then joined, made
-        // a process's first closest query 0.03 s slower, BENCHMARKS.md.)
-        const size_t n = q.segments.size();
-        detail::HugeArray<uint32_t> best(n);
-        detail::HugeArray<size_t> offsets((n + chunk_rows - 1) / chunk_rows + 1, 0);
-        rows(q, options, [&](size_t chunk, size_t i) {
-            best[i] = detail::bvh_closest_slot(bvh, q.segments[i], q.rays, exact);
-            offsets[chunk + 1] += best[i] != detail::bvh_no_slot ? 1 : 0; // a chunk is one thread's
+        // The record of each segment's closest hit, computed once, right
+        // after its walk.
+        return records(q, options, [&](size_t i, detail::HugeArray<SegTriHit>& out) {
+            const uint32_t slot = detail::bvh_closest_slot(bvh, q.segments[i], q.rays, exact);
+            if (slot != detail::bvh_no_slot) {
+                out.push_back(detail::to_public(
+                    detail::bvh_record(bvh, q.segments[i], q.rays, exact, static_cast<uint32_t>(i), slot)));
+            }
         });
-        for (size_t c = 1; c < offsets.size(); ++c) {
-            offsets[c] += offsets[c - 1];
-        }
-        std::vector<SegTriHit> out = detail::huge_result<SegTriHit>(offsets.back());
-        detail::for_each_row(
-            n, 0, false, threads_, QueryOptions{}, chunk_rows, [&](size_t chunk, size_t i, size_t, size_t) {
-                if (best[i] != detail::bvh_no_slot) {
-                    out[offsets[chunk]++] = detail::to_public(
-                        detail::bvh_record(bvh, q.segments[i], q.rays, exact, static_cast<uint32_t>(i), best[i]));
-                }
-            });
-        return out;
     }
 
     std::vector<uint32_t> ordered_any(const SceneQuery& q, const QueryOptions& options) override
@@ -115,6 +99,15 @@ private:
     const detail::BvhView& view(const QueryOptions& options) const
     {
         return options.precision == Precision::exact ? wide_view_ : binary_view_;
+    }
+
+    // row(i, out) for every segment i, appending its records, on every
+    // thread (gather_rows: the records in segment order); progress counts
+    // segments as pairs with every triangle decided.
+    template <class RowFn> std::vector<SegTriHit> records(const SceneQuery& q, const QueryOptions& options, RowFn&& row)
+    {
+        return detail::gather_rows<SegTriHit>(q.segments.size(), bvh_.triangles.size(), threads_, options, chunk_rows,
+                                              row);
     }
 
     // row(chunk, i) for every segment i, on every thread; progress counts
