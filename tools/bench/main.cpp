@@ -7,7 +7,7 @@
 //
 //   vkisect-bench [--sizes 1024,4096,16384] [--repeat R] [--filter REGEX] [--device NAME]
 //                 [--json OUT.json] [--plot OUT.png] [--latency] [--lavapipe-bits 128|256|512] [--list]
-//   vkisect-bench --scenes [--scene-segments N] [--sphere-slices S] [--sphere-stacks S] [--no-cgal]
+//   vkisect-bench --scenes [--scene-segments N] [--scene-runs K] [--sphere-slices S] [--sphere-stacks S] [--no-cgal]
 //   vkisect-bench --scenes-2d [--map-segments N] [--rays R] [--geos-segments G] [--no-cgal] [--no-geos] [--no-loop]
 //                 [--no-all-pairs]
 //
@@ -156,6 +156,13 @@ int main(int argc, char** argv)
         ->check(CLI::Range(2, 100000))
         ->capture_default_str();
     app.add_flag("--no-cgal", no_cgal, "scene benchmarks without CGAL (its queries take minutes at 1M segments)");
+    app.add_option("--scene-runs", scene_options.runs,
+                   "build + query runs of each scene benchmark per backend, each a structure of its own; the table "
+                   "shows the run of least build + query and the first run's total (a process's first touch of "
+                   "memory is slow on some machines, so a backend timed once pays for the memory it is the first "
+                   "to use)")
+        ->check(CLI::Range(1, 100))
+        ->capture_default_str();
     bool scenes_2d = false;
     Scene2DBenchOptions scene2d_options;
     bool no_geos = false;

@@ -44,6 +44,24 @@ std::string agreement(const Answers& got, const Answers& want)
     return text;
 }
 
+// Fills row's times from `runs` runs of run(build_seconds, query_seconds):
+// the run of least build + query, and the first run's total.
+void time_runs(SceneBenchRow& row, int runs, const std::function<void(double&, double&)>& run)
+{
+    for (int k = 0; k < runs; ++k) {
+        double build = 0;
+        double query = 0;
+        run(build, query);
+        if (k == 0) {
+            row.first_run_seconds = build + query;
+        }
+        if (k == 0 || build + query < row.build_seconds + row.query_seconds) {
+            row.build_seconds = build;
+            row.query_seconds = query;
+        }
+    }
+}
+
 enum class Mode { closest, any, count };
 
 struct Workload {
@@ -83,25 +101,30 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
         std::vector<SegTriHit> cpu_closest;
         std::vector<uint32_t> cpu_flags; // any or count
         for (const char* backend : {"cpu", "gpu", "gpu-lbvh"}) {
-            SceneBenchRow row{w.name, backend, 0, 0, "", false};
-            std::unique_ptr<SegTriScene> scene;
-            row.build_seconds = seconds_of([&] {
-                if (std::strcmp(backend, "gpu-lbvh") == 0) {
-                    scene = make_gpu_scene(context, sphere, BvhBuilder::device_lbvh);
-                } else {
-                    scene = std::strcmp(backend, "gpu") == 0 ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
-                }
-            });
+            SceneBenchRow row{w.name, backend, 0, 0, 0, "", false};
             std::vector<SegTriHit> closest;
             std::vector<uint32_t> flags;
-            row.query_seconds = seconds_of([&] {
-                if (w.mode == Mode::closest) {
-                    closest = scene->closest({w.segments, false});
-                } else if (w.mode == Mode::any) {
-                    flags = scene->any({w.segments, false});
-                } else {
-                    flags = scene->count({w.segments, false});
-                }
+            time_runs(row, options.runs, [&](double& build_seconds, double& query_seconds) {
+                std::unique_ptr<SegTriScene> scene;
+                build_seconds = seconds_of([&] {
+                    if (std::strcmp(backend, "gpu-lbvh") == 0) {
+                        scene = make_gpu_scene(context, sphere, BvhBuilder::device_lbvh);
+                    } else {
+                        scene =
+                            std::strcmp(backend, "gpu") == 0 ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
+                    }
+                });
+                closest.clear();
+                flags.clear();
+                query_seconds = seconds_of([&] {
+                    if (w.mode == Mode::closest) {
+                        closest = scene->closest({w.segments, false});
+                    } else if (w.mode == Mode::any) {
+                        flags = scene->any({w.segments, false});
+                    } else {
+                        flags = scene->count({w.segments, false});
+                    }
+                });
             });
             if (std::strcmp(backend, "cpu") == 0) {
                 cpu_closest = closest;
@@ -117,38 +140,40 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
                 row.failed = !same;
             }
             rows.push_back(row);
-            std::fprintf(progress, "  %s/%s: build %.3f s, query %.3f s\n", w.name.c_str(), backend,
-                         row.build_seconds, row.query_seconds);
+            std::fprintf(progress, "  %s/%s: build %.3f s, query %.3f s (first run %.3f s)\n", w.name.c_str(), backend,
+                         row.build_seconds, row.query_seconds, row.first_run_seconds);
         }
         if (w.mode == Mode::count) {
             continue; // Embree and CGAL's peers answer closest and any
         }
         // A peer: its build, then closest (the triangle per segment) or any.
         auto run_peer = [&](const char* name, auto build) {
-            SceneBenchRow row{w.name, name, 0, 0, "", false};
-            std::optional<decltype(build())> peer;
-            row.build_seconds = seconds_of([&] { peer.emplace(build()); });
+            SceneBenchRow row{w.name, name, 0, 0, 0, "", false};
             Answers got;
             std::vector<float> r;
             std::vector<uint8_t> any;
-            row.query_seconds = seconds_of([&] {
-                if (w.mode == Mode::closest) {
-                    if constexpr (std::is_same_v<decltype(build()), EmbreeSegTri>) {
-                        peer->closest(w.segments, got, r);
+            time_runs(row, options.runs, [&](double& build_seconds, double& query_seconds) {
+                std::optional<decltype(build())> peer;
+                build_seconds = seconds_of([&] { peer.emplace(build()); });
+                query_seconds = seconds_of([&] {
+                    if (w.mode == Mode::closest) {
+                        if constexpr (std::is_same_v<decltype(build()), EmbreeSegTri>) {
+                            peer->closest(w.segments, got, r);
+                        } else {
+                            peer->closest(w.segments, got);
+                        }
                     } else {
-                        peer->closest(w.segments, got);
+                        peer->any(w.segments, any);
                     }
-                } else {
-                    peer->any(w.segments, any);
-                }
+                });
             });
             if (w.mode != Mode::closest) {
                 got.assign(any.begin(), any.end());
             }
             row.agreement = agreement(got, reference);
             rows.push_back(row);
-            std::fprintf(progress, "  %s/%s: build %.3f s, query %.3f s\n", w.name.c_str(), name, row.build_seconds,
-                         row.query_seconds);
+            std::fprintf(progress, "  %s/%s: build %.3f s, query %.3f s (first run %.3f s)\n", w.name.c_str(), name,
+                         row.build_seconds, row.query_seconds, row.first_run_seconds);
         };
         if (have_embree()) {
             run_peer("embree", [&] { return EmbreeSegTri(sphere); });
@@ -178,11 +203,13 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
     Answers reference;
     for (const char* backend : {"cpu", "gpu"}) {
         const bool gpu = std::strcmp(backend, "gpu") == 0;
-        std::unique_ptr<SegTriScene> scene = gpu ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
-        SceneBenchRow row{refit_name, backend, 0, 0, "", false};
-        row.build_seconds = seconds_of([&] { scene->refit(moved); });
+        SceneBenchRow row{refit_name, backend, 0, 0, 0, "", false};
         std::vector<SegTriHit> closest;
-        row.query_seconds = seconds_of([&] { closest = scene->closest({segments, false}); });
+        time_runs(row, options.runs, [&](double& build_seconds, double& query_seconds) {
+            std::unique_ptr<SegTriScene> scene = gpu ? make_gpu_scene(context, sphere) : make_cpu_scene(sphere);
+            build_seconds = seconds_of([&] { scene->refit(moved); });
+            query_seconds = seconds_of([&] { closest = scene->closest({segments, false}); });
+        });
         if (!gpu) {
             cpu_closest = closest;
             reference = closest_answers(closest, segments.size());
@@ -194,16 +221,18 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
             row.failed = !same;
         }
         rows.push_back(row);
-        std::fprintf(progress, "  %s/%s: refit %.3f s, query %.3f s\n", refit_name.c_str(), backend, row.build_seconds,
-                     row.query_seconds);
+        std::fprintf(progress, "  %s/%s: refit %.3f s, query %.3f s (first run %.3f s)\n", refit_name.c_str(), backend,
+                     row.build_seconds, row.query_seconds, row.first_run_seconds);
     }
     if (have_embree()) {
-        SceneBenchRow row{refit_name, "embree", 0, 0, "", false};
-        std::optional<EmbreeSegTri> embree;
-        row.build_seconds = seconds_of([&] { embree.emplace(moved); });
+        SceneBenchRow row{refit_name, "embree", 0, 0, 0, "", false};
         Answers got;
         std::vector<float> r;
-        row.query_seconds = seconds_of([&] { embree->closest(segments, got, r); });
+        time_runs(row, options.runs, [&](double& build_seconds, double& query_seconds) {
+            std::optional<EmbreeSegTri> embree;
+            build_seconds = seconds_of([&] { embree.emplace(moved); });
+            query_seconds = seconds_of([&] { embree->closest(segments, got, r); });
+        });
         row.agreement = agreement(got, reference) + " (built anew)";
         rows.push_back(row);
     }
@@ -212,8 +241,8 @@ std::vector<SceneBenchRow> run_scene_benchmarks(Context& context, const SceneBen
 
 void print_scene_table(std::FILE* out, const std::vector<SceneBenchRow>& rows)
 {
-    std::fprintf(out, "\n%-30s %-7s %10s %10s %10s %10s  %s\n", "scene benchmark", "backend", "build s", "query s",
-                 "total s", "/ gpu", "results");
+    std::fprintf(out, "\n%-30s %-8s %10s %10s %10s %10s %12s  %s\n", "scene benchmark", "backend", "build s", "query s",
+                 "total s", "/ gpu", "first run s", "results");
     for (const SceneBenchRow& r : rows) {
         double gpu_total = 0;
         for (const SceneBenchRow& g : rows) {
@@ -222,9 +251,9 @@ void print_scene_table(std::FILE* out, const std::vector<SceneBenchRow>& rows)
             }
         }
         const double total = r.build_seconds + r.query_seconds;
-        std::fprintf(out, "%-30s %-7s %10.3f %10.3f %10.3f %10.2f  %s\n", r.benchmark.c_str(), r.backend.c_str(),
+        std::fprintf(out, "%-30s %-8s %10.3f %10.3f %10.3f %10.2f %12.3f  %s\n", r.benchmark.c_str(), r.backend.c_str(),
                      r.build_seconds, r.query_seconds, total, gpu_total > 0 ? total / gpu_total : 0.0,
-                     r.agreement.c_str());
+                     r.first_run_seconds, r.agreement.c_str());
     }
 }
 

@@ -15,9 +15,14 @@
 // each for vkisect's GPU scene (the context's device; "gpu" built on the
 // host, "gpu-lbvh" built on the device, BvhBuilder), its CPU scene, Embree
 // (2 threads: every core) and CGAL's AABB_tree, each structure built anew for
-// each benchmark. vkisect's GPU results must equal its CPU scene's bit for
-// bit (a difference fails the run); the peers' agreement with vkisect (same
-// hit or miss and, for closest, the same triangle) is reported.
+// each benchmark. Each backend's build + query runs `runs` times in a row
+// (each a structure of its own), and the row reports the run of least build
+// + query, with the first run's build + query beside it: a process's first
+// touch of fresh memory costs this machine about 1 ms per MB (0.06 ms for
+// memory freed and touched again), so a backend timed once pays for the
+// memory that no earlier benchmark freed (BENCHMARKS.md, "3D scenes"). vkisect's GPU results must equal its CPU scene's
+// bit for bit (a difference fails the run); the peers' agreement with vkisect (same hit or miss and, for closest, the
+// same triangle) is reported.
 #pragma once
 
 #include <vkisect/vkisect.hpp>
@@ -34,13 +39,15 @@ struct SceneBenchOptions {
     int slices = 1000;
     int stacks = 500;
     bool cgal = true; // CGAL's queries take minutes at 1M segments: --no-cgal skips them
+    int runs = 3;     // build + query runs per backend and benchmark (above)
 };
 
 struct SceneBenchRow {
     std::string benchmark;  // sphere_closest/1000000
     std::string backend;    // gpu, gpu-lbvh, cpu, embree, cgal
-    double build_seconds = 0;
+    double build_seconds = 0; // the run of least build + query
     double query_seconds = 0;
+    double first_run_seconds = 0; // the first run's build + query
     std::string agreement; // "identical", or the peers' agreement with vkisect's CPU scene
     bool failed = false;
 };
