@@ -10,6 +10,7 @@
 #include "bvh_traversal.hpp"
 #include "gpu_fixture.hpp"
 #include "scenes.hpp"
+#include "segtri_scene_common.hpp"
 #include "segtri_scene_gpu.hpp"
 #include "segtri_sets.hpp"
 #include "spatial_order.hpp"
@@ -93,14 +94,39 @@ void expect_scene_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs,
     EXPECT_GT(want_hits.size(), 50u) << name << ": a set with few hits tests little";
 }
 
+// The wide trees the CPU scene traverses on this CPU: 4 children, and 8
+// (with AVX2) where it has AVX2.
+std::vector<uint32_t> cpu_wide_widths()
+{
+    std::vector<uint32_t> widths = {detail::wide_bvh_narrow};
+    if (detail::cpu_has_avx2()) {
+        widths.push_back(detail::wide_bvh_avx2);
+    }
+    return widths;
+}
+
 TEST(SegTriBvhCpu, SceneEqualsAllPairsOnEverySet)
 {
     auto cpu = make_cpu_segtri();
-    for (const Set& set : bvh_sets()) {
-        SCOPED_TRACE(set.name);
-        auto scene = make_cpu_scene(set.triangles);
-        expect_scene_equals_all_pairs(*scene, *cpu, set);
+    for (uint32_t width : cpu_wide_widths()) {
+        SCOPED_TRACE("wide tree of " + std::to_string(width));
+        for (const Set& set : bvh_sets()) {
+            SCOPED_TRACE(set.name);
+            auto scene = detail::make_cpu_scene_of_width(set.triangles, 0, width);
+            expect_scene_equals_all_pairs(*scene, *cpu, set);
+        }
     }
+}
+
+TEST(SegTriBvhCpu, SceneTakesTheWidthOfThisCpu)
+{
+    EXPECT_EQ(detail::cpu_wide_width(), detail::cpu_has_avx2() ? detail::wide_bvh_avx2 : detail::wide_bvh_narrow);
+    const std::vector<Triangle3D> mesh = tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f);
+    const SceneInfo& info = make_cpu_scene(mesh)->info();
+    const SceneInfo& of_width = detail::make_cpu_scene_of_width(mesh, 0, detail::cpu_wide_width())->info();
+    EXPECT_EQ(info.wide_nodes, of_width.wide_nodes);
+    EXPECT_EQ(info.bytes, of_width.bytes);
+    expect_invalid_input([&] { detail::make_cpu_scene_of_width(mesh, 0, 6); }, "width 6 is not one this CPU traverses");
 }
 
 // The scenes query their segments in this order (spatial_order.hpp); the
@@ -137,17 +163,19 @@ TEST(SpatialOrder, MortonOrderOfPoints)
 
 TEST(SegTriBvhCpu, BuildKeepsItsContract)
 {
-    for (const Set& set : bvh_sets()) {
-        SCOPED_TRACE(set.name);
-        auto scene = make_cpu_scene(set.triangles, 2);
-        const SceneInfo& info = scene->info();
-        EXPECT_EQ(info.triangles, set.triangles.size());
-        EXPECT_GE(info.nodes, 1u);
-        EXPECT_LT(info.nodes, 2 * set.triangles.size());
-        EXPECT_LE(info.depth, 60u);
-        EXPECT_GE(info.wide_nodes, 1u);
-        EXPECT_LT(info.wide_nodes, info.nodes / 2 + 1);
-        EXPECT_EQ(info.bytes, info.triangles * 40 + info.nodes * 32 + info.wide_nodes * 128);
+    for (uint32_t width : cpu_wide_widths()) {
+        for (const Set& set : bvh_sets()) {
+            SCOPED_TRACE(std::string(set.name) + ", wide tree of " + std::to_string(width));
+            auto scene = detail::make_cpu_scene_of_width(set.triangles, 2, width);
+            const SceneInfo& info = scene->info();
+            EXPECT_EQ(info.triangles, set.triangles.size());
+            EXPECT_GE(info.nodes, 1u);
+            EXPECT_LT(info.nodes, 2 * set.triangles.size());
+            EXPECT_LE(info.depth, 60u);
+            EXPECT_GE(info.wide_nodes, 1u);
+            EXPECT_LT(info.wide_nodes, info.nodes / 2 + 1);
+            EXPECT_EQ(info.bytes, info.triangles * 40 + info.nodes * 32 + info.wide_nodes * 32 * width);
+        }
     }
 }
 
@@ -216,21 +244,22 @@ TEST(SegTriBvhCpu, TreesAreWellFormedAtEveryScale)
 }
 
 // The wide tree of a binary one (bvh_wide.hpp): every slot in exactly one
-// leaf of 1 to wide_leaf_max, arities 1 to 4 (1 only for a root that is a
-// leaf), inner children after their parent, each child's box holding its
+// leaf of 1 to wide_leaf_max, arities 1 to Width (1 only for a root that is
+// a leaf), inner children after their parent, each child's box holding its
 // triangles' padded boxes, and no deeper than the binary tree.
-void expect_wide_well_formed(std::span<const detail::WideBvhNode> wide, const detail::BvhData& d,
+template <uint32_t Width>
+void expect_wide_well_formed(std::span<const detail::WideBvhNode<Width>> wide, const detail::BvhData& d,
                              const std::string& name)
 {
-    SCOPED_TRACE(name);
+    SCOPED_TRACE(name + ", width " + std::to_string(Width));
     ASSERT_FALSE(wide.empty());
     std::vector<int> slot_seen(d.triangles.size(), 0);
     std::vector<uint32_t> depth(wide.size(), 0);
     uint32_t deepest = 0;
     for (size_t i = 0; i < wide.size(); ++i) {
-        const detail::WideBvhNode& n = wide[i];
+        const detail::WideBvhNode<Width>& n = wide[i];
         ASSERT_GE(n.arity, i == 0 ? 1u : 2u) << "node " << i;
-        ASSERT_LE(n.arity, detail::wide_bvh_width) << "node " << i;
+        ASSERT_LE(n.arity, Width) << "node " << i;
         for (uint32_t k = 0; k < n.arity; ++k) {
             if (n.count[k] == 0) {
                 ASSERT_GT(n.child[k], i) << "node " << i << " child " << k;
@@ -256,7 +285,7 @@ void expect_wide_well_formed(std::span<const detail::WideBvhNode> wide, const de
     EXPECT_LE(deepest, d.depth);
 }
 
-TEST(SegTriBvhCpu, WideTreesAreWellFormedAtEveryScale)
+template <uint32_t Width> void expect_wide_trees_well_formed_at_every_scale()
 {
     for (int exponent : {-149, -130, 0, 126}) {
         for (size_t triangles : {1, 2, 3, 5, 200, 4000}) {
@@ -268,23 +297,30 @@ TEST(SegTriBvhCpu, WideTreesAreWellFormedAtEveryScale)
                      std::ldexp(t.x2, exponent), std::ldexp(t.y2, exponent), std::ldexp(t.z2, exponent)};
             }
             const detail::BvhData d = detail::build_bvh(mesh, 2);
-            expect_wide_well_formed(detail::collapse_to_wide(d.nodes), d,
-                                    std::to_string(triangles) + " triangles x 2^" + std::to_string(exponent));
+            expect_wide_well_formed<Width>(detail::collapse_to_wide<Width>(d.nodes), d,
+                                           std::to_string(triangles) + " triangles x 2^" + std::to_string(exponent));
         }
     }
     const detail::BvhData same =
         detail::build_bvh(std::vector<Triangle3D>(3000, Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0}), 2);
-    expect_wide_well_formed(detail::collapse_to_wide(same.nodes), same, "identical triangles");
-    EXPECT_TRUE(detail::collapse_to_wide({}).empty());
+    expect_wide_well_formed<Width>(detail::collapse_to_wide<Width>(same.nodes), same, "identical triangles");
+    EXPECT_TRUE(detail::collapse_to_wide<Width>({}).empty());
+}
+
+TEST(SegTriBvhCpu, WideTreesAreWellFormedAtEveryScale)
+{
+    expect_wide_trees_well_formed_at_every_scale<detail::wide_bvh_narrow>();
+    expect_wide_trees_well_formed_at_every_scale<detail::wide_bvh_avx2>();
 }
 
 // A refit in place (refit_wide after refit_bvh): the same tree, each box
 // exactly the union of its subtree's moved triangles' padded boxes.
-TEST(SegTriBvhCpu, WideTreesRefitInPlace)
+template <uint32_t Width> void expect_wide_tree_refits_in_place()
 {
+    SCOPED_TRACE("width " + std::to_string(Width));
     const std::vector<Triangle3D> mesh = tools::uv_sphere(60, 30, 0.5f, 0.5f, 0.5f, 0.35f);
     detail::BvhData d = detail::build_bvh(mesh, 2);
-    detail::HugeArray<detail::WideBvhNode> wide = detail::collapse_to_wide(d.nodes);
+    detail::HugeArray<detail::WideBvhNode<Width>> wide = detail::collapse_to_wide<Width>(d.nodes);
     std::vector<Triangle3D> moved = mesh;
     for (Triangle3D& t : moved) {
         tools::move_smoothly(t.x0, t.y0, t.z0, 0.7f);
@@ -292,13 +328,13 @@ TEST(SegTriBvhCpu, WideTreesRefitInPlace)
         tools::move_smoothly(t.x2, t.y2, t.z2, 0.7f);
     }
     detail::refit_bvh(d.nodes, d.triangles, d.triangle_index, moved);
-    const detail::HugeArray<detail::WideBvhNode> before = wide;
-    detail::refit_wide(wide, d.triangles);
-    expect_wide_well_formed(wide, d, "refit");
+    const detail::HugeArray<detail::WideBvhNode<Width>> before = wide;
+    detail::refit_wide<Width>(wide, d.triangles);
+    expect_wide_well_formed<Width>(wide, d, "refit");
     // The union of the padded boxes below child k of node i.
     std::function<shared::BvhBox(size_t, uint32_t)> subtree_box = [&](size_t i, uint32_t k) {
         shared::BvhBox box{glm::vec3(shared::BVH_FAR), glm::vec3(-shared::BVH_FAR)};
-        const detail::WideBvhNode& n = wide[i];
+        const detail::WideBvhNode<Width>& n = wide[i];
         for (uint32_t j = 0; j < (n.count[k] != 0 ? n.count[k] : wide[n.child[k]].arity); ++j) {
             shared::BvhBox b;
             if (n.count[k] != 0) {
@@ -329,6 +365,12 @@ TEST(SegTriBvhCpu, WideTreesRefitInPlace)
     EXPECT_GT(moved_boxes, wide.size()) << "the refit should move the boxes";
 }
 
+TEST(SegTriBvhCpu, WideTreesRefitInPlace)
+{
+    expect_wide_tree_refits_in_place<detail::wide_bvh_narrow>();
+    expect_wide_tree_refits_in_place<detail::wide_bvh_avx2>();
+}
+
 // The wide traversal (the CPU scene's in exact precision) against the
 // binary one (the GPU scene's host completion) on the same tree: the same
 // closest record, flags, counts and hits, segment for segment, on every
@@ -338,33 +380,40 @@ TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
 {
     const bool exact = true;
     for (const Set& set : bvh_sets()) {
-        SCOPED_TRACE(set.name);
-        const detail::BvhData d = detail::build_bvh(set.triangles, 2);
-        const detail::HugeArray<detail::WideBvhNode> wide = detail::collapse_to_wide(d.nodes);
-        const detail::BvhView binary_view{d.nodes.data(), d.triangles.data(), d.triangle_index.data(),
-                                          static_cast<uint32_t>(d.nodes.size())};
-        detail::BvhView wide_view = binary_view;
-        wide_view.wide = wide.data();
-        for (size_t i = 0; i < set.segments.size(); ++i) {
-            const Segment3D& seg = set.segments[i];
-            const uint32_t index = static_cast<uint32_t>(i);
-            const SegTriHit a = detail::to_public(detail::bvh_closest(wide_view, seg, set.rays, exact, index));
-            const SegTriHit b = detail::to_public(detail::bvh_closest(binary_view, seg, set.rays, exact, index));
-            ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "closest, segment " << i;
-            ASSERT_EQ(detail::bvh_any(wide_view, seg, set.rays, exact),
-                      detail::bvh_any(binary_view, seg, set.rays, exact))
-                << "any, segment " << i;
-            ASSERT_EQ(detail::bvh_count(wide_view, seg, set.rays, exact),
-                      detail::bvh_count(binary_view, seg, set.rays, exact))
-                << "count, segment " << i;
-            std::vector<SegTriHit> wide_hits, binary_hits;
-            detail::bvh_hits(wide_view, seg, set.rays, exact, index, wide_hits);
-            detail::bvh_hits(binary_view, seg, set.rays, exact, index, binary_hits);
-            ASSERT_EQ(wide_hits.size(), binary_hits.size()) << "hits, segment " << i;
-            // (memcmp takes no null pointers, which empty vectors may give.)
-            ASSERT_TRUE(wide_hits.empty() ||
-                        std::memcmp(wide_hits.data(), binary_hits.data(), wide_hits.size() * sizeof(SegTriHit)) == 0)
-                << "hits, segment " << i;
+        for (uint32_t width : cpu_wide_widths()) {
+            SCOPED_TRACE(std::string(set.name) + ", wide tree of " + std::to_string(width));
+            const detail::BvhData d = detail::build_bvh(set.triangles, 2);
+            const detail::BvhView binary_view{d.nodes.data(), d.triangles.data(), d.triangle_index.data(),
+                                              static_cast<uint32_t>(d.nodes.size())};
+            detail::BvhView wide_view = binary_view;
+            const auto wide = detail::collapse_to_wide<detail::wide_bvh_narrow>(d.nodes);
+            const auto wide_avx2 = detail::collapse_to_wide<detail::wide_bvh_avx2>(d.nodes);
+            if (width == detail::wide_bvh_avx2) {
+                wide_view.wide_avx2 = wide_avx2.data();
+            } else {
+                wide_view.wide = wide.data();
+            }
+            for (size_t i = 0; i < set.segments.size(); ++i) {
+                const Segment3D& seg = set.segments[i];
+                const uint32_t index = static_cast<uint32_t>(i);
+                const SegTriHit a = detail::to_public(detail::bvh_closest(wide_view, seg, set.rays, exact, index));
+                const SegTriHit b = detail::to_public(detail::bvh_closest(binary_view, seg, set.rays, exact, index));
+                ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "closest, segment " << i;
+                ASSERT_EQ(detail::bvh_any(wide_view, seg, set.rays, exact),
+                          detail::bvh_any(binary_view, seg, set.rays, exact))
+                    << "any, segment " << i;
+                ASSERT_EQ(detail::bvh_count(wide_view, seg, set.rays, exact),
+                          detail::bvh_count(binary_view, seg, set.rays, exact))
+                    << "count, segment " << i;
+                std::vector<SegTriHit> wide_hits, binary_hits;
+                detail::bvh_hits(wide_view, seg, set.rays, exact, index, wide_hits);
+                detail::bvh_hits(binary_view, seg, set.rays, exact, index, binary_hits);
+                ASSERT_EQ(wide_hits.size(), binary_hits.size()) << "hits, segment " << i;
+                // (memcmp takes no null pointers, which empty vectors may give.)
+                ASSERT_TRUE(wide_hits.empty() || std::memcmp(wide_hits.data(), binary_hits.data(),
+                                                             wide_hits.size() * sizeof(SegTriHit)) == 0)
+                    << "hits, segment " << i;
+            }
         }
     }
 }

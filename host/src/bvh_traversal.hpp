@@ -17,17 +17,20 @@
 namespace vkisect::detail {
 
 // A BVH in memory (host vectors, or a mapped device buffer). With `wide`
-// (the CPU scene: bvh_wide.hpp's collapse of `nodes`), the queries below
-// traverse the wide tree; without it (the GPU scene's completion of
-// segments the device left unfinished) the binary one. Only a built tree
-// is collapsed: the wide traversal has no inverted root (a GPU scene made
-// for recording, before its build runs) to stand for an empty tree.
+// or `wide_avx2` (the CPU scene: bvh_wide.hpp's collapse of `nodes`, at
+// most one of them), the queries below traverse that wide tree (the 8-wide
+// one with AVX2 instructions, which the CPU must have: cpu_has_avx2);
+// without either (the GPU scene's completion of segments the device left
+// unfinished) the binary one. Only a built tree is collapsed: the wide
+// traversal has no inverted root (a GPU scene made for recording, before
+// its build runs) to stand for an empty tree.
 struct BvhView {
     const shared::BvhNode* nodes = nullptr;
     const Triangle3D* triangles = nullptr; // slot order
     const uint32_t* triangle_index = nullptr;
     uint32_t node_count = 0;
-    const WideBvhNode* wide = nullptr;
+    const WideBvhNode<wide_bvh_narrow>* wide = nullptr;
+    const WideBvhNode<wide_bvh_avx2>* wide_avx2 = nullptr;
 };
 
 namespace bvh_cpu {
@@ -76,12 +79,21 @@ struct SegmentVisit {
     bool exact; // exact precision (query_options.hpp)
     uint32_t seg;
 
+    // segtri_intersect_hit, never inlined: the AVX2 traversal's flatten
+    // (wide_traverse_avx2) inlines the first pass, and leaves this (its
+    // exact stage alone is most of the code, and rare) to the baseline build.
+    [[gnu::noinline]] static shared::SegTriRecord full_test(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray,
+                                                            bool exact)
+    {
+        return shared::segtri_intersect_hit(p0, p1, v0, v1, v2, ray, exact);
+    }
+
     // The pair's record.
     shared::SegTriRecord test(uint slot) const
     {
         const Triangle3D& t = bvh.triangles[slot];
-        shared::SegTriRecord h = shared::segtri_intersect_hit(p0, p1, vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1),
-                                                          vec3(t.x2, t.y2, t.z2), ray, exact);
+        shared::SegTriRecord h =
+            full_test(p0, p1, vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2), ray, exact);
         h.seg = seg;
         h.tri = bvh.triangle_index[slot];
         return h;
@@ -101,7 +113,7 @@ struct SegmentVisit {
             r = q.r;
             return q.hit;
         }
-        const shared::SegTriRecord h = shared::segtri_intersect_hit(p0, p1, v0, v1, v2, ray, exact);
+        const shared::SegTriRecord h = full_test(p0, p1, v0, v1, v2, ray, exact);
         r = h.r;
         return shared::segtri_is_hit(h.kind);
     }
@@ -114,12 +126,21 @@ inline SegmentVisit segment_visit(const BvhView& bvh, const Segment3D& s, bool r
     return SegmentVisit{bvh, p0, p1, p1 - p0, ray, exact, seg};
 }
 
-// bvh_traverse.glsl's box test on four boxes at once (GCC's vector
-// extensions: SSE on x86-64, NEON on AArch64), lane for lane the same
-// operations in the same order, so that each lane decides as the scalar
-// test would on its box.
-using Float4 = float __attribute__((vector_size(16)));
-using Mask4 = int32_t __attribute__((vector_size(16)));
+// bvh_traverse.glsl's box test on a wide node's boxes at once (GCC's
+// vector extensions: SSE on x86-64, NEON on AArch64, AVX2 in the 8-wide
+// traversal), lane for lane the same operations in the same order, so that
+// each lane decides as the scalar test would on its box.
+template <uint32_t Width> struct Lanes;
+template <> struct Lanes<wide_bvh_narrow> {
+    using Float = float __attribute__((vector_size(16)));
+    using Mask = int32_t __attribute__((vector_size(16)));
+};
+// (Used only inside the AVX2 traversal, wide_traverse_avx2, all inlined:
+// the vector arguments' ABI without AVX, GCC's -Wpsabi, does not arise.)
+template <> struct Lanes<wide_bvh_avx2> {
+    using Float = float __attribute__((vector_size(32)));
+    using Mask = int32_t __attribute__((vector_size(32)));
+};
 
 // The segment's part of the test, computed once per traversal.
 struct WideSegment {
@@ -128,60 +149,70 @@ struct WideSegment {
     float pad;
 };
 
-inline void wide_axis_interval(Float4 lo, Float4 hi, float p, float d, float inv, bool tiny, Float4& near, Float4& far)
+template <class Float, class Mask>
+[[gnu::always_inline]] inline void wide_axis_interval(Float lo, Float hi, float p, float d, float inv, bool tiny,
+                                                      Float& near, Float& far)
 {
-    const Float4 everything_lo = Float4{} - BVH_FAR;
-    const Float4 everything_hi = Float4{} + BVH_FAR;
+    const Float everything_lo = Float{} - BVH_FAR;
+    const Float everything_hi = Float{} + BVH_FAR;
     if (tiny) {
-        const Mask4 above = d > 0.0f ? Mask4{} - 1 : (lo <= p);
-        const Mask4 below = d < 0.0f ? Mask4{} - 1 : (p <= hi);
-        const Mask4 in_slab = above & below;
+        const Mask above = d > 0.0f ? Mask{} - 1 : (lo <= p);
+        const Mask below = d < 0.0f ? Mask{} - 1 : (p <= hi);
+        const Mask in_slab = above & below;
         near = in_slab ? everything_lo : everything_hi;
         far = in_slab ? everything_hi : everything_lo;
         return;
     }
-    const Float4 t0 = (lo - p) * inv;
-    const Float4 t1 = (hi - p) * inv;
+    const Float t0 = (lo - p) * inv;
+    const Float t1 = (hi - p) * inv;
     near = t1 < t0 ? t1 : t0; // glm::min(t0, t1)
     far = t0 < t1 ? t1 : t0;  // glm::max(t0, t1)
 }
 
 // Each child's entry parameter (bvh_box_entry), and which children are
 // entered at or before `end`.
-inline Mask4 wide_box_entries(const WideBvhNode& n, const WideSegment& s, float end, Float4& entry)
+template <uint32_t Width>
+[[gnu::always_inline]] inline typename Lanes<Width>::Mask
+wide_box_entries(const WideBvhNode<Width>& n, const WideSegment& s, float end, typename Lanes<Width>::Float& entry)
 {
-    Float4 lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
+    using Float = typename Lanes<Width>::Float;
+    using Mask = typename Lanes<Width>::Mask;
+    Float lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
     __builtin_memcpy(&lo_x, n.lo_x, sizeof lo_x);
     __builtin_memcpy(&lo_y, n.lo_y, sizeof lo_y);
     __builtin_memcpy(&lo_z, n.lo_z, sizeof lo_z);
     __builtin_memcpy(&hi_x, n.hi_x, sizeof hi_x);
     __builtin_memcpy(&hi_y, n.hi_y, sizeof hi_y);
     __builtin_memcpy(&hi_z, n.hi_z, sizeof hi_z);
-    Float4 nx, fx, ny, fy, nz, fz;
-    wide_axis_interval(lo_x - s.pad, hi_x + s.pad, s.p0.x, s.d.x, s.inv.x, s.tiny[0], nx, fx);
-    wide_axis_interval(lo_y - s.pad, hi_y + s.pad, s.p0.y, s.d.y, s.inv.y, s.tiny[1], ny, fy);
-    wide_axis_interval(lo_z - s.pad, hi_z + s.pad, s.p0.z, s.d.z, s.inv.z, s.tiny[2], nz, fz);
+    Float nx, fx, ny, fy, nz, fz;
+    wide_axis_interval<Float, Mask>(lo_x - s.pad, hi_x + s.pad, s.p0.x, s.d.x, s.inv.x, s.tiny[0], nx, fx);
+    wide_axis_interval<Float, Mask>(lo_y - s.pad, hi_y + s.pad, s.p0.y, s.d.y, s.inv.y, s.tiny[1], ny, fy);
+    wide_axis_interval<Float, Mask>(lo_z - s.pad, hi_z + s.pad, s.p0.z, s.d.z, s.inv.z, s.tiny[2], nz, fz);
     // max(x, max(y, z)) and min(x, min(y, z)) as glm computes them.
-    const Float4 near_yz = ny < nz ? nz : ny;
-    Float4 t_near = nx < near_yz ? near_yz : nx;
-    const Float4 far_yz = fz < fy ? fz : fy;
-    Float4 t_far = far_yz < fx ? far_yz : fx;
+    const Float near_yz = ny < nz ? nz : ny;
+    Float t_near = nx < near_yz ? near_yz : nx;
+    const Float far_yz = fz < fy ? fz : fy;
+    Float t_far = far_yz < fx ? far_yz : fx;
     // bvh_widen
-    const Float4 below = Float4{} + (1.0f - BVH_T_SLACK);
-    const Float4 above = Float4{} + (1.0f + BVH_T_SLACK);
+    const Float below = Float{} + (1.0f - BVH_T_SLACK);
+    const Float above = Float{} + (1.0f + BVH_T_SLACK);
     t_near = t_near * (t_near >= 0.0f ? below : above);
     t_far = t_far * (t_far >= 0.0f ? above : below);
-    entry = t_near < 0.0f ? Float4{} : t_near; // glm::max(t_near, 0)
-    const Mask4 lanes = Mask4{0, 1, 2, 3} < static_cast<int32_t>(n.arity);
-    return (entry <= t_far) & (entry <= end) & lanes;
+    entry = t_near < 0.0f ? Float{} : t_near; // glm::max(t_near, 0)
+    Mask lane{};
+    for (uint32_t k = 0; k < Width; ++k) {
+        lane[k] = static_cast<int32_t>(k);
+    }
+    return (entry <= t_far) & (entry <= end) & (lane < static_cast<int32_t>(n.arity));
 }
 
-// bvh_traverse on the wide tree: the same segments' boxes and stops, each
+// bvh_traverse on a wide tree: the same segments' boxes and stops, each
 // node's entered children visited nearer entry first (ties: in child
 // order), the others stacked with their entries and skipped when popped
 // past end().
-template <class Visitor>
-void wide_traverse(const WideBvhNode* nodes, const SegmentVisit& v, Visitor& visitor)
+template <uint32_t Width, class Visitor>
+[[gnu::always_inline]] inline void wide_traverse(const WideBvhNode<Width>* nodes, const SegmentVisit& v,
+                                                 Visitor& visitor)
 {
     WideSegment s;
     s.p0 = v.p0;
@@ -199,27 +230,29 @@ void wide_traverse(const WideBvhNode* nodes, const SegmentVisit& v, Visitor& vis
         uint32_t count; // 0: an inner node
         float entry;
     };
-    // Each step pushes at most three entries and the wide tree is no deeper
-    // than the binary one (BVH_MAX_DEPTH).
-    Entry stack[(wide_bvh_width - 1) * BVH_MAX_DEPTH + 1];
+    // Each step pushes at most Width - 1 entries and the wide tree is no
+    // deeper than the binary one (BVH_MAX_DEPTH).
+    Entry stack[(Width - 1) * BVH_MAX_DEPTH + 1];
     uint32_t sp = 0;
     Entry at{0, 0, 0.0f};
     for (;;) {
         if (at.count == 0) {
-            Float4 entry;
-            const Mask4 entered = wide_box_entries(nodes[at.child], s, min(fixed_end, visitor.end()), entry);
-            const WideBvhNode& n = nodes[at.child];
-            // The entered children, nearest first (insertion sort of at most four).
-            Entry near[wide_bvh_width];
+            typename Lanes<Width>::Float entry;
+            const WideBvhNode<Width>& n = nodes[at.child];
+            const typename Lanes<Width>::Mask entered =
+                wide_box_entries<Width>(n, s, min(fixed_end, visitor.end()), entry);
+            // The entered children, nearest first (insertion sort).
+            Entry near[Width];
             uint32_t found = 0;
-            for (uint32_t k = 0; k < wide_bvh_width; ++k) {
+            for (uint32_t k = 0; k < Width; ++k) {
                 if (entered[k] != 0) {
                     Entry e{n.child[k], n.count[k], entry[k]};
                     // Node loads are where the traversal waits: fetch the
                     // children now (about 8% faster on the sphere).
                     if (e.count == 0) {
-                        __builtin_prefetch(&nodes[e.child]);
-                        __builtin_prefetch(reinterpret_cast<const char*>(&nodes[e.child]) + 64);
+                        for (size_t line = 0; line < sizeof(WideBvhNode<Width>); line += 64) {
+                            __builtin_prefetch(reinterpret_cast<const char*>(&nodes[e.child]) + line);
+                        }
                     } else {
                         __builtin_prefetch(&v.bvh.triangles[e.child]);
                     }
@@ -257,14 +290,34 @@ void wide_traverse(const WideBvhNode* nodes, const SegmentVisit& v, Visitor& vis
     }
 }
 
+// The 8-wide traversal, its whole call tree (the visits and the pair
+// tests, shared_formulas.hpp) compiled here with AVX2 instructions: call it
+// only where cpu_has_avx2. (AVX2, not FMA: with -ffp-contract=off every
+// operation rounds as the baseline build's does, so the results are the
+// same bit for bit.)
+#if defined(__x86_64__)
+template <class Visitor>
+[[gnu::target("avx2"), gnu::flatten]] void wide_traverse_avx2(const WideBvhNode<wide_bvh_avx2>* nodes,
+                                                              const SegmentVisit& v, Visitor& visitor)
+{
+    wide_traverse<wide_bvh_avx2>(nodes, v, visitor);
+}
+#endif
+
 template <class Visitor>
 void traverse(const BvhView& bvh, const SegmentVisit& v, Visitor& visitor)
 {
     if (bvh.node_count == 0) {
         return;
     }
+#if defined(__x86_64__)
+    if (bvh.wide_avx2 != nullptr) {
+        wide_traverse_avx2(bvh.wide_avx2, v, visitor);
+        return;
+    }
+#endif
     if (bvh.wide != nullptr) {
-        wide_traverse(bvh.wide, v, visitor);
+        wide_traverse<wide_bvh_narrow>(bvh.wide, v, visitor);
         return;
     }
     Walk<Visitor> walk{bvh.nodes, visitor};

@@ -43,9 +43,20 @@ SlotRange small_subtree(std::span<const shared::BvhNode> binary, uint32_t node, 
 
 } // namespace
 
-HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
+bool cpu_has_avx2()
 {
-    HugeArray<WideBvhNode> wide;
+#if defined(__x86_64__) || defined(__i386__)
+    return __builtin_cpu_supports("avx2");
+#else
+    return false;
+#endif
+}
+
+uint32_t cpu_wide_width() { return cpu_has_avx2() ? wide_bvh_avx2 : wide_bvh_narrow; }
+
+template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::span<const shared::BvhNode> binary)
+{
+    HugeArray<WideBvhNode<Width>> wide;
     if (binary.empty()) {
         return wide;
     }
@@ -63,7 +74,7 @@ HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
     // inner children but the first go on waiting), over at most
     // BVH_MAX_DEPTH levels.
     std::vector<Pending> pending;
-    pending.reserve((wide_bvh_width - 1) * shared::BVH_MAX_DEPTH + 1);
+    pending.reserve((Width - 1) * shared::BVH_MAX_DEPTH + 1);
     wide.emplace_back();
     pending.push_back({0, 0});
     while (!pending.empty()) {
@@ -81,7 +92,7 @@ HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
             const shared::BvhNode& n = binary[b];
             return Child{b, n.count != 0 ? SlotRange{n.first, n.count} : small_subtree(binary, b, wide_leaf_max)};
         };
-        std::array<Child, wide_bvh_width> kids{};
+        std::array<Child, Width> kids{};
         uint32_t arity = 0;
         const shared::BvhNode& top = binary[p.binary];
         if (top.count != 0) {
@@ -90,7 +101,7 @@ HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
             kids[arity++] = child_of(top.first);
             kids[arity++] = child_of(top.first + 1);
         }
-        while (arity < wide_bvh_width) {
+        while (arity < Width) {
             int open = -1;
             float open_area = -1.0f;
             for (uint32_t k = 0; k < arity; ++k) {
@@ -109,11 +120,11 @@ HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
         // Children are written (and their wide nodes allocated) in order;
         // the pending stack takes them last first, so that the first
         // child's subtree comes next.
-        WideBvhNode node{};
+        WideBvhNode<Width> node{};
         node.arity = arity;
-        std::array<uint32_t, wide_bvh_width> inner_children{};
+        std::array<uint32_t, Width> inner_children{};
         uint32_t inner = 0;
-        for (uint32_t k = 0; k < wide_bvh_width; ++k) {
+        for (uint32_t k = 0; k < Width; ++k) {
             if (k >= arity) {
                 // Never entered (the lane is masked by arity); an empty
                 // box all the same.
@@ -147,12 +158,13 @@ HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
     return wide;
 }
 
-void refit_wide(std::span<WideBvhNode> wide, std::span<const Triangle3D> slot_triangles)
+template <uint32_t Width>
+void refit_wide(std::span<WideBvhNode<Width>> wide, std::span<const Triangle3D> slot_triangles)
 {
     // Children after their parent: from the last node back, each inner
     // child's node is done before its box is taken.
     for (size_t i = wide.size(); i-- > 0;) {
-        WideBvhNode& n = wide[i];
+        WideBvhNode<Width>& n = wide[i];
         for (uint32_t k = 0; k < n.arity; ++k) {
             glm::vec3 lo(shared::BVH_FAR), hi(-shared::BVH_FAR);
             if (n.count[k] != 0) {
@@ -164,7 +176,7 @@ void refit_wide(std::span<WideBvhNode> wide, std::span<const Triangle3D> slot_tr
                     hi = glm::max(hi, b.hi);
                 }
             } else {
-                const WideBvhNode& c = wide[n.child[k]];
+                const WideBvhNode<Width>& c = wide[n.child[k]];
                 for (uint32_t j = 0; j < c.arity; ++j) {
                     lo = glm::min(lo, glm::vec3(c.lo_x[j], c.lo_y[j], c.lo_z[j]));
                     hi = glm::max(hi, glm::vec3(c.hi_x[j], c.hi_y[j], c.hi_z[j]));
@@ -179,5 +191,10 @@ void refit_wide(std::span<WideBvhNode> wide, std::span<const Triangle3D> slot_tr
         }
     }
 }
+
+template HugeArray<WideBvhNode<wide_bvh_narrow>> collapse_to_wide(std::span<const shared::BvhNode>);
+template HugeArray<WideBvhNode<wide_bvh_avx2>> collapse_to_wide(std::span<const shared::BvhNode>);
+template void refit_wide(std::span<WideBvhNode<wide_bvh_narrow>>, std::span<const Triangle3D>);
+template void refit_wide(std::span<WideBvhNode<wide_bvh_avx2>>, std::span<const Triangle3D>);
 
 } // namespace vkisect::detail

@@ -1,10 +1,10 @@
-// A 4-wide BVH collapsed from the binary tree of bvh_build.hpp, for the C++
-// traversal of the CPU scene (bvh_traversal.hpp): each node holds up to
-// four children's boxes, stored axis by axis, that one step tests together
-// with 4-lane vector arithmetic (Wald et al. 2008, "Getting Rid of Packets";
-// Embree's BVH4). The kernels keep the binary tree: on lavapipe a step that
-// tests four boxes costs every SIMD lane those four tests (BENCHMARKS.md,
-// "Two levels per step").
+// A 4- or 8-wide BVH collapsed from the binary tree of bvh_build.hpp, for
+// the C++ traversal of the CPU scene (bvh_traversal.hpp): each node holds up
+// to four (eight) children's boxes, stored axis by axis, that one step tests
+// together with 4-lane (8-lane, AVX2) vector arithmetic (Wald et al. 2008,
+// "Getting Rid of Packets"; Embree's BVH4 and BVH8). The kernels keep the
+// binary tree: on lavapipe a step that tests four boxes costs every SIMD
+// lane those four tests (BENCHMARKS.md, "Two levels per step").
 //
 // The boxes are the binary tree's (conservative, bvh_types.glsl), and the
 // box test is bvh_traverse.glsl's, lane by lane, so a segment reaches every
@@ -25,43 +25,61 @@
 
 namespace vkisect::detail {
 
-constexpr uint32_t wide_bvh_width = 4;
+// Children per node: 4 (SSE, NEON), or 8 where the CPU has AVX2
+// (cpu_wide_width). With AVX2 the 8-wide tree's queries were 1.2 to 1.3
+// times faster than the 4-wide tree's on the 998,000-triangle sphere; on
+// SSE alone the 8-wide tree's took twice as long (BENCHMARKS.md, "An
+// 8-wide tree where the CPU has AVX2").
+constexpr uint32_t wide_bvh_narrow = 4;
+constexpr uint32_t wide_bvh_avx2 = 8;
+
+// Whether this CPU runs the 8-wide traversal (x86-64 with AVX2).
+bool cpu_has_avx2();
+
+// The width the CPU scene's tree takes on this CPU: wide_bvh_avx2 where
+// cpu_has_avx2, else wide_bvh_narrow.
+uint32_t cpu_wide_width();
+
 // A binary subtree of at most this many triangles becomes one leaf (its
 // slots are consecutive). Leaves of up to 3 or 4 query as fast as a wide
 // tree that keeps the binary leaves of 1 or 2; 4 halves the node count
 // (BENCHMARKS.md, "A 4-wide tree for the CPU scene").
 constexpr uint32_t wide_leaf_max = 4;
 
-// One node, 128 bytes: two cache lines where the array starts on one (a
-// HugeArray of 256 KiB or more starts on a huge page). Child k < arity is
-// an inner node (count[k] == 0, child[k] its node index) or a leaf
-// (count[k] triangles, 1 to wide_leaf_max, from slot child[k]); the lanes
-// from arity on hold an empty box and are never entered.
-struct WideBvhNode {
-    float lo_x[wide_bvh_width];
-    float lo_y[wide_bvh_width];
-    float lo_z[wide_bvh_width];
-    float hi_x[wide_bvh_width];
-    float hi_y[wide_bvh_width];
-    float hi_z[wide_bvh_width];
-    uint32_t child[wide_bvh_width];
-    uint8_t count[wide_bvh_width];
-    uint32_t arity; // 1 to 4 (1 only for a root that is a leaf)
-    uint32_t reserved[2];
+// One node of Width children, 32 bytes per child (128 or 256: two or four
+// cache lines where the array starts on one; a HugeArray of 256 KiB or more
+// starts on a huge page). Child k < arity is an inner node (count[k] == 0,
+// child[k] its node index) or a leaf (count[k] triangles, 1 to
+// wide_leaf_max, from slot child[k]); the lanes from arity on hold an
+// empty box and are never entered.
+template <uint32_t Width> struct WideBvhNode {
+    static constexpr uint32_t width = Width;
+    float lo_x[Width];
+    float lo_y[Width];
+    float lo_z[Width];
+    float hi_x[Width];
+    float hi_y[Width];
+    float hi_z[Width];
+    uint32_t child[Width];
+    uint8_t count[Width];
+    uint32_t arity; // 1 to Width (1 only for a root that is a leaf)
+    uint32_t reserved[(3 * Width - 4) / 4];
 };
-static_assert(sizeof(WideBvhNode) == 128);
+static_assert(sizeof(WideBvhNode<wide_bvh_narrow>) == 128);
+static_assert(sizeof(WideBvhNode<wide_bvh_avx2>) == 256);
 
 // The wide tree of a binary one (build_bvh's: children after their parent,
 // each subtree's slots consecutive): each wide node takes a binary inner
 // node's two children and opens the inner one of largest surface area
-// until it has four, or only leaves and subtrees of at most wide_leaf_max
+// until it has Width, or only leaves and subtrees of at most wide_leaf_max
 // triangles, which become leaves (node 0 is the root; an empty binary tree
 // gives none). Its depth is at most the binary tree's, so the traversal's
-// stack bound holds. Memory: 128 bytes per node, about an eighth as many
-// nodes as the binary tree's (142,888 for the 998,000-triangle sphere's
-// 1,122,319: 18.3 MB, 18 bytes per triangle), in huge pages. O(nodes), on
-// one thread (21 to 26 ms for the sphere).
-HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary);
+// stack bound holds. Memory, in huge pages: for the 998,000-triangle
+// sphere's 1,122,319 binary nodes, 142,888 nodes of 4 (128 bytes: 18.3 MB,
+// 18 bytes per triangle) or 86,655 nodes of 8 (256 bytes: 22.2 MB, 22 bytes
+// per triangle). O(nodes), on one thread (20 to 26 ms for the sphere at
+// width 4, 24 ms at width 8).
+template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::span<const shared::BvhNode> binary);
 
 // Refit: every child box from the moved triangles in `slot_triangles` (slot
 // order), in place, the tree kept: a leaf's box is the union of its
@@ -69,6 +87,7 @@ HugeArray<WideBvhNode> collapse_to_wide(std::span<const shared::BvhNode> binary)
 // its node's children's, as refit_bvh computes the binary tree's (so each
 // box equals that of the binary node it was collapsed from). O(nodes +
 // triangles).
-void refit_wide(std::span<WideBvhNode> wide, std::span<const Triangle3D> slot_triangles);
+template <uint32_t Width>
+void refit_wide(std::span<WideBvhNode<Width>> wide, std::span<const Triangle3D> slot_triangles);
 
 } // namespace vkisect::detail

@@ -18,6 +18,13 @@ BvhData build_scene_bvh(std::span<const Triangle3D> triangles, unsigned threads)
 
 SceneInfo scene_info(const BvhData& bvh, double build_seconds);
 
+// make_cpu_scene with a wide tree of `wide_width` children per node
+// (bvh_wide.hpp), for the tests of both traversals: wide_bvh_narrow, or
+// wide_bvh_avx2 where cpu_has_avx2 (make_cpu_scene takes cpu_wide_width);
+// throws Error(invalid_input) for another width.
+std::unique_ptr<SegTriScene> make_cpu_scene_of_width(std::span<const Triangle3D> triangles, unsigned threads,
+                                                     uint32_t wide_width);
+
 // The triangles of an indexed mesh; throws Error(invalid_input) for a bad
 // stride, an index count not a multiple of 3, or an index past the vertices.
 std::vector<Triangle3D> triangles_of(const IndexedMesh& mesh);

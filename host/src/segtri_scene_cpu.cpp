@@ -1,5 +1,6 @@
 // The CPU scene: the host-built BVH traversed in C++ (bvh_traversal.hpp) on
-// every core; in exact precision collapsed to a 4-wide tree (bvh_wide.hpp).
+// every core; in exact precision collapsed to a wide tree (bvh_wide.hpp):
+// 8-wide, traversed with AVX2, where the CPU has it, else 4-wide.
 // In float precision a query traverses the binary tree, as the GPU scene
 // does: the float formula may accept a pair outside the boxes (a broad
 // phase can differ from all pairs there, README), so its results depend on
@@ -11,7 +12,10 @@
 #include "parallel_rows.hpp"
 #include "segtri_scene_common.hpp"
 
+#include <vkisect/error.hpp>
 #include <vkisect/scene.hpp>
+
+#include <string>
 
 namespace vkisect {
 namespace {
@@ -20,14 +24,15 @@ constexpr size_t chunk_rows = 64;
 
 class CpuSegTriScene final : public detail::SpatiallyOrderedScene {
 public:
-    CpuSegTriScene(std::span<const Triangle3D> triangles, unsigned threads) : threads_(detail::cpu_threads(threads))
+    CpuSegTriScene(std::span<const Triangle3D> triangles, unsigned threads, uint32_t wide_width)
+        : threads_(detail::cpu_threads(threads))
     {
         detail::SceneTimer timer;
         bvh_ = detail::build_scene_bvh(triangles, threads_);
-        collapse();
+        collapse(wide_width);
         info_ = detail::scene_info(bvh_, timer.seconds());
-        info_.wide_nodes = wide_.size();
-        info_.bytes += wide_.size() * sizeof(detail::WideBvhNode);
+        info_.wide_nodes = wide_.size() + wide_avx2_.size();
+        info_.bytes += wide_.size() * sizeof(wide_[0]) + wide_avx2_.size() * sizeof(wide_avx2_[0]);
     }
 
     std::string_view backend() const override { return "cpu"; }
@@ -81,18 +86,25 @@ public:
     {
         detail::validate_refit(triangles, bvh_.triangles.size());
         detail::refit_bvh(bvh_.nodes, bvh_.triangles, bvh_.triangle_index, triangles);
-        detail::refit_wide(wide_, bvh_.triangles);
+        detail::refit_wide<detail::wide_bvh_narrow>(wide_, bvh_.triangles);
+        detail::refit_wide<detail::wide_bvh_avx2>(wide_avx2_, bvh_.triangles);
     }
 
 private:
-    // The wide tree of the built binary one (a refit refits both in place).
-    void collapse()
+    // The wide tree of the built binary one, of `width` children per node
+    // (a refit refits both trees in place).
+    void collapse(uint32_t width)
     {
-        wide_ = detail::collapse_to_wide(bvh_.nodes);
         binary_view_ = detail::BvhView{bvh_.nodes.data(), bvh_.triangles.data(), bvh_.triangle_index.data(),
                                        static_cast<uint32_t>(bvh_.nodes.size())};
         wide_view_ = binary_view_;
-        wide_view_.wide = wide_.data();
+        if (width == detail::wide_bvh_avx2) {
+            wide_avx2_ = detail::collapse_to_wide<detail::wide_bvh_avx2>(bvh_.nodes);
+            wide_view_.wide_avx2 = wide_avx2_.data();
+        } else {
+            wide_ = detail::collapse_to_wide<detail::wide_bvh_narrow>(bvh_.nodes);
+            wide_view_.wide = wide_.data();
+        }
     }
 
     // The tree a query traverses (above).
@@ -121,7 +133,8 @@ private:
 
     unsigned threads_;
     detail::BvhData bvh_;
-    detail::HugeArray<detail::WideBvhNode> wide_;
+    detail::HugeArray<detail::WideBvhNode<detail::wide_bvh_narrow>> wide_; // one of the two is empty
+    detail::HugeArray<detail::WideBvhNode<detail::wide_bvh_avx2>> wide_avx2_;
     detail::BvhView binary_view_;
     detail::BvhView wide_view_;
     SceneInfo info_;
@@ -131,8 +144,22 @@ private:
 
 std::unique_ptr<SegTriScene> make_cpu_scene(std::span<const Triangle3D> triangles, unsigned threads)
 {
-    return std::make_unique<CpuSegTriScene>(triangles, threads);
+    return std::make_unique<CpuSegTriScene>(triangles, threads, detail::cpu_wide_width());
 }
+
+namespace detail {
+
+std::unique_ptr<SegTriScene> make_cpu_scene_of_width(std::span<const Triangle3D> triangles, unsigned threads,
+                                                     uint32_t wide_width)
+{
+    if (wide_width != wide_bvh_narrow && !(wide_width == wide_bvh_avx2 && cpu_has_avx2())) {
+        throw Error(ErrorCode::invalid_input, "make_cpu_scene_of_width: width " + std::to_string(wide_width) +
+                                                  " is not one this CPU traverses (4, or 8 with AVX2)");
+    }
+    return std::make_unique<CpuSegTriScene>(triangles, threads, wide_width);
+}
+
+} // namespace detail
 
 std::unique_ptr<SegTriScene> make_cpu_scene(const IndexedMesh& mesh, unsigned threads)
 {
