@@ -151,6 +151,26 @@ TEST(SpatialOrder, MortonOrderOfPoints)
     const std::vector<vec3> wide = {{big, 0, 0}, {-big, 0, 0}, {std::nanf(""), 0, 0}, {0, 0, 0}};
     EXPECT_EQ(detail::morton_order(wide), (detail::HugeArray<uint32_t>{1, 2, 3, 0}));
     EXPECT_TRUE(detail::morton_order({}).empty());
+    // From 65,536 points on the sort runs in parts on threads of their own:
+    // the same order on any number of them, equal codes in index order
+    // (points on a coarse grid: many equal codes).
+    std::vector<vec3> many;
+    uint32_t state = 12345;
+    for (int k = 0; k < 300000; ++k) {
+        state = state * 1664525u + 1013904223u;
+        many.push_back(vec3(float(state >> 28), float(state >> 24 & 15), float(state >> 20 & 15)));
+    }
+    const detail::HugeArray<uint32_t> one = detail::morton_order(many, 1);
+    EXPECT_EQ(detail::morton_order(many, 2), one);
+    EXPECT_EQ(detail::morton_order(many, 3), one);
+    size_t equal_neighbours = 0;
+    for (size_t k = 1; k < one.size(); ++k) {
+        if (many[one[k]] == many[one[k - 1]]) {
+            ASSERT_LT(one[k - 1], one[k]) << "equal points out of index order at " << k;
+            ++equal_neighbours;
+        }
+    }
+    EXPECT_GT(equal_neighbours, 290000u);
     // Segments along x by their midpoints 3, 5, 1, rays by their origins
     // 6, 0, 2: neither is the index order, nor the order of p1 (0, 10, 0).
     const std::vector<Segment3D> segments = {{6, 0, 0, 0, 0, 0}, {0, 0, 0, 10, 0, 0}, {2, 0, 0, 0, 0, 0}};

@@ -26,6 +26,25 @@ inline unsigned cpu_threads(unsigned requested)
     return requested != 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
 }
 
+// How many parts a pass over n elements runs in (for_each_part): one below
+// 65,536 elements, where threads cost more than they save, else `threads`
+// (0: every core).
+inline unsigned parallel_parts(size_t n, unsigned threads) { return n < (size_t(1) << 16) ? 1u : cpu_threads(threads); }
+
+// fn(part, begin, end) for each of `parts` contiguous parts of [0, n), each
+// on a thread of its own (the first on the calling thread).
+template <class Fn> void for_each_part(size_t n, unsigned parts, Fn&& fn)
+{
+    std::vector<std::thread> others;
+    for (unsigned k = 1; k < parts; ++k) {
+        others.emplace_back([&, k] { fn(k, n * k / parts, n * (k + 1) / parts); });
+    }
+    fn(0u, size_t(0), n / parts);
+    for (std::thread& t : others) {
+        t.join();
+    }
+}
+
 // chunk_fn(worker, chunk, begin, end) for every chunk of rows [begin, end)
 // of n_a (chunk = begin / chunk_rows), on `threads` threads (worker: the
 // thread's number, 0 to threads - 1; each thread takes its chunks in

@@ -1,10 +1,12 @@
 #include "spatial_order.hpp"
 #include "huge_pages.hpp"
+#include "parallel_rows.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace vkisect::detail {
 namespace {
@@ -36,17 +38,30 @@ uint32_t quantized(double x, double top)
     return x > 0.0 ? static_cast<uint32_t>(std::min(x, top)) : 0u;
 }
 
-} // namespace
-
-HugeArray<uint32_t> morton_order(std::span<const glm::vec3> points)
+// morton_order of point_of(i) for i in [0, n).
+template <class PointOf> HugeArray<uint32_t> morton_order_of(size_t n, PointOf&& point_of, unsigned threads)
 {
-    const size_t n = points.size();
-    // In double: finite floats may span more than FLT_MAX.
+    const unsigned parts = parallel_parts(n, threads);
+    // In double: finite floats may span more than FLT_MAX. (The minimum and
+    // maximum are the same whatever the parts.)
+    std::vector<glm::dvec3> part_lo(parts, glm::dvec3(std::numeric_limits<double>::max()));
+    std::vector<glm::dvec3> part_hi(parts, glm::dvec3(-std::numeric_limits<double>::max()));
+    for_each_part(n, parts, [&](unsigned part, size_t begin, size_t end) {
+        glm::dvec3 lo = part_lo[part];
+        glm::dvec3 hi = part_hi[part];
+        for (size_t i = begin; i < end; ++i) {
+            const glm::dvec3 p(point_of(i));
+            lo = glm::min(lo, p); // glm's min keeps lo where p is NaN
+            hi = glm::max(hi, p);
+        }
+        part_lo[part] = lo;
+        part_hi[part] = hi;
+    });
     glm::dvec3 lo(std::numeric_limits<double>::max());
     glm::dvec3 hi(-std::numeric_limits<double>::max());
-    for (const glm::vec3& p : points) {
-        lo = glm::min(lo, glm::dvec3(p)); // glm's min keeps lo where p is NaN
-        hi = glm::max(hi, glm::dvec3(p));
+    for (unsigned part = 0; part < parts; ++part) {
+        lo = glm::min(lo, part_lo[part]);
+        hi = glm::max(hi, part_hi[part]);
     }
     // The axes along which the points differ share the code's 30 bits: 10
     // each in 3D, 15 each in a plane (a 2D set's z = 0), 30 on a line.
@@ -77,57 +92,79 @@ HugeArray<uint32_t> morton_order(std::span<const glm::vec3> points)
         }
     };
     // (code << 32 | index), sorted by the code's three 10-bit digits, least
-    // significant first: each pass is stable, so equal codes keep index order.
+    // significant first: each pass is stable (each part's keys go after the
+    // earlier parts' in their bucket), so equal codes keep index order.
     HugeArray<uint64_t> keys = huge_vector<uint64_t>(n), sorted = huge_vector<uint64_t>(n);
-    for (size_t i = 0; i < n; ++i) {
-        keys[i] = uint64_t(code_of(points[i])) << 32 | i;
-    }
+    for_each_part(n, parts, [&](unsigned, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            keys[i] = uint64_t(code_of(point_of(i))) << 32 | i;
+        }
+    });
     constexpr int digit_bits = 10;
     constexpr size_t buckets = size_t(1) << digit_bits;
+    std::vector<std::array<size_t, buckets>> first(parts);
     for (int shift = 32; shift < 32 + 3 * digit_bits; shift += digit_bits) {
-        std::array<size_t, buckets> first{};
-        for (uint64_t k : keys) {
-            ++first[(k >> shift) & (buckets - 1)];
-        }
+        for_each_part(n, parts, [&](unsigned part, size_t begin, size_t end) {
+            first[part].fill(0);
+            for (size_t i = begin; i < end; ++i) {
+                ++first[part][(keys[i] >> shift) & (buckets - 1)];
+            }
+        });
         size_t sum = 0;
-        for (size_t& f : first) {
-            const size_t count = f;
-            f = sum;
-            sum += count;
+        for (size_t b = 0; b < buckets; ++b) {
+            for (unsigned part = 0; part < parts; ++part) {
+                const size_t count = first[part][b];
+                first[part][b] = sum;
+                sum += count;
+            }
         }
-        for (uint64_t k : keys) {
-            sorted[first[(k >> shift) & (buckets - 1)]++] = k;
-        }
+        for_each_part(n, parts, [&](unsigned part, size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) {
+                sorted[first[part][(keys[i] >> shift) & (buckets - 1)]++] = keys[i];
+            }
+        });
         keys.swap(sorted);
     }
     HugeArray<uint32_t> order = huge_vector<uint32_t>(n);
-    for (size_t i = 0; i < n; ++i) {
-        order[i] = static_cast<uint32_t>(keys[i]);
-    }
+    for_each_part(n, parts, [&](unsigned, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            order[i] = static_cast<uint32_t>(keys[i]);
+        }
+    });
     return order;
 }
 
-HugeArray<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays)
+} // namespace
+
+HugeArray<uint32_t> morton_order(std::span<const glm::vec3> points, unsigned threads)
 {
-    HugeArray<glm::vec3> points = huge_vector<glm::vec3>(elements.size());
-    for (size_t i = 0; i < elements.size(); ++i) {
-        const Segment3D& s = elements[i];
-        const glm::vec3 p0(s.x0, s.y0, s.z0);
-        // Halves first: p0 + p1 may overflow where the midpoint does not.
-        points[i] = rays ? p0 : 0.5f * p0 + 0.5f * glm::vec3(s.x1, s.y1, s.z1);
-    }
-    return morton_order(points);
+    return morton_order_of(
+        points.size(), [&](size_t i) { return points[i]; }, threads);
 }
 
-HugeArray<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays)
+HugeArray<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays, unsigned threads)
 {
-    HugeArray<glm::vec3> points = huge_vector<glm::vec3>(elements.size());
-    for (size_t i = 0; i < elements.size(); ++i) {
-        const Segment2D& s = elements[i];
-        const glm::vec2 p0(s.x0, s.y0);
-        points[i] = glm::vec3(rays ? p0 : 0.5f * p0 + 0.5f * glm::vec2(s.x1, s.y1), 0.0f);
-    }
-    return morton_order(points);
+    return morton_order_of(
+        elements.size(),
+        [&](size_t i) {
+            const Segment3D& s = elements[i];
+            const glm::vec3 p0(s.x0, s.y0, s.z0);
+            // Halves first: p0 + p1 may overflow where the midpoint does not.
+            return rays ? p0 : 0.5f * p0 + 0.5f * glm::vec3(s.x1, s.y1, s.z1);
+        },
+        threads);
+}
+
+HugeArray<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays, unsigned threads)
+{
+    return morton_order_of(
+        elements.size(),
+        [&](size_t i) {
+            const Segment2D& s = elements[i];
+            const glm::vec2 p0(s.x0, s.y0);
+            return glm::vec3(rays ? p0 : 0.5f * p0 + 0.5f * glm::vec2(s.x1, s.y1), 0.0f);
+        },
+        threads);
 }
 
 } // namespace vkisect::detail

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "huge_pages.hpp"
+#include "parallel_rows.hpp"
 
 #include <vkisect/seg2d.hpp>
 #include <vkisect/segtri.hpp>
@@ -33,16 +34,17 @@ constexpr uint64_t spatial_order_min_primitives = 32768;
 // along which they differ, x's bit above y's above z's: 10 bits per axis
 // in 3D, 15 for points in a plane z = 0, a 2D set's), ties in index order
 // (a stable radix sort). NaN coordinates sort as the bounds' low corner.
-// O(n) time, 16 bytes per point of scratch.
-HugeArray<uint32_t> morton_order(std::span<const glm::vec3> points);
+// O(n) time, 16 bytes per point of scratch, on `threads` threads (0: every
+// core) from 65,536 points on; the order is the same on any number.
+HugeArray<uint32_t> morton_order(std::span<const glm::vec3> points, unsigned threads = 0);
 
 // The elements' indices in the Morton order of a point of each: a
 // segment's midpoint, a ray's origin (rays from nearby origins share the
 // top of the tree whatever their directions: 200,000 rays against 100k 2D
 // walls, closest, 1.07 times faster by origin than by midpoint on the CPU
 // backend and 1.10 times on the GPU backend; BENCHMARKS.md).
-HugeArray<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays);
-HugeArray<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays);
+HugeArray<uint32_t> spatial_order(std::span<const Segment3D> elements, bool rays, unsigned threads = 0);
+HugeArray<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays, unsigned threads = 0);
 
 // A query's elements in spatial order, and the way back to the caller's
 // order: a query runs on `elements`, whose element k is the caller's
@@ -59,9 +61,11 @@ struct SpatiallyOrdered {
     SpatiallyOrdered(std::span<const Element> in, bool rays)
         : order(spatial_order(in, rays)), elements(huge_vector<Element>(in.size()))
     {
-        for (size_t k = 0; k < order.size(); ++k) {
-            elements[k] = in[order[k]];
-        }
+        for_each_part(order.size(), parallel_parts(order.size(), 0), [&](unsigned, size_t begin, size_t end) {
+            for (size_t k = begin; k < end; ++k) {
+                elements[k] = in[order[k]];
+            }
+        });
     }
 
     // One value per element, in the caller's order.
