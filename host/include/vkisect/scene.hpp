@@ -27,9 +27,11 @@ class Context;
 // plus 4 (its index in the caller's array), each node 32 bytes, fewer than
 // two nodes per triangle (measured: 1.12 per triangle on the 998,000-triangle
 // sphere, 76 bytes per triangle in all; BENCHMARKS.md). A CPU scene also
-// keeps the tree collapsed to 4 children per node, which its exact queries
-// traverse: 128 bytes per wide node, about one per seven triangles (18
-// bytes per triangle on the sphere, 94 in all). A GPU scene keeps
+// keeps the tree collapsed to wide nodes, which its exact queries traverse:
+// 8 children per node where the CPU has AVX2, 256 bytes per wide node,
+// about one per twelve triangles (22 bytes per triangle on the sphere, 98
+// in all); else 4 children, 128 bytes per wide node, about one per seven
+// triangles (18 bytes per triangle, 94 in all). A GPU scene keeps
 // them in device buffers (host-visible), a CPU scene in host memory; the
 // build needs about 60 bytes per triangle more, on the host, while it runs
 // (a 40-byte record each, and the nodes of the part of the tree built on
@@ -44,7 +46,7 @@ struct SceneInfo {
     uint32_t depth = 0;      // of the deepest leaf (root: 0)
     uint64_t bytes = 0;      // of the BVH and its triangles, as above
     double build_seconds = 0; // host time of the build (and, on the GPU, the upload)
-    uint64_t wide_nodes = 0;  // a CPU scene's 4-wide nodes (a GPU scene: 0)
+    uint64_t wide_nodes = 0;  // a CPU scene's wide nodes, of 8 or 4 children (a GPU scene: 0)
 };
 
 // An engine's indexed mesh in host memory: vertex v's position is the three
@@ -129,9 +131,11 @@ enum class BvhBuilder : uint32_t {
 std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Triangle3D> triangles,
                                              BvhBuilder builder = BvhBuilder::host_sah);
 // The same BVH, traversed in C++ on `threads` threads (0: every core): in
-// exact precision (the default) collapsed to 4 children per node, whose
-// boxes one step tests together (1.3 to 1.8 times faster on the sphere
-// workload, BENCHMARKS.md); in float precision the binary tree, so that
+// exact precision (the default) collapsed to 8 children per node where the
+// CPU has AVX2 (checked at run time; else 4), whose boxes one step tests
+// together (the 4-wide tree 1.3 to 1.8 times faster than the binary one on
+// the sphere workload, the 8-wide with AVX2 1.2 to 1.3 times faster
+// again, BENCHMARKS.md); in float precision the binary tree, so that
 // its results are the GPU scene's (float32 may accept a pair outside the
 // boxes, where a broad phase differs from all pairs).
 std::unique_ptr<SegTriScene> make_cpu_scene(std::span<const Triangle3D> triangles, unsigned threads = 0);
