@@ -21,11 +21,8 @@ include(cmake/VkisectShaders.cmake)
 
 # Warnings for everything vkisect compiles; -ffp-contract=off keeps the C++
 # reference from fusing a*b+c, as the `precise` values in the shaders do.
-# -Wno-psabi: the 8-wide traversal's 32-byte vectors (bvh_traversal.hpp)
-# live only inside functions compiled for AVX2 and inlined there, so GCC's
-# note that passing them without AVX has another ABI does not apply.
 add_library(vkisect_build_flags INTERFACE)
-target_compile_options(vkisect_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off -Wno-psabi)
+target_compile_options(vkisect_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
 
 add_subdirectory(host)
 if(VKISECT_INSTALL)

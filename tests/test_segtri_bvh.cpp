@@ -9,6 +9,7 @@
 #include "bvh_build.hpp"
 #include "bvh_traversal.hpp"
 #include "gpu_fixture.hpp"
+#include "parallel_rows.hpp"
 #include "scenes.hpp"
 #include "segtri_scene_common.hpp"
 #include "segtri_scene_gpu.hpp"
@@ -20,9 +21,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <stdexcept>
 
 namespace vkisect::test {
 namespace {
@@ -118,15 +121,61 @@ TEST(SegTriBvhCpu, SceneEqualsAllPairsOnEverySet)
     }
 }
 
+// make_cpu_scene takes the width of this CPU: its wide nodes are those of
+// that width's collapse, and counted in bytes at 32 per child.
 TEST(SegTriBvhCpu, SceneTakesTheWidthOfThisCpu)
 {
-    EXPECT_EQ(detail::cpu_wide_width(), detail::cpu_has_avx2() ? detail::wide_bvh_avx2 : detail::wide_bvh_narrow);
+    const uint32_t width = detail::cpu_wide_width();
+    EXPECT_EQ(width, detail::cpu_has_avx2() ? detail::wide_bvh_avx2 : detail::wide_bvh_narrow);
     const std::vector<Triangle3D> mesh = tools::uv_sphere(40, 20, 0.5f, 0.5f, 0.5f, 0.35f);
-    const SceneInfo& info = make_cpu_scene(mesh)->info();
-    const SceneInfo& of_width = detail::make_cpu_scene_of_width(mesh, 0, detail::cpu_wide_width())->info();
-    EXPECT_EQ(info.wide_nodes, of_width.wide_nodes);
-    EXPECT_EQ(info.bytes, of_width.bytes);
+    const auto scene = make_cpu_scene(mesh);
+    const SceneInfo& info = scene->info();
+    const detail::BvhData d = detail::build_bvh(mesh, 2);
+    const size_t collapsed = width == detail::wide_bvh_avx2
+                                 ? detail::collapse_to_wide<detail::wide_bvh_avx2>(d.nodes).size()
+                                 : detail::collapse_to_wide<detail::wide_bvh_narrow>(d.nodes).size();
+    EXPECT_EQ(info.wide_nodes, collapsed);
+    EXPECT_NE(detail::collapse_to_wide<detail::wide_bvh_avx2>(d.nodes).size(),
+              detail::collapse_to_wide<detail::wide_bvh_narrow>(d.nodes).size())
+        << "the two widths should differ on this mesh";
+    EXPECT_EQ(info.bytes, info.triangles * 40 + info.nodes * 32 + info.wide_nodes * 32 * width);
     expect_invalid_input([&] { detail::make_cpu_scene_of_width(mesh, 0, 6); }, "width 6 is not one this CPU traverses");
+    if (!detail::cpu_has_avx2()) {
+        GTEST_SKIP() << "this CPU has no AVX2: the 8-wide traversal is not tested here";
+    }
+}
+
+// The CPU scene's threads and its spatial order in parts (from 65,536
+// segments on a scene of spatial_order_min_primitives triangles or more):
+// 1 and 3 threads, and queries of fewer segments (ordered on one thread),
+// give the same records, counts and flags, segment for segment.
+TEST(SegTriBvhCpu, ThreadsAndOrderInPartsChangeNoResult)
+{
+    const std::vector<Triangle3D> sphere = tools::uv_sphere(200, 100, 0.5f, 0.5f, 0.5f, 0.35f);
+    ASSERT_GE(sphere.size(), detail::spatial_order_min_primitives);
+    const std::vector<Segment3D> segments = tools::sphere_workload_segments(70000, 5, 0.5f);
+    for (uint32_t width : cpu_wide_widths()) {
+        SCOPED_TRACE("wide tree of " + std::to_string(width));
+        const auto one = detail::make_cpu_scene_of_width(sphere, 1, width);
+        const auto three = detail::make_cpu_scene_of_width(sphere, 3, width);
+        const std::vector<SegTriHit> closest = one->closest({segments, false});
+        const std::vector<SegTriHit> hits = one->hits({segments, false});
+        EXPECT_GT(closest.size(), 10000u);
+        expect_identical<SegTriHit>(three->closest({segments, false}), closest, "closest, 3 threads");
+        expect_identical<SegTriHit>(three->hits({segments, false}), hits, "hits, 3 threads");
+        expect_identical<uint32_t>(three->count({segments, false}), one->count({segments, false}), "count");
+        expect_identical<uint32_t>(three->any({segments, false}), one->any({segments, false}), "any");
+        // In pieces of 30,000 segments: the same records, seg renumbered.
+        std::vector<SegTriHit> pieces;
+        for (size_t first = 0; first < segments.size(); first += 30000) {
+            const size_t n = std::min<size_t>(30000, segments.size() - first);
+            for (SegTriHit h : three->closest({std::span(segments).subspan(first, n), false})) {
+                h.seg += static_cast<uint32_t>(first);
+                pieces.push_back(h);
+            }
+        }
+        expect_identical<SegTriHit>(pieces, closest, "closest in pieces");
+    }
 }
 
 // The scenes query their segments in this order (spatial_order.hpp); the
@@ -399,7 +448,22 @@ TEST(SegTriBvhCpu, WideTreesRefitInPlace)
 TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
 {
     const bool exact = true;
-    for (const Set& set : bvh_sets()) {
+    // And trees whose root is a leaf or has fewer children than a node's
+    // width: the first 1 to 17 triangles of a coarse sphere (48 in all).
+    std::vector<Set> all = bvh_sets();
+    const std::vector<Triangle3D> sphere = tools::uv_sphere(8, 4, 0.5f, 0.5f, 0.5f, 0.35f);
+    const std::vector<Segment3D> segments = tools::sphere_workload_segments(3000, 9, 0.5f);
+    for (const auto& [name, count] : {std::pair{"1 triangle", 1},
+                                      {"2 triangles", 2},
+                                      {"3 triangles", 3},
+                                      {"5 triangles", 5},
+                                      {"9 triangles", 9},
+                                      {"17 triangles", 17}}) {
+        all.push_back({name, segments, std::vector<Triangle3D>(sphere.begin(), sphere.begin() + count), false});
+        all.push_back({name, segments, std::vector<Triangle3D>(sphere.begin(), sphere.begin() + count), true});
+    }
+    size_t small_set_hits = 0;
+    for (const Set& set : all) {
         for (uint32_t width : cpu_wide_widths()) {
             SCOPED_TRACE(std::string(set.name) + ", wide tree of " + std::to_string(width));
             const detail::BvhData d = detail::build_bvh(set.triangles, 2);
@@ -419,6 +483,7 @@ TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
                 const SegTriHit a = detail::to_public(detail::bvh_closest(wide_view, seg, set.rays, exact, index));
                 const SegTriHit b = detail::to_public(detail::bvh_closest(binary_view, seg, set.rays, exact, index));
                 ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "closest, segment " << i;
+                small_set_hits += set.triangles.size() < 20 && a.kind != SegTriKind::disjoint ? 1 : 0;
                 ASSERT_EQ(detail::bvh_any(wide_view, seg, set.rays, exact),
                           detail::bvh_any(binary_view, seg, set.rays, exact))
                     << "any, segment " << i;
@@ -436,6 +501,52 @@ TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
             }
         }
     }
+    EXPECT_GT(small_set_hits, 500u) << "the small trees' sets should hit";
+}
+
+// An exception on any thread of a pass reaches the caller once every thread
+// has ended (an exception that left a std::thread would end the process),
+// and a chunked pass stops taking chunks.
+TEST(ParallelRows, ExceptionsReachTheCaller)
+{
+    std::atomic<int> parts_run{0};
+    EXPECT_THROW(detail::for_each_part(1000, 3,
+                                       [&](unsigned part, size_t, size_t) {
+                                           ++parts_run;
+                                           if (part == 1) {
+                                               throw std::runtime_error("part 1");
+                                           }
+                                       }),
+                 std::runtime_error);
+    EXPECT_EQ(parts_run.load(), 3);
+    std::atomic<size_t> chunks_run{0};
+    EXPECT_THROW(detail::for_each_chunk(1'000'000, 1'000'000, 2, QueryOptions{}, 64,
+                                        [&](unsigned, size_t chunk, size_t, size_t) -> uint64_t {
+                                            ++chunks_run;
+                                            if (chunk == 3) {
+                                                throw std::bad_alloc();
+                                            }
+                                            return 64;
+                                        }),
+                 std::bad_alloc);
+    EXPECT_LT(chunks_run.load(), size_t(1'000'000 / 64)) << "the pass should stop after the exception";
+    QueryOptions throwing_progress;
+    throwing_progress.progress = [](uint64_t, uint64_t) { throw std::runtime_error("progress"); };
+    EXPECT_THROW(
+        detail::for_each_chunk(1000, 1000, 2, throwing_progress, 64,
+                               [&](unsigned, size_t, size_t begin, size_t end) -> uint64_t { return end - begin; }),
+        std::runtime_error);
+    const std::vector<int> gathered =
+        detail::gather_rows<int>(100000, 1, 3, QueryOptions{}, 64, [](size_t i, detail::HugeArray<int>& out) {
+            for (size_t k = 0; k < i % 3; ++k) {
+                out.push_back(static_cast<int>(i));
+            }
+        });
+    std::vector<int> want;
+    for (size_t i = 0; i < 100000; ++i) {
+        want.insert(want.end(), i % 3, static_cast<int>(i));
+    }
+    EXPECT_EQ(gathered, want) << "records in row order, on 3 threads";
 }
 
 // Every centroid at one point: the build halves by slot; a segment through

@@ -80,8 +80,10 @@ struct SegmentVisit {
     uint32_t seg;
 
     // segtri_intersect_hit, never inlined: the AVX2 traversal's flatten
-    // (wide_traverse_avx2) inlines the first pass, and leaves this (its
-    // exact stage alone is most of the code, and rare) to the baseline build.
+    // (wide_traverse_avx2) inlines the first pass of closest, any and
+    // count, and leaves this to the baseline build (its exact stage alone is
+    // most of the code; those modes call it only for a pair the first pass
+    // leaves open, hits for every candidate).
     [[gnu::noinline]] static shared::SegTriRecord full_test(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2, bool ray,
                                                             bool exact)
     {
@@ -135,8 +137,8 @@ template <> struct Lanes<wide_bvh_narrow> {
     using Float = float __attribute__((vector_size(16)));
     using Mask = int32_t __attribute__((vector_size(16)));
 };
-// (Used only inside the AVX2 traversal, wide_traverse_avx2, all inlined:
-// the vector arguments' ABI without AVX, GCC's -Wpsabi, does not arise.)
+// (Used only inside the AVX2 traversal, wide_traverse_avx2, and passed by
+// reference: their ABI without AVX does not arise.)
 template <> struct Lanes<wide_bvh_avx2> {
     using Float = float __attribute__((vector_size(32)));
     using Mask = int32_t __attribute__((vector_size(32)));
@@ -150,8 +152,8 @@ struct WideSegment {
 };
 
 template <class Float, class Mask>
-[[gnu::always_inline]] inline void wide_axis_interval(Float lo, Float hi, float p, float d, float inv, bool tiny,
-                                                      Float& near, Float& far)
+[[gnu::always_inline]] inline void wide_axis_interval(const Float& lo, const Float& hi, float p, float d, float inv,
+                                                      bool tiny, Float& near, Float& far)
 {
     const Float everything_lo = Float{} - BVH_FAR;
     const Float everything_hi = Float{} + BVH_FAR;
@@ -172,8 +174,9 @@ template <class Float, class Mask>
 // Each child's entry parameter (bvh_box_entry), and which children are
 // entered at or before `end`.
 template <uint32_t Width>
-[[gnu::always_inline]] inline typename Lanes<Width>::Mask
-wide_box_entries(const WideBvhNode<Width>& n, const WideSegment& s, float end, typename Lanes<Width>::Float& entry)
+[[gnu::always_inline]] inline void wide_box_entries(const WideBvhNode<Width>& n, const WideSegment& s, float end,
+                                                    typename Lanes<Width>::Float& entry,
+                                                    typename Lanes<Width>::Mask& entered)
 {
     using Float = typename Lanes<Width>::Float;
     using Mask = typename Lanes<Width>::Mask;
@@ -203,7 +206,7 @@ wide_box_entries(const WideBvhNode<Width>& n, const WideSegment& s, float end, t
     for (uint32_t k = 0; k < Width; ++k) {
         lane[k] = static_cast<int32_t>(k);
     }
-    return (entry <= t_far) & (entry <= end) & (lane < static_cast<int32_t>(n.arity));
+    entered = (entry <= t_far) & (entry <= end) & (lane < static_cast<int32_t>(n.arity));
 }
 
 // bvh_traverse on a wide tree: the same segments' boxes and stops, each
@@ -239,8 +242,8 @@ template <uint32_t Width, class Visitor>
         if (at.count == 0) {
             typename Lanes<Width>::Float entry;
             const WideBvhNode<Width>& n = nodes[at.child];
-            const typename Lanes<Width>::Mask entered =
-                wide_box_entries<Width>(n, s, min(fixed_end, visitor.end()), entry);
+            typename Lanes<Width>::Mask entered;
+            wide_box_entries<Width>(n, s, min(fixed_end, visitor.end()), entry, entered);
             // The entered children, nearest first (insertion sort).
             Entry near[Width];
             uint32_t found = 0;
@@ -295,7 +298,7 @@ template <uint32_t Width, class Visitor>
 // only where cpu_has_avx2. (AVX2, not FMA: with -ffp-contract=off every
 // operation rounds as the baseline build's does, so the results are the
 // same bit for bit.)
-#if defined(__x86_64__)
+#if VKISECT_AVX2_TRAVERSAL
 template <class Visitor>
 [[gnu::target("avx2"), gnu::flatten]] void wide_traverse_avx2(const WideBvhNode<wide_bvh_avx2>* nodes,
                                                               const SegmentVisit& v, Visitor& visitor)
@@ -310,7 +313,7 @@ void traverse(const BvhView& bvh, const SegmentVisit& v, Visitor& visitor)
     if (bvh.node_count == 0) {
         return;
     }
-#if defined(__x86_64__)
+#if VKISECT_AVX2_TRAVERSAL
     if (bvh.wide_avx2 != nullptr) {
         wide_traverse_avx2(bvh.wide_avx2, v, visitor);
         return;

@@ -45,8 +45,12 @@ SlotRange small_subtree(std::span<const shared::BvhNode> binary, uint32_t node, 
 
 bool cpu_has_avx2()
 {
-#if defined(__x86_64__) || defined(__i386__)
-    return __builtin_cpu_supports("avx2");
+#if VKISECT_AVX2_TRAVERSAL
+    static const bool has = [] {
+        __builtin_cpu_init(); // in case this runs before the constructors that set the CPU model up
+        return __builtin_cpu_supports("avx2") != 0;
+    }();
+    return has;
 #else
     return false;
 #endif
@@ -70,8 +74,8 @@ template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::sp
         uint32_t binary;
         uint32_t wide;
     };
-    // At most three entries more per level than the level above (a node's
-    // inner children but the first go on waiting), over at most
+    // At most Width - 1 entries more per level than the level above (a
+    // node's inner children but the first go on waiting), over at most
     // BVH_MAX_DEPTH levels.
     std::vector<Pending> pending;
     pending.reserve((Width - 1) * shared::BVH_MAX_DEPTH + 1);
@@ -81,7 +85,7 @@ template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::sp
         const Pending p = pending.back();
         pending.pop_back();
         // The children: the node's two, each inner one of largest area
-        // opened in turn until there are four, or only leaves (binary
+        // opened in turn until there are Width, or only leaves (binary
         // leaves, and subtrees small enough to be one). A root that is a
         // leaf stands alone.
         struct Child {

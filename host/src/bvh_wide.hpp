@@ -26,14 +26,23 @@
 namespace vkisect::detail {
 
 // Children per node: 4 (SSE, NEON), or 8 where the CPU has AVX2
-// (cpu_wide_width). With AVX2 the 8-wide tree's queries were 1.2 to 1.3
+// (cpu_wide_width). With AVX2 the 8-wide tree's queries were 1.2 to 1.35
 // times faster than the 4-wide tree's on the 998,000-triangle sphere; on
 // SSE alone the 8-wide tree's took twice as long (BENCHMARKS.md, "An
 // 8-wide tree where the CPU has AVX2").
 constexpr uint32_t wide_bvh_narrow = 4;
 constexpr uint32_t wide_bvh_avx2 = 8;
 
-// Whether this CPU runs the 8-wide traversal (x86-64 with AVX2).
+// Where the 8-wide traversal is compiled in (bvh_traversal.hpp's
+// wide_traverse_avx2): x86-64.
+#if defined(__x86_64__)
+#define VKISECT_AVX2_TRAVERSAL 1
+#else
+#define VKISECT_AVX2_TRAVERSAL 0
+#endif
+
+// Whether this CPU runs the 8-wide traversal (VKISECT_AVX2_TRAVERSAL, and
+// the CPU has AVX2).
 bool cpu_has_avx2();
 
 // The width the CPU scene's tree takes on this CPU: wide_bvh_avx2 where

@@ -15,6 +15,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -26,23 +27,76 @@ inline unsigned cpu_threads(unsigned requested)
     return requested != 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
 }
 
-// How many parts a pass over n elements runs in (for_each_part): one below
-// 65,536 elements, where threads cost more than they save, else `threads`
-// (0: every core).
-inline unsigned parallel_parts(size_t n, unsigned threads) { return n < (size_t(1) << 16) ? 1u : cpu_threads(threads); }
+// How many parts a pass over n elements runs in (for_each_part): one per
+// 32,768 elements, at most `threads` (0: every core); below 65,536
+// elements one, where threads cost more than they save.
+inline unsigned parallel_parts(size_t n, unsigned threads)
+{
+    constexpr size_t per_part = size_t(1) << 15;
+    return n < 2 * per_part ? 1u : static_cast<unsigned>(std::min<size_t>(n / per_part, cpu_threads(threads)));
+}
+
+// The first exception thrown on any of a pass's threads, rethrown on the
+// calling thread once every thread has been joined (an exception that left
+// a std::thread would end the process).
+class FirstException {
+public:
+    template <class Fn> void run(Fn&& fn) noexcept
+    {
+        try {
+            fn();
+        } catch (...) {
+            std::lock_guard lock(mutex_);
+            if (!error_) {
+                error_ = std::current_exception();
+            }
+            failed_.store(true);
+        }
+    }
+    bool failed() const { return failed_.load(); }
+    void rethrow() const
+    {
+        if (error_) {
+            std::rethrow_exception(error_);
+        }
+    }
+
+private:
+    std::mutex mutex_;
+    std::exception_ptr error_;
+    std::atomic<bool> failed_{false};
+};
+
+// Joins every thread of `threads` when it goes out of scope.
+struct JoinAll {
+    std::vector<std::thread>& threads;
+    ~JoinAll()
+    {
+        for (std::thread& t : threads) {
+            if (t.joinable()) {
+                t.join();
+            }
+        }
+    }
+};
 
 // fn(part, begin, end) for each of `parts` contiguous parts of [0, n), each
-// on a thread of its own (the first on the calling thread).
+// on a thread of its own (the first on the calling thread); an exception
+// from any part is rethrown here after all of them end.
 template <class Fn> void for_each_part(size_t n, unsigned parts, Fn&& fn)
 {
-    std::vector<std::thread> others;
-    for (unsigned k = 1; k < parts; ++k) {
-        others.emplace_back([&, k] { fn(k, n * k / parts, n * (k + 1) / parts); });
+    FirstException error;
+    {
+        std::vector<std::thread> others;
+        JoinAll join{others};
+        error.run([&] {
+            for (unsigned k = 1; k < parts; ++k) {
+                others.emplace_back([&, k] { error.run([&] { fn(k, n * k / parts, n * (k + 1) / parts); }); });
+            }
+        });
+        error.run([&] { fn(0u, size_t(0), n / parts); });
     }
-    fn(0u, size_t(0), n / parts);
-    for (std::thread& t : others) {
-        t.join();
-    }
+    error.rethrow();
 }
 
 // chunk_fn(worker, chunk, begin, end) for every chunk of rows [begin, end)
@@ -62,36 +116,44 @@ void for_each_chunk(size_t n_a, uint64_t total, unsigned threads, const QueryOpt
     std::atomic<unsigned> running{threads};
     std::mutex mutex;
     std::condition_variable finished;
+    FirstException error; // a chunk's exception (bad_alloc): the others stop, the caller gets it
     auto worker = [&](unsigned w) {
-        for (;;) {
-            size_t chunk = next_chunk.fetch_add(1);
-            size_t begin = chunk * chunk_rows;
-            if (begin >= n_a) {
-                break;
+        error.run([&] {
+            while (!error.failed()) {
+                size_t chunk = next_chunk.fetch_add(1);
+                size_t begin = chunk * chunk_rows;
+                if (begin >= n_a) {
+                    break;
+                }
+                const uint64_t pairs = chunk_fn(w, chunk, begin, std::min(n_a, begin + chunk_rows));
+                pairs_done.fetch_add(pairs, std::memory_order_relaxed);
             }
-            const uint64_t pairs = chunk_fn(w, chunk, begin, std::min(n_a, begin + chunk_rows));
-            pairs_done.fetch_add(pairs, std::memory_order_relaxed);
-        }
+        });
         if (running.fetch_sub(1) == 1) {
             std::lock_guard lock(mutex);
             finished.notify_all();
         }
     };
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) {
-        pool.emplace_back(worker, t);
-    }
     {
-        std::unique_lock lock(mutex);
-        while (!finished.wait_for(lock, std::chrono::milliseconds(200), [&] { return running.load() == 0; })) {
-            if (options.progress) {
-                options.progress(pairs_done.load(), total);
+        std::vector<std::thread> pool;
+        JoinAll join{pool};
+        error.run([&] {
+            for (unsigned t = 0; t < threads; ++t) {
+                pool.emplace_back(worker, t);
             }
-        }
+        });
+        // Threads that never started never run down the count.
+        running.fetch_sub(threads - static_cast<unsigned>(pool.size()));
+        error.run([&] {
+            std::unique_lock lock(mutex);
+            while (!finished.wait_for(lock, std::chrono::milliseconds(200), [&] { return running.load() == 0; })) {
+                if (options.progress && !error.failed()) {
+                    options.progress(pairs_done.load(), total);
+                }
+            }
+        });
     }
-    for (std::thread& t : pool) {
-        t.join();
-    }
+    error.rethrow();
     if (options.progress) {
         options.progress(total, total);
     }
@@ -133,10 +195,13 @@ std::vector<T> gather_rows(size_t n_a, size_t n_b, unsigned threads, const Query
         size_t count;
     };
     HugeArray<ChunkRecords> per_chunk(chunks);
-    std::vector<HugeArray<T>> lists(threads);
+    struct alignas(64) List { // a cache line each: every push_back writes its end
+        HugeArray<T> records;
+    };
+    std::vector<List> lists(threads);
     for_each_chunk(n_a, uint64_t(n_a) * n_b, threads, options, chunk_rows,
                    [&](unsigned w, size_t chunk, size_t begin, size_t end) {
-                       HugeArray<T>& list = lists[w];
+                       HugeArray<T>& list = lists[w].records;
                        const size_t first = list.size();
                        for (size_t i = begin; i < end; ++i) {
                            row(i, list);
@@ -145,13 +210,13 @@ std::vector<T> gather_rows(size_t n_a, size_t n_b, unsigned threads, const Query
                        return uint64_t(end - begin) * n_b;
                    });
     size_t total = 0;
-    for (const HugeArray<T>& list : lists) {
-        total += list.size();
+    for (const List& list : lists) {
+        total += list.records.size();
     }
     std::vector<T> out;
     reserve_huge(out, total); // a result of up to gigabytes, faulted in once
     for (const ChunkRecords& c : per_chunk) {
-        const HugeArray<T>& list = lists[c.worker];
+        const HugeArray<T>& list = lists[c.worker].records;
         out.insert(out.end(), list.begin() + static_cast<std::ptrdiff_t>(c.first),
                    list.begin() + static_cast<std::ptrdiff_t>(c.first + c.count));
     }

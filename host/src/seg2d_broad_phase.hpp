@@ -67,13 +67,13 @@ inline void report_build(const QueryOptions& options, double seconds)
 // BENCHMARKS.md) and the records in the caller's. A self query keeps its
 // order (the kernels leave out the pair (i, i) by an element's position),
 // and so does a query against a small B (spatial_order_min_primitives).
-template <class Run>
-std::vector<Hit2D> closest_in_spatial_order(const Seg2DQuery& query, Run&& run)
+// The order is computed on `threads` threads (0: every core).
+template <class Run> std::vector<Hit2D> closest_in_spatial_order(const Seg2DQuery& query, unsigned threads, Run&& run)
 {
     if (query.self || query.b.size() < spatial_order_min_primitives) {
         return run(query);
     }
-    const SpatiallyOrdered<Segment2D> a(query.a, query.a_rays);
+    const SpatiallyOrdered<Segment2D> a(query.a, query.a_rays, threads);
     return a.records<&Hit2D::a>(run(Seg2DQuery::between(a.elements, query.b, query.a_rays)));
 }
 

@@ -82,7 +82,7 @@ public:
         detail::validate(query);
         if (detail::use_broad_phase(name(), query, options)) {
             return detail::closest_in_spatial_order(
-                query, [&](const Seg2DQuery& q) { return closest_through_bvh(q, options); });
+                query, threads_, [&](const Seg2DQuery& q) { return closest_through_bvh(q, options); });
         }
         std::vector<std::vector<Hit2D>> per_chunk((query.a.size() + chunk_rows - 1) / chunk_rows);
         std::span<const Segment2D> b = query.self ? query.a : query.b;

@@ -172,7 +172,7 @@ public:
         detail::validate(query);
         const detail::Seg2DKernels& kernels = kernels_for(options, "seg2d closest");
         if (detail::use_broad_phase(name(), query, options)) {
-            return detail::closest_in_spatial_order(query, [&](const Seg2DQuery& q) {
+            return detail::closest_in_spatial_order(query, 0, [&](const Seg2DQuery& q) {
                 std::vector<Hit2D> out;
                 detail::reserve_huge(out, q.a.size()); // at most one per element; pages untouched stay unbacked
                 BroadPhase bp(gpu_ctx_, q, detail::build_broad_phase(q, 0));

@@ -205,7 +205,7 @@ Seg2DGroupPlan plan_seg2d_groups(const Bvh2DView& b, std::span<const Segment2D> 
     // A self query's BVH slot order, else the Morton order of the midpoints
     // (the boxes' centres).
     const HugeArray<uint32_t> order =
-        self ? HugeArray<uint32_t>(b.segment_index, b.segment_index + n) : spatial_order(a, false);
+        self ? HugeArray<uint32_t>(b.segment_index, b.segment_index + n) : spatial_order(a, false, threads);
 
     HugeArray<uint32_t> grouped, solos;
     for (uint32_t i : order) {

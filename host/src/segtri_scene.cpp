@@ -77,14 +77,13 @@ namespace {
 // validate, then run(query) on the segments in spatial order (on scenes of
 // spatial_order_min_primitives triangles or more) with the answer mapped
 // back to the caller's order: records by their seg, else one per segment.
-template <class Run>
-auto in_spatial_order(const SceneInfo& info, const SceneQuery& query, Run&& run)
+template <class Run> auto in_spatial_order(const SceneInfo& info, unsigned threads, const SceneQuery& query, Run&& run)
 {
     validate_segments(query);
     if (info.triangles < spatial_order_min_primitives) {
         return run(query);
     }
-    const SpatiallyOrdered<Segment3D> ordered(query.segments, query.rays);
+    const SpatiallyOrdered<Segment3D> ordered(query.segments, query.rays, threads);
     const auto answer = run(SceneQuery{ordered.elements, query.rays});
     if constexpr (std::is_same_v<std::decay_t<decltype(answer)>, std::vector<SegTriHit>>) {
         return ordered.records<&SegTriHit::seg>(answer);
@@ -97,22 +96,26 @@ auto in_spatial_order(const SceneInfo& info, const SceneQuery& query, Run&& run)
 
 std::vector<SegTriHit> SpatiallyOrderedScene::hits(const SceneQuery& query, const QueryOptions& options)
 {
-    return in_spatial_order(info(), query, [&](const SceneQuery& q) { return ordered_hits(q, options); });
+    return in_spatial_order(info(), host_threads(), query,
+                            [&](const SceneQuery& q) { return ordered_hits(q, options); });
 }
 
 std::vector<SegTriHit> SpatiallyOrderedScene::closest(const SceneQuery& query, const QueryOptions& options)
 {
-    return in_spatial_order(info(), query, [&](const SceneQuery& q) { return ordered_closest(q, options); });
+    return in_spatial_order(info(), host_threads(), query,
+                            [&](const SceneQuery& q) { return ordered_closest(q, options); });
 }
 
 std::vector<uint32_t> SpatiallyOrderedScene::any(const SceneQuery& query, const QueryOptions& options)
 {
-    return in_spatial_order(info(), query, [&](const SceneQuery& q) { return ordered_any(q, options); });
+    return in_spatial_order(info(), host_threads(), query,
+                            [&](const SceneQuery& q) { return ordered_any(q, options); });
 }
 
 std::vector<uint32_t> SpatiallyOrderedScene::count(const SceneQuery& query, const QueryOptions& options)
 {
-    return in_spatial_order(info(), query, [&](const SceneQuery& q) { return ordered_count(q, options); });
+    return in_spatial_order(info(), host_threads(), query,
+                            [&](const SceneQuery& q) { return ordered_count(q, options); });
 }
 
 } // namespace detail

@@ -62,6 +62,9 @@ protected:
     virtual std::vector<SegTriHit> ordered_closest(const SceneQuery& ordered, const QueryOptions& options) = 0;
     virtual std::vector<uint32_t> ordered_any(const SceneQuery& ordered, const QueryOptions& options) = 0;
     virtual std::vector<uint32_t> ordered_count(const SceneQuery& ordered, const QueryOptions& options) = 0;
+    // The threads the host's part of a query runs on (the spatial order;
+    // a CPU scene's walks): 0 for every core.
+    virtual unsigned host_threads() const { return 0; }
 };
 
 struct SceneTimer {

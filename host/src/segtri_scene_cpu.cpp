@@ -36,6 +36,7 @@ public:
     }
 
     std::string_view backend() const override { return "cpu"; }
+    unsigned host_threads() const override { return threads_; }
     const SceneInfo& info() const override { return info_; }
 
 protected:

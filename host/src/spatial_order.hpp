@@ -34,8 +34,9 @@ constexpr uint64_t spatial_order_min_primitives = 32768;
 // along which they differ, x's bit above y's above z's: 10 bits per axis
 // in 3D, 15 for points in a plane z = 0, a 2D set's), ties in index order
 // (a stable radix sort). NaN coordinates sort as the bounds' low corner.
-// O(n) time, 16 bytes per point of scratch, on `threads` threads (0: every
-// core) from 65,536 points on; the order is the same on any number.
+// O(n) time, 16 bytes per point of scratch, on up to `threads` threads (0:
+// every core; parallel_parts: from 65,536 points on); the order is the same
+// on any number.
 HugeArray<uint32_t> morton_order(std::span<const glm::vec3> points, unsigned threads = 0);
 
 // The elements' indices in the Morton order of a point of each: a
@@ -58,10 +59,11 @@ struct SpatiallyOrdered {
     HugeArray<uint32_t> order; // position k -> the caller's index
     HugeArray<Element> elements;
 
-    SpatiallyOrdered(std::span<const Element> in, bool rays)
-        : order(spatial_order(in, rays)), elements(huge_vector<Element>(in.size()))
+    // On `threads` threads (0: every core), as spatial_order.
+    SpatiallyOrdered(std::span<const Element> in, bool rays, unsigned threads)
+        : order(spatial_order(in, rays, threads)), elements(huge_vector<Element>(in.size()))
     {
-        for_each_part(order.size(), parallel_parts(order.size(), 0), [&](unsigned, size_t begin, size_t end) {
+        for_each_part(order.size(), parallel_parts(order.size(), threads), [&](unsigned, size_t begin, size_t end) {
             for (size_t k = begin; k < end; ++k) {
                 elements[k] = in[order[k]];
             }

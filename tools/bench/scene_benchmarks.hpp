@@ -17,12 +17,13 @@
 // (2 threads: every core) and CGAL's AABB_tree, each structure built anew for
 // each benchmark. Each backend's build + query runs `runs` times in a row
 // (each a structure of its own), and the row reports the run of least build
-// + query, with the first run's build + query beside it: a process's first
-// touch of fresh memory costs this machine about 1 ms per MB (0.06 ms for
-// memory freed and touched again), so a backend timed once pays for the
-// memory that no earlier benchmark freed (BENCHMARKS.md, "3D scenes"). vkisect's GPU results must equal its CPU scene's
-// bit for bit (a difference fails the run); the peers' agreement with vkisect (same hit or miss and, for closest, the
-// same triangle) is reported.
+// + query, with run 1's build + query beside it: a process's first touch of
+// fresh memory costs this machine about 1 ms per MB (0.06 ms for memory
+// freed and touched again), so a backend timed once pays for the memory
+// that no earlier work freed (BENCHMARKS.md, "Runs per backend"). vkisect's
+// GPU results must equal its CPU scene's bit for bit (a difference fails
+// the run); the peers' agreement with vkisect (same hit or miss and, for
+// closest, the same triangle) is reported.
 #pragma once
 
 #include <vkisect/vkisect.hpp>
@@ -47,7 +48,7 @@ struct SceneBenchRow {
     std::string backend;    // gpu, gpu-lbvh, cpu, embree, cgal
     double build_seconds = 0; // the run of least build + query
     double query_seconds = 0;
-    double first_run_seconds = 0; // the first run's build + query
+    double first_run_seconds = 0; // run 1's build + query
     std::string agreement; // "identical", or the peers' agreement with vkisect's CPU scene
     bool failed = false;
 };

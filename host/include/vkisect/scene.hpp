@@ -134,7 +134,7 @@ std::unique_ptr<SegTriScene> make_gpu_scene(Context& context, std::span<const Tr
 // exact precision (the default) collapsed to 8 children per node where the
 // CPU has AVX2 (checked at run time; else 4), whose boxes one step tests
 // together (the 4-wide tree 1.3 to 1.8 times faster than the binary one on
-// the sphere workload, the 8-wide with AVX2 1.2 to 1.3 times faster
+// the sphere workload, the 8-wide with AVX2 1.2 to 1.35 times faster
 // again, BENCHMARKS.md); in float precision the binary tree, so that
 // its results are the GPU scene's (float32 may accept a pair outside the
 // boxes, where a broad phase differs from all pairs).
