@@ -80,11 +80,12 @@ struct JoinAll {
     }
 };
 
-// fn(part, begin, end) for each of `parts` contiguous parts of [0, n), each
-// on a thread of its own (the first on the calling thread); an exception
-// from any part is rethrown here after all of them end.
+// fn(part, begin, end) for each of `parts` (at least one) contiguous parts
+// of [0, n), each on a thread of its own (the first on the calling thread);
+// an exception from any part is rethrown here after all of them end.
 template <class Fn> void for_each_part(size_t n, unsigned parts, Fn&& fn)
 {
+    parts = std::max(parts, 1u);
     FirstException error;
     {
         std::vector<std::thread> others;

@@ -129,18 +129,12 @@ void plan_lists(size_t count, unsigned threads, ListFn&& list, std::vector<Plann
     }
 }
 
-// fn(t) on threads t = 0 .. threads - 1 (0 on the calling thread).
+// fn(t) on threads t = 0 .. threads - 1 (0 on the calling thread; an
+// exception on any of them reaches the caller: for_each_part).
 template <class Fn>
 void run_threads(unsigned threads, Fn&& fn)
 {
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) {
-        pool.emplace_back([&fn, t] { fn(t); });
-    }
-    fn(0u);
-    for (std::thread& t : pool) {
-        t.join();
-    }
+    for_each_part(threads, threads, [&](unsigned t, size_t, size_t) { fn(t); });
 }
 
 // fn(k) for k in [0, count), in steps of `step` handed to every core.
