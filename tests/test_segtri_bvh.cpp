@@ -30,6 +30,28 @@
 namespace vkisect::test {
 namespace {
 
+// Clusters of 2 to 20 triangles, at 40 points of a grid: equal triangles
+// (equal centroids), or triangles stacked along z (centroids equal on x and
+// y), among 50 distinct ones; the build splits ranges of up to 16 by a sweep
+// over sorted centroids, where ties decide the order.
+std::vector<Triangle3D> tied_centroid_triangles()
+{
+    std::vector<Triangle3D> mesh;
+    for (int cluster = 0; cluster < 40; ++cluster) {
+        const float x = float(cluster % 7);
+        const float y = float(cluster / 7);
+        for (int k = 0; k < 2 + cluster % 19; ++k) {
+            const float z = cluster % 2 == 0 ? 2.0f : 0.25f * float(k);
+            mesh.push_back({x, y, z, x + 1.0f, y, z, x, y + 1.0f, z});
+        }
+    }
+    for (int k = 0; k < 50; ++k) {
+        const float a = 0.14f * float(k);
+        mesh.push_back({a, 7.0f - a, 1.0f, a + 0.5f, 7.0f - a, 2.0f, a, 8.0f - a, 3.0f});
+    }
+    return mesh;
+}
+
 std::vector<Set> bvh_sets()
 {
     std::vector<Set> out = sets();
@@ -72,6 +94,11 @@ std::vector<Set> bvh_sets()
              t.x2 + 1e4f, t.y2 - 1e4f, t.z2 + 3e3f};
     }
     out.push_back({"sphere far from the origin", far_segments, far_sphere, false});
+    std::vector<Segment3D> across = tools::uniform_segments3d(1500, 26, 0.4f);
+    for (Segment3D& s : across) {
+        s = {8 * s.x0, 8 * s.y0, 5 * s.z0, 8 * s.x1, 8 * s.y1, 5 * s.z1};
+    }
+    out.push_back({"tied centroids", across, tied_centroid_triangles(), false});
     return out;
 }
 
@@ -230,6 +257,63 @@ TEST(SpatialOrder, MortonOrderOfPoints)
     EXPECT_EQ(detail::spatial_order(segments_2d, true), (detail::HugeArray<uint32_t>{1, 2, 0}));
 }
 
+// Results mapped back to the caller's order (SpatiallyOrdered): per
+// element, and records, 0 to 3 per element, in position order (counted and
+// placed in parts on threads of their own from 65,536 elements on) and out
+// of it (on one thread), against a stable sort by caller index, on 1, 2 and
+// 3 threads.
+TEST(SpatialOrder, ResultsMapBackToTheCallersOrder)
+{
+    const std::vector<Segment3D> segments = tools::sphere_workload_segments(100000, 9, 0.5f);
+    for (unsigned threads : {1u, 2u, 3u}) {
+        SCOPED_TRACE(std::to_string(threads) + " threads");
+        const detail::SpatiallyOrdered<Segment3D> ordered(segments, false, threads);
+        std::vector<uint32_t> by_position(segments.size());
+        std::vector<SegTriHit> records;
+        for (uint32_t k = 0; k < segments.size(); ++k) {
+            by_position[k] = 7 * k + 1;
+            for (uint32_t r = 0; r < (k * 2654435761u >> 30); ++r) {
+                SegTriHit h{};
+                h.seg = k;
+                h.tri = r;
+                h.r = float(k);
+                records.push_back(h);
+            }
+        }
+        const std::vector<uint32_t> per_element = ordered.per_element(by_position);
+        for (uint32_t k = 0; k < segments.size(); ++k) {
+            ASSERT_EQ(per_element[ordered.order[k]], 7 * k + 1) << "position " << k;
+        }
+        std::vector<SegTriHit> want = records;
+        for (SegTriHit& h : want) {
+            h.seg = ordered.order[h.seg];
+        }
+        std::stable_sort(want.begin(), want.end(),
+                         [](const SegTriHit& a, const SegTriHit& b) { return a.seg < b.seg; });
+        expect_identical<SegTriHit>(ordered.records<&SegTriHit::seg>(records), want, "records in position order");
+        // Out of position order: each element's records still in their
+        // order, the odd positions' first and reversed, then the even ones'.
+        std::vector<std::pair<size_t, size_t>> odd, even; // each element's records
+        for (size_t j = 0; j < records.size();) {
+            size_t end = j;
+            while (end < records.size() && records[end].seg == records[j].seg) {
+                ++end;
+            }
+            (records[j].seg % 2 == 0 ? even : odd).push_back({j, end});
+            j = end;
+        }
+        std::reverse(odd.begin(), odd.end());
+        std::vector<SegTriHit> shuffled;
+        for (const auto* groups : {&odd, &even}) {
+            for (auto [begin, end] : *groups) {
+                shuffled.insert(shuffled.end(), records.begin() + begin, records.begin() + end);
+            }
+        }
+        ASSERT_EQ(shuffled.size(), records.size());
+        expect_identical<SegTriHit>(ordered.records<&SegTriHit::seg>(shuffled), want, "records out of order");
+    }
+}
+
 TEST(SegTriBvhCpu, BuildKeepsItsContract)
 {
     for (uint32_t width : cpu_wide_widths()) {
@@ -283,6 +367,70 @@ void expect_well_formed(std::span<const shared::BvhNode> nodes, size_t primitive
     EXPECT_EQ(std::count(node_seen.begin(), node_seen.end(), 1), static_cast<std::ptrdiff_t>(nodes.size()));
 }
 
+// Every node's box holds what is below it: a leaf's, its slots' padded
+// boxes (box_of(slot)) where they are finite; an inner node's, both
+// children's boxes (so, by induction, every finite primitive box below it).
+// The build takes children's boxes from its bins or from a sweep over a
+// small range's primitives. (The scaled sets of
+// TreesAreWellFormedAtEveryScale overflow to infinite coordinates at 2^126,
+// whose boxes are NaN: the queries validate their input, the build alone
+// does not.)
+template <class BoxOf>
+void expect_boxes_hold(std::span<const shared::BvhNode> nodes, BoxOf&& box_of, const std::string& name)
+{
+    SCOPED_TRACE(name);
+    auto holds = [](const shared::BvhNode& n, glm::vec3 lo, glm::vec3 hi) {
+        return n.lo.x <= lo.x && n.lo.y <= lo.y && n.lo.z <= lo.z && hi.x <= n.hi.x && hi.y <= n.hi.y && hi.z <= n.hi.z;
+    };
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        const shared::BvhNode& n = nodes[i];
+        if (n.count != 0) {
+            for (uint32_t k = 0; k < n.count; ++k) {
+                const shared::BvhBox b = box_of(n.first + k);
+                const bool finite = std::isfinite(b.lo.x) && std::isfinite(b.lo.y) && std::isfinite(b.lo.z) &&
+                                    std::isfinite(b.hi.x) && std::isfinite(b.hi.y) && std::isfinite(b.hi.z);
+                EXPECT_TRUE(!finite || holds(n, b.lo, b.hi)) << "leaf " << i << " slot " << n.first + k;
+            }
+        } else {
+            for (uint32_t c : {n.first, n.first + 1}) {
+                EXPECT_TRUE(holds(n, nodes[c].lo, nodes[c].hi)) << "node " << i << " child " << c;
+            }
+        }
+    }
+}
+
+void expect_boxes_hold(const detail::BvhData& d, const std::string& name)
+{
+    expect_boxes_hold(
+        d.nodes,
+        [&](uint32_t slot) {
+            const Triangle3D& t = d.triangles[slot];
+            return shared::bvh_triangle_box(glm::vec3(t.x0, t.y0, t.z0), glm::vec3(t.x1, t.y1, t.z1),
+                                            glm::vec3(t.x2, t.y2, t.z2));
+        },
+        name);
+}
+
+void expect_boxes_hold(const detail::Bvh2D& b, const std::string& name)
+{
+    expect_boxes_hold(
+        b.nodes,
+        [&](uint32_t slot) {
+            const Segment2D& s = b.segments[slot];
+            return shared::bvh_segment2d_box(glm::vec2(s.x0, s.y0), glm::vec2(s.x1, s.y1));
+        },
+        name);
+}
+
+// Small ranges (the build's sweep) with ties: bvh_sets' "tied centroids".
+TEST(SegTriBvhCpu, BoxesHoldTheirTrianglesWithTiedCentroids)
+{
+    const std::vector<Triangle3D> mesh = tied_centroid_triangles();
+    const detail::BvhData d = detail::build_bvh(mesh, 2);
+    expect_well_formed(d.nodes, mesh.size(), "tied centroids");
+    expect_boxes_hold(d, "tied centroids");
+}
+
 TEST(SegTriBvhCpu, TreesAreWellFormedAtEveryScale)
 {
     for (int exponent : {-149, -140, -130, -126, 0, 100, 126}) {
@@ -293,6 +441,7 @@ TEST(SegTriBvhCpu, TreesAreWellFormedAtEveryScale)
         }
         const detail::Bvh2D b = detail::build_bvh_2d(segments, 2);
         expect_well_formed(b.nodes, segments.size(), "segments x 2^" + std::to_string(exponent));
+        expect_boxes_hold(b, "segments x 2^" + std::to_string(exponent));
         std::vector<Triangle3D> mesh = tools::uv_sphere(20, 10, 0.0f, 0.0f, 0.0f, 1.0f);
         for (Triangle3D& t : mesh) {
             t = {std::ldexp(t.x0, exponent), std::ldexp(t.y0, exponent), std::ldexp(t.z0, exponent),
@@ -301,6 +450,7 @@ TEST(SegTriBvhCpu, TreesAreWellFormedAtEveryScale)
         }
         const detail::BvhData d = detail::build_bvh(mesh, 2);
         expect_well_formed(d.nodes, mesh.size(), "sphere x 2^" + std::to_string(exponent));
+        expect_boxes_hold(d, "sphere x 2^" + std::to_string(exponent));
     }
     // Centroids of both signs near FLT_MAX: an extent past FLT_MAX.
     std::vector<Segment2D> wide;

@@ -16,6 +16,10 @@ namespace {
 using glm::vec3;
 
 constexpr uint32_t bin_count = 16;
+// Ranges of up to this many primitives split by a sweep over their sorted
+// centroids instead of bins.
+constexpr size_t sweep_max = 16;
+static_assert(sweep_max > shared::BVH_MAX_LEAF);
 // Depth from which splits are medians (see build_bvh in the header).
 constexpr uint32_t sah_depth_limit = 28;
 static_assert(sah_depth_limit + 32 <= shared::BVH_MAX_DEPTH);
@@ -24,47 +28,71 @@ static_assert(shared::BVH_MAX_DEPTH + 1 < shared::BVH_STACK_SIZE);
 // thread count), below the first levels.
 constexpr size_t parallel_subtree = 1u << 15;
 
+// Four floats (GCC's vector extensions: SSE on x86-64, NEON on AArch64):
+// a box's corner in lanes 0 to 2, lane 3 unused (kept 0).
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = int32_t __attribute__((vector_size(16)));
+
+// glm::min(a, b) and glm::max(a, b) lane by lane, the same comparisons
+// (so the same result for signed zeros).
+inline Float4 min4(Float4 a, Float4 b) { return b < a ? b : a; }
+inline Float4 max4(Float4 a, Float4 b) { return a < b ? b : a; }
+
+inline Float4 float4(vec3 v) { return Float4{v.x, v.y, v.z, 0.0f}; }
+inline vec3 vec3_of(Float4 v) { return vec3(v[0], v[1], v[2]); }
+
 struct Box {
-    vec3 lo{std::numeric_limits<float>::max()};
-    vec3 hi{-std::numeric_limits<float>::max()};
+    Float4 lo = Float4{} + std::numeric_limits<float>::max();
+    Float4 hi = Float4{} - std::numeric_limits<float>::max();
     void grow(const Box& b)
     {
-        lo = glm::min(lo, b.lo);
-        hi = glm::max(hi, b.hi);
+        lo = min4(lo, b.lo);
+        hi = max4(hi, b.hi);
     }
-    void grow(vec3 p)
+    void grow(Float4 p)
     {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
+        lo = min4(lo, p);
+        hi = max4(hi, p);
     }
     float half_area() const
     {
-        vec3 e = glm::max(hi - lo, vec3(0.0f));
+        const vec3 e = glm::max(vec3_of(hi) - vec3_of(lo), vec3(0.0f));
         return e.x * e.y + e.y * e.z + e.z * e.x;
     }
 };
 
+// A primitive's padded box (bvh_types.glsl), its id (the index in the
+// caller's array) in lo's unused lane: 32 bytes, which the binning reads
+// and the partition moves at every level.
 struct Primitive {
-    Box box;       // padded, as bvh_types.glsl states
-    vec3 centroid; // of the unpadded bounds
-    uint32_t id;   // index in the caller's array
+    Float4 lo_id;
+    Float4 hi;
+    // lo with lane 3 zero (it holds the id's bits).
+    Float4 lo() const
+    {
+        const Int4 xyz{-1, -1, -1, 0};
+        return reinterpret_cast<Float4>(reinterpret_cast<Int4>(lo_id) & xyz);
+    }
+    uint32_t id() const { return static_cast<uint32_t>(reinterpret_cast<Int4>(lo_id)[3]); }
+    // The centroid of the unpadded bounds: the padding is symmetric, so the
+    // padded box's centre is it (up to rounding, which only moves a split).
+    Float4 centroid() const { return (lo() + hi) * 0.5f; }
+    float centroid(int axis) const { return (lo_id[axis] + hi[axis]) * 0.5f; }
 };
-static_assert(sizeof(Primitive) == 40); // the working set bvh_build.hpp states
+static_assert(sizeof(Primitive) == 32); // the working set bvh_build.hpp states
 
 shared::BvhBox triangle_box(const Triangle3D& t)
 {
     return shared::bvh_triangle_box(vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2));
 }
 
-// The padding is symmetric, so the padded box's centre is the centroid of
-// the exact bounds (up to rounding, which only moves a split).
 Primitive primitive(const shared::BvhBox& box, uint32_t id)
 {
     Primitive p;
-    p.centroid = (box.lo + box.hi) * 0.5f;
-    p.box.lo = box.lo;
-    p.box.hi = box.hi;
-    p.id = id;
+    Int4 lo_id = reinterpret_cast<Int4>(float4(box.lo));
+    lo_id[3] = static_cast<int32_t>(id);
+    p.lo_id = reinterpret_cast<Float4>(lo_id);
+    p.hi = float4(box.hi);
     return p;
 }
 
@@ -78,8 +106,8 @@ Range range_of(const HugeArray<Primitive>& prims, size_t begin, size_t end)
 {
     Range r{begin, end, {}, {}};
     for (size_t i = begin; i < end; ++i) {
-        r.bounds.grow(prims[i].box);
-        r.centroids.grow(prims[i].centroid);
+        r.bounds.grow(Box{prims[i].lo(), prims[i].hi});
+        r.centroids.grow(prims[i].centroid());
     }
     return r;
 }
@@ -94,6 +122,37 @@ struct Builder {
         uint32_t depth = 0;
     };
 
+    // A small range's split: the primitives sorted by centroid on `axis`,
+    // and SAH over every split of that order (exact, where the bins would
+    // approximate it at a cost that does not shrink with the range).
+    bool sweep_split(const Range& r, int axis, Range& left, Range& right)
+    {
+        const size_t n = r.end - r.begin;
+        Primitive* p = &prims[r.begin];
+        std::sort(p, p + n,
+                  [&](const Primitive& a, const Primitive& b) { return a.centroid(axis) < b.centroid(axis); });
+        std::array<float, sweep_max> left_cost{};
+        Box acc;
+        for (size_t k = 0; k + 1 < n; ++k) {
+            acc.grow(Box{p[k].lo(), p[k].hi});
+            left_cost[k] = acc.half_area() * float(k + 1);
+        }
+        acc = Box{};
+        float best_cost = std::numeric_limits<float>::max();
+        size_t best_m = n / 2;
+        for (size_t m = n - 1; m > 0; --m) {
+            acc.grow(Box{p[m].lo(), p[m].hi});
+            const float cost = left_cost[m - 1] + acc.half_area() * float(n - m);
+            if (cost < best_cost) {
+                best_cost = cost;
+                best_m = m;
+            }
+        }
+        left = range_of(prims, r.begin, r.begin + best_m);
+        right = range_of(prims, r.begin + best_m, r.end);
+        return true;
+    }
+
     // Splits r into `left` and `right`; false when r should stay a leaf.
     bool split(const Range& r, uint32_t depth, Range& left, Range& right)
     {
@@ -101,7 +160,7 @@ struct Builder {
         if (n <= 2) {
             return false; // a leaf (BVH_MAX_LEAF >= 2)
         }
-        vec3 extent = r.centroids.hi - r.centroids.lo;
+        const vec3 extent = vec3_of(r.centroids.hi) - vec3_of(r.centroids.lo);
         int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
         // The bins need a finite, nonzero scale: an extent below
         // bin_count / FLT_MAX (subnormal coordinates) or past FLT_MAX
@@ -118,12 +177,16 @@ struct Builder {
             }
             const size_t mid = r.begin + n / 2;
             if (extent[axis] > 0.0f) {
-                std::nth_element(prims.begin() + r.begin, prims.begin() + mid, prims.begin() + r.end,
-                                 [&](const Primitive& a, const Primitive& b) { return a.centroid[axis] < b.centroid[axis]; });
+                std::nth_element(
+                    prims.begin() + r.begin, prims.begin() + mid, prims.begin() + r.end,
+                    [&](const Primitive& a, const Primitive& b) { return a.centroid(axis) < b.centroid(axis); });
             }
             left = range_of(prims, r.begin, mid);
             right = range_of(prims, mid, r.end);
             return true;
+        }
+        if (n <= sweep_max) {
+            return sweep_split(r, axis, left, right);
         }
         struct Bin {
             Box bounds, centroids;
@@ -133,13 +196,13 @@ struct Builder {
         const float scale = bin_scale;
         const float lo = r.centroids.lo[axis];
         auto bin_of = [&](const Primitive& p) {
-            int b = int((p.centroid[axis] - lo) * scale);
+            int b = int((p.centroid(axis) - lo) * scale);
             return uint32_t(std::clamp(b, 0, int(bin_count) - 1));
         };
         for (size_t i = r.begin; i < r.end; ++i) {
             Bin& b = bins[bin_of(prims[i])];
-            b.bounds.grow(prims[i].box);
-            b.centroids.grow(prims[i].centroid);
+            b.bounds.grow(Box{prims[i].lo(), prims[i].hi});
+            b.centroids.grow(prims[i].centroid());
             ++b.n;
         }
         // SAH cost of splitting after bin k: sweep from both sides.
@@ -195,8 +258,8 @@ struct Builder {
         Range left, right;
         const bool inner = split(r, depth, left, right);
         shared::BvhNode& node = tree.nodes[index];
-        node.lo = r.bounds.lo;
-        node.hi = r.bounds.hi;
+        node.lo = vec3_of(r.bounds.lo);
+        node.hi = vec3_of(r.bounds.hi);
         if (!inner) {
             node.first = static_cast<uint32_t>(r.begin);
             node.count = static_cast<uint32_t>(r.end - r.begin);
@@ -266,7 +329,7 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
     out.depth = tree.depth;
     out.slot_index.reserve(n);
     for (size_t slot = 0; slot < n; ++slot) {
-        out.slot_index.push_back(prims[slot].id);
+        out.slot_index.push_back(prims[slot].id());
     }
     return out;
 }
@@ -348,15 +411,16 @@ void refit_bvh(std::span<shared::BvhNode> nodes, std::span<Triangle3D> slot_tria
         Box box;
         if (n.count != 0) {
             for (uint32_t j = 0; j < n.count; ++j) {
-                box.grow(primitive(triangle_box(slot_triangles[n.first + j]), 0).box);
+                const shared::BvhBox b = triangle_box(slot_triangles[n.first + j]);
+                box.grow(Box{float4(b.lo), float4(b.hi)});
             }
         } else {
             for (uint32_t child : {n.first, n.first + 1}) {
-                box.grow(Box{nodes[child].lo, nodes[child].hi});
+                box.grow(Box{float4(nodes[child].lo), float4(nodes[child].hi)});
             }
         }
-        n.lo = box.lo;
-        n.hi = box.hi;
+        n.lo = vec3_of(box.lo);
+        n.hi = vec3_of(box.hi);
     }
 }
 

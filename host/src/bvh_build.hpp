@@ -57,7 +57,7 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
 // Memory: 36 + 4 bytes per triangle, and 32 per node: fewer than 2 n nodes
 // for n triangles (a leaf holds 1 to BVH_MAX_LEAF of them); the node array
 // keeps its reservation of 2n - 1 nodes of address space, of which only
-// the nodes written are resident. The build's working set is one 40-byte
+// the nodes written are resident. The build's working set is one 32-byte
 // Primitive per triangle, and the nodes of a subtree built on another
 // thread until they are appended (about half the tree's on two threads).
 struct BvhData {
@@ -69,9 +69,12 @@ struct BvhData {
 
 // Builds the BVH of `triangles` (finite coordinates; the caller validates)
 // on `threads` threads (0: every core). Any triangle, degenerate or not, is
-// in exactly one leaf. Binned SAH with 16 bins on the largest centroid axis;
-// below depth 28 the split is SAH's, from there on the median of the largest
-// centroid axis, so that depth stays within 28 + 32 (BVH_MAX_DEPTH).
+// in exactly one leaf. Binned SAH with 16 bins on the largest centroid axis,
+// and for ranges of up to 16 triangles SAH over every split of their order
+// along that axis (a sweep: 0.150 -> 0.111 s of build for the 998,000-triangle
+// sphere on two threads, BENCHMARKS.md); below depth 28 the split is SAH's,
+// from there on the median of the largest centroid axis, so that depth stays
+// within 28 + 32 (BVH_MAX_DEPTH).
 BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads = 0);
 
 // A built BVH over 2D segments (the broad phase of the 2D queries): the

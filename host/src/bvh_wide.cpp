@@ -13,32 +13,28 @@ float half_area(const shared::BvhNode& n)
     return e.x * e.y + e.y * e.z + e.z * e.x;
 }
 
-// The slots of the subtree at `node`, if it holds at most `limit` triangles
-// in consecutive slots (build_bvh splits ranges in place: always); count 0
-// otherwise.
+// Each binary node's subtree: its first slot and its number of triangles
+// (build_bvh splits ranges in place, so a subtree's slots are consecutive),
+// from one pass over the nodes from the last (children come after their
+// parent).
 struct SlotRange {
     uint32_t first = 0;
     uint32_t count = 0;
 };
 
-SlotRange small_subtree(std::span<const shared::BvhNode> binary, uint32_t node, uint32_t limit)
+HugeArray<SlotRange> subtree_slots(std::span<const shared::BvhNode> binary)
 {
-    const shared::BvhNode& n = binary[node];
-    if (n.count != 0) {
-        return n.count <= limit ? SlotRange{n.first, n.count} : SlotRange{};
+    HugeArray<SlotRange> slots(binary.size());
+    for (size_t i = binary.size(); i-- > 0;) {
+        const shared::BvhNode& n = binary[i];
+        if (n.count != 0) {
+            slots[i] = SlotRange{n.first, n.count};
+        } else {
+            const SlotRange& left = slots[n.first];
+            slots[i] = SlotRange{left.first, left.count + slots[n.first + 1].count};
+        }
     }
-    if (limit < 2) {
-        return {}; // two leaves of at least one triangle each
-    }
-    const SlotRange left = small_subtree(binary, n.first, limit - 1);
-    if (left.count == 0) {
-        return {};
-    }
-    const SlotRange right = small_subtree(binary, n.first + 1, limit - left.count);
-    if (right.count == 0 || right.first != left.first + left.count) {
-        return {};
-    }
-    return {left.first, left.count + right.count};
+    return slots;
 }
 
 } // namespace
@@ -68,6 +64,7 @@ template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::sp
     // with a parent, of which there are fewer than binary.size() / 2 (an
     // address-space bound: only the nodes written are resident).
     wide.reserve(binary.size() / 2 + 1);
+    const HugeArray<SlotRange> slots = subtree_slots(binary);
     // (binary node, wide node to fill), depth first: a node's inner
     // children are allocated together, then the first one's subtree.
     struct Pending {
@@ -92,10 +89,7 @@ template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::sp
             uint32_t binary;
             SlotRange leaf; // count 0: an inner node
         };
-        auto child_of = [&](uint32_t b) {
-            const shared::BvhNode& n = binary[b];
-            return Child{b, n.count != 0 ? SlotRange{n.first, n.count} : small_subtree(binary, b, wide_leaf_max)};
-        };
+        auto child_of = [&](uint32_t b) { return Child{b, slots[b].count <= wide_leaf_max ? slots[b] : SlotRange{}}; };
         std::array<Child, Width> kids{};
         uint32_t arity = 0;
         const shared::BvhNode& top = binary[p.binary];

@@ -84,10 +84,10 @@ static_assert(sizeof(WideBvhNode<wide_bvh_avx2>) == 256);
 // triangles, which become leaves (node 0 is the root; an empty binary tree
 // gives none). Its depth is at most the binary tree's, so the traversal's
 // stack bound holds. Memory, in huge pages: for the 998,000-triangle
-// sphere's 1,122,319 binary nodes, 142,888 nodes of 4 (128 bytes: 18.3 MB,
-// 18 bytes per triangle) or 86,655 nodes of 8 (256 bytes: 22.2 MB, 22 bytes
-// per triangle). O(nodes), on one thread (20 to 26 ms for the sphere at
-// width 4, 24 ms at width 8).
+// sphere's 1,100,567 binary nodes, 142,872 nodes of 4 (128 bytes: 18.3 MB,
+// 18 bytes per triangle) or 86,911 nodes of 8 (256 bytes: 22.2 MB, 22 bytes
+// per triangle). O(nodes), on one thread (15 ms for the sphere at width 4,
+// 19 ms at width 8).
 template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::span<const shared::BvhNode> binary);
 
 // Refit: every child box from the moved triangles in `slot_triangles` (slot
