@@ -258,10 +258,9 @@ TEST(SpatialOrder, MortonOrderOfPoints)
 }
 
 // Results mapped back to the caller's order (SpatiallyOrdered): per
-// element, and records, 0 to 3 per element, in position order (counted and
-// placed in parts on threads of their own from 65,536 elements on) and out
-// of it (on one thread), against a stable sort by caller index, on 1, 2 and
-// 3 threads.
+// element, and records, 0 to 3 per element, in position order and out of
+// it, against a stable sort by caller index; orders made on 1, 2 and 3
+// threads.
 TEST(SpatialOrder, ResultsMapBackToTheCallersOrder)
 {
     const std::vector<Segment3D> segments = tools::sphere_workload_segments(100000, 9, 0.5f);
