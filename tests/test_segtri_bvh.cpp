@@ -594,6 +594,85 @@ TEST(SegTriBvhCpu, WideTreesRefitInPlace)
 // closest record, flags, counts and hits, segment for segment, on every
 // set. (Float precision's results may depend on the candidates, which
 // differ: the CPU scene traverses the binary tree there.)
+// The wide traversal's leaf cull (bvh_traversal.hpp, leaf_maybe_hits) keeps
+// every pair exact precision calls a hit, and culls certain misses. The
+// touching pairs are exact: a triangle of random float vertices in [1, 2)
+// (v1 = v0 + 2 e1, v2 = v0 + 2 e2, e1 and e2 multiples of 2^-23), and
+// segments and rays through a vertex or an edge's midpoint (v0 + e1,
+// v0 + e2, v0 + e1 + e2, all exact floats): an edge volume exactly 0 there,
+// which double's rounding can make a small nonzero (the cull's margin).
+TEST(SegTriBvhCpu, LeafCullKeepsEveryHit)
+{
+    uint64_t state = 77;
+    auto unit = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<float>(state >> 41) * 0x1p-23f; // [0, 1), a multiple of 2^-23
+    };
+    auto offset = [&](float scale) {
+        return glm::vec3((unit() - 0.5f) * scale, (unit() - 0.5f) * scale, (unit() - 0.5f) * scale);
+    };
+    const detail::BvhView no_tree;
+    size_t hits = 0, culled_misses = 0, misses = 0;
+    for (int trial = 0; trial < 4000; ++trial) {
+        const glm::vec3 v0 = glm::vec3(1.25f) + offset(0.5f);
+        const glm::vec3 e1 = offset(0.25f), e2 = offset(0.25f);
+        const glm::vec3 corner[3] = {v0, v0 + 2.0f * e1, v0 + 2.0f * e2};
+        const glm::vec3 points[6] = {corner[0], corner[1], corner[2], v0 + e1, v0 + e2, v0 + e1 + e2};
+        const Triangle3D t{corner[0].x, corner[0].y, corner[0].z, corner[1].x, corner[1].y,
+                           corner[1].z, corner[2].x, corner[2].y, corner[2].z};
+        // The triangle in lane trial % 4 of a leaf of 4, the others far off.
+        std::vector<Triangle3D> leaf(4, Triangle3D{5, 5, 5, 6, 5, 5, 5, 6, 5});
+        const uint32_t lane = static_cast<uint32_t>(trial % 4);
+        leaf[lane] = t;
+        for (const glm::vec3& x : points) {
+            const glm::vec3 o = offset(0.0625f);
+            const glm::vec3 p0 = x + o, p1 = x - o; // exact: multiples of 2^-23 in [1, 2)
+            for (bool ray : {false, true}) {
+                const Segment3D seg{p0.x, p0.y, p0.z, p1.x, p1.y, p1.z};
+                const shared::SegTriRecord exact =
+                    shared::segtri_intersect_hit(p0, p1, corner[0], corner[1], corner[2], ray, true);
+                const detail::bvh_cpu::LeafSegment s =
+                    detail::bvh_cpu::leaf_segment(detail::bvh_cpu::segment_visit(no_tree, seg, ray, true, 0));
+                const uint32_t maybe = detail::bvh_cpu::leaf_maybe_hits(leaf.data(), 4, s);
+                if (!ray) {
+                    EXPECT_EQ(maybe & ~(1u << lane), 0u) << "the far triangles (z = 5) are certain misses";
+                }
+                if (shared::segtri_is_hit(exact.kind)) {
+                    ++hits;
+                    EXPECT_NE(maybe >> lane & 1u, 0u)
+                        << "trial " << trial << ": a hit of kind " << exact.kind << " culled";
+                }
+            }
+            // A segment beside the point, parallel to the first, offset in
+            // the plane or off it: mostly misses, most of them culled.
+            const glm::vec3 shift = 3.0f * e1 + offset(0.01f);
+            const glm::vec3 q0 = p0 + shift, q1 = p1 + shift;
+            const Segment3D beside{q0.x, q0.y, q0.z, q1.x, q1.y, q1.z};
+            const shared::SegTriRecord exact =
+                shared::segtri_intersect_hit(q0, q1, corner[0], corner[1], corner[2], false, true);
+            const uint32_t maybe = detail::bvh_cpu::leaf_maybe_hits(
+                leaf.data(), 4,
+                detail::bvh_cpu::leaf_segment(detail::bvh_cpu::segment_visit(no_tree, beside, false, true, 0)));
+            if (shared::segtri_is_hit(exact.kind)) {
+                EXPECT_NE(maybe >> lane & 1u, 0u) << "trial " << trial << ": a hit beside the point culled";
+            } else {
+                ++misses;
+                culled_misses += (maybe >> lane & 1u) == 0 ? 1 : 0;
+            }
+        }
+    }
+    EXPECT_GT(hits, 20000u);
+    EXPECT_GT(misses, 1000u);
+    EXPECT_GT(culled_misses, misses * 9 / 10);
+    // Fewer than 4 triangles: the lanes from count on are clear.
+    const std::vector<Triangle3D> one = {Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0}};
+    const Segment3D through{0.25f, 0.25f, -1.0f, 0.25f, 0.25f, 1.0f};
+    EXPECT_EQ(detail::bvh_cpu::leaf_maybe_hits(
+                  one.data(), 1,
+                  detail::bvh_cpu::leaf_segment(detail::bvh_cpu::segment_visit(no_tree, through, false, true, 0))),
+              1u);
+}
+
 TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
 {
     const bool exact = true;

@@ -209,6 +209,130 @@ template <uint32_t Width>
     entered = (entry <= t_far) & (entry <= end) & (lane < static_cast<int32_t>(n.arity));
 }
 
+// A wide leaf's triangles (up to wide_leaf_max = 4) culled at once: the
+// lanes whose pair is certainly a miss in exact arithmetic, by the exact
+// filter's own criteria (segtri_filter in shaders/common/segtri.glsl: both
+// ends strictly on one side of the plane, the plane crossed behind the
+// start or past the end, or two edge volumes of strictly opposite signs,
+// where the line passes outside the triangle; a segment in the plane, or a
+// degenerate triangle's line met by the segment's, has every edge volume
+// 0), with the signs computed in double (GCC's vector extensions: 4 lanes,
+// AVX in the 8-wide traversal). A certain miss is one in exact precision
+// too (its kinds are exact), so a culled pair changes no exact result:
+// only exact precision's queries cull. On the sphere workload's count it
+// leaves 315,724 of 3,267,540 candidates, exactly the hits, where the
+// first pass cost each candidate some 45 ns (BENCHMARKS.md, "A leaf's
+// triangles culled at once").
+//
+// Why double decides these signs: from float inputs every value below is a
+// sum of products of at most three differences of inputs, rounded at most
+// 10 times on the way from an input to the value, so its error is below
+// 10 * 2^-53 * B < 2^-49 * B, B the same sum over the terms' absolute
+// values (computed alongside, within a factor 1 + 2^-50 of the exact one).
+// A float input's differences, their products of three and the sums stay
+// within double's normal range (2^-447 to 2^390): nothing underflows or
+// overflows. A sign counts as certain only where |value| > 2^-40 * B, over
+// 2^9 times that error; B == 0 means every term is 0, so is the value, and
+// no sign is certain.
+struct LeafSegment {
+    using Double = double __attribute__((vector_size(32)));
+    Double p0[3]; // broadcast
+    Double d[3];  // p1 - p0, in double
+    Double abs_d[3];
+    bool ray;
+};
+
+inline LeafSegment leaf_segment(const SegmentVisit& v)
+{
+    LeafSegment s;
+    for (int a = 0; a < 3; ++a) {
+        const double p0 = v.p0[a];
+        const double d = double(v.p1[a]) - p0;
+        s.p0[a] = LeafSegment::Double{} + p0;
+        s.d[a] = LeafSegment::Double{} + d;
+        s.abs_d[a] = LeafSegment::Double{} + (d < 0.0 ? -d : d);
+    }
+    s.ray = v.ray;
+    return s;
+}
+
+// Bit k set: triangle k of the `count` from `triangles` may hit (not
+// certainly missed); bits from count on clear.
+[[gnu::always_inline]] inline uint32_t leaf_maybe_hits(const Triangle3D* triangles, uint32_t count,
+                                                       const LeafSegment& s)
+{
+    using Double = LeafSegment::Double;
+    using Mask = int64_t __attribute__((vector_size(32)));
+    constexpr uint32_t lanes = 4;
+    static_assert(wide_leaf_max <= lanes);
+    // The coordinates, lane by lane (lanes from count on repeat triangle 0).
+    float f[lanes][9];
+    for (uint32_t k = 0; k < lanes; ++k) {
+        __builtin_memcpy(f[k], &triangles[k < count ? k : 0], sizeof f[k]);
+    }
+    Double c[9];
+    for (int j = 0; j < 9; ++j) {
+        c[j] = Double{f[0][j], f[1][j], f[2][j], f[3][j]};
+    }
+    // (The helpers take and give vectors by reference: their ABI by value
+    // would depend on AVX.)
+    auto abs3 = [](const Double(&x)[3], Double(&out)[3]) {
+        for (int i = 0; i < 3; ++i) {
+            out[i] = reinterpret_cast<Double>(reinterpret_cast<Mask>(x[i]) & (Mask{} + INT64_MAX)); // sign cleared
+        }
+    };
+    auto dot = [](const Double(&x)[3], const Double(&y)[3], Double& out) {
+        out = x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    };
+    const Double u[3] = {c[3] - c[0], c[4] - c[1], c[5] - c[2]};
+    const Double v[3] = {c[6] - c[0], c[7] - c[1], c[8] - c[2]};
+    const Double a[3] = {c[0] - s.p0[0], c[1] - s.p0[1], c[2] - s.p0[2]};
+    Double au[3], av[3], aa[3];
+    abs3(u, au);
+    abs3(v, av);
+    abs3(a, aa);
+    // n = u x v and m = d x a, with their bounds.
+    const Double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const Double nb[3] = {au[1] * av[2] + au[2] * av[1], au[2] * av[0] + au[0] * av[2], au[0] * av[1] + au[1] * av[0]};
+    const Double m[3] = {s.d[1] * a[2] - s.d[2] * a[1], s.d[2] * a[0] - s.d[0] * a[2], s.d[0] * a[1] - s.d[1] * a[0]};
+    const Double mb[3] = {s.abs_d[1] * aa[2] + s.abs_d[2] * aa[1], s.abs_d[2] * aa[0] + s.abs_d[0] * aa[2],
+                          s.abs_d[0] * aa[1] + s.abs_d[1] * aa[0]};
+    constexpr double margin = 0x1p-40;
+    Double num, den, b_num, b_den, vm, w0, b_w0, b_w2;
+    dot(n, a, num);
+    dot(n, s.d, den);
+    dot(nb, aa, b_num);
+    dot(nb, s.abs_d, b_den);
+    dot(u, m, w0);
+    dot(v, m, vm);
+    dot(au, mb, b_w0);
+    dot(av, mb, b_w2);
+    const Double dn = den - num;
+    const Double e_num = margin * b_num;
+    const Double e_den = margin * b_den;
+    const Double e_dn = e_num + e_den;
+    const Double w2 = -vm;
+    const Double w1 = (den - w0) - w2;
+    const Double e0 = margin * b_w0;
+    const Double e2 = margin * b_w2;
+    const Double e1 = (e_den + e0) + e2;
+    const Mask all = Mask{} - 1;
+    const Mask segment = s.ray ? Mask{} : all;
+    const Mask same_side = segment & (((num > e_num) & (dn < -e_dn)) | ((num < -e_num) & (dn > e_dn)));
+    const Mask den_positive = den > e_den;
+    const Mask den_negative = den < -e_den;
+    const Mask behind = (den_positive & (num < -e_num)) | (den_negative & (num > e_num));
+    const Mask beyond = segment & ((den_positive & (dn < -e_dn)) | (den_negative & (dn > e_dn)));
+    const Mask any_positive = (w0 > e0) | (w1 > e1) | (w2 > e2);
+    const Mask any_negative = (w0 < -e0) | (w1 < -e1) | (w2 < -e2);
+    const Mask miss = same_side | behind | beyond | (any_positive & any_negative);
+    uint32_t maybe = 0;
+    for (uint32_t k = 0; k < lanes; ++k) {
+        maybe |= static_cast<uint32_t>(miss[k] == 0) << k;
+    }
+    return maybe & ((1u << count) - 1u);
+}
+
 // bvh_traverse on a wide tree: the same segments' boxes and stops, each
 // node's entered children visited nearer entry first (ties: in child
 // order), the others stacked with their entries and skipped when popped
@@ -227,6 +351,7 @@ template <uint32_t Width, class Visitor>
     const vec3 m = max(abs(v.p0), abs(v.p1));
     s.pad = max(m.x, max(m.y, m.z)) * BVH_SEGMENT_PAD_MAGNITUDE;
     const float fixed_end = v.ray ? BVH_FAR : 1.0f;
+    const LeafSegment leaf = leaf_segment(v);
 
     struct Entry {
         uint32_t child;
@@ -274,8 +399,10 @@ template <uint32_t Width, class Visitor>
                 continue;
             }
         } else {
+            const uint32_t maybe =
+                v.exact ? leaf_maybe_hits(&v.bvh.triangles[at.child], at.count, leaf) : (1u << at.count) - 1u;
             for (uint32_t k = 0; k < at.count; ++k) {
-                if (visitor.visit(at.child + k)) {
+                if ((maybe >> k & 1u) != 0 && visitor.visit(at.child + k)) {
                     return;
                 }
             }
