@@ -217,9 +217,9 @@ template <uint32_t Width>
 // where the line passes outside the triangle; a segment in the plane, or a
 // degenerate triangle's line met by the segment's, has every edge volume
 // 0), with the signs computed in double (GCC's vector extensions: 4 lanes,
-// AVX in the 8-wide traversal). A certain miss is one in exact precision
-// too (its kinds are exact), so a culled pair changes no exact result:
-// only exact precision's queries cull. On the sphere workload's count it
+// AVX in the 8-wide traversal, the one that culls). A certain miss is one
+// in exact precision too (its kinds are exact), so a culled pair changes no
+// exact result: only exact precision's queries cull. On the sphere workload's count it
 // leaves 315,724 of 3,267,540 candidates, exactly the hits, where the
 // first pass cost each candidate some 45 ns (BENCHMARKS.md, "A leaf's
 // triangles culled at once").
@@ -399,8 +399,12 @@ template <uint32_t Width, class Visitor>
                 continue;
             }
         } else {
+            // (The 4-wide traversal runs on SSE alone, where the cull's
+            // 4 doubles take two instructions each: no faster there, any
+            // 5% slower; BENCHMARKS.md.)
+            const bool cull = Width == wide_bvh_avx2 && v.exact;
             const uint32_t maybe =
-                v.exact ? leaf_maybe_hits(&v.bvh.triangles[at.child], at.count, leaf) : (1u << at.count) - 1u;
+                cull ? leaf_maybe_hits(&v.bvh.triangles[at.child], at.count, leaf) : (1u << at.count) - 1u;
             for (uint32_t k = 0; k < at.count; ++k) {
                 if ((maybe >> k & 1u) != 0 && visitor.visit(at.child + k)) {
                     return;
