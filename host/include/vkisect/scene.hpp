@@ -25,17 +25,18 @@ class Context;
 
 // What a scene holds. Memory: each triangle 36 bytes (a copy, in BVH order)
 // plus 4 (its index in the caller's array), each node 32 bytes, fewer than
-// two nodes per triangle (measured: 1.12 per triangle on the 998,000-triangle
-// sphere, 76 bytes per triangle in all; BENCHMARKS.md). A CPU scene also
+// two nodes per triangle (measured: 1.10 per triangle on the 998,000-triangle
+// sphere, 75 bytes per triangle in all; BENCHMARKS.md). A CPU scene also
 // keeps the tree collapsed to wide nodes, which its exact queries traverse:
 // 8 children per node where the CPU has AVX2, 256 bytes per wide node,
 // about one per twelve triangles (22 bytes per triangle on the sphere, 98
 // in all); else 4 children, 128 bytes per wide node, about one per seven
 // triangles (18 bytes per triangle, 94 in all). A GPU scene keeps
 // them in device buffers (host-visible), a CPU scene in host memory; the
-// build needs about 60 bytes per triangle more, on the host, while it runs
-// (a 40-byte record each, and the nodes of the part of the tree built on
-// a second thread until they are appended). On Linux each of these host
+// build needs about 50 bytes per triangle more, on the host, while it runs
+// (a 32-byte record each, and the nodes of the part of the tree built on
+// a second thread until they are appended; then, while a CPU scene's wide
+// tree is made, 8 bytes per node). On Linux each of these host
 // arrays from 256 KiB on, and on a CPU device (lavapipe) each such buffer,
 // is rounded up to whole 2 MiB huge pages (at most 2 MiB more apiece, plus
 // 2 MiB of address space for a buffer), so that none of it is faulted in
@@ -106,8 +107,9 @@ public:
 
 // Where a GPU scene's BVH is built.
 enum class BvhBuilder : uint32_t {
-    // On the host: binned SAH on every core (bvh_types.glsl's layout, leaves
-    // of 1 or 2 triangles), then uploaded. The better tree for queries.
+    // On the host: binned SAH on every core (ranges of up to 16 triangles by
+    // a sweep; bvh_types.glsl's layout, leaves of 1 or 2 triangles), then
+    // uploaded. The better tree for queries.
     host_sah = 0,
     // On the device: an LBVH (Karras 2012; shaders/lbvh_build.comp): Morton
     // codes of the centroids, a radix sort, the hierarchy from the sorted
