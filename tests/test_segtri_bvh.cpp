@@ -65,7 +65,8 @@ std::vector<Set> bvh_sets()
     std::vector<Segment3D> through;
     for (size_t k = 0; k < sphere.size(); k += 3) {
         const Triangle3D& t = sphere[k];
-        through.push_back({0.5f, 0.5f, 0.5f, 0.5f + 2 * (t.x1 - 0.5f), 0.5f + 2 * (t.y1 - 0.5f), 0.5f + 2 * (t.z1 - 0.5f)});
+        through.push_back(
+            {0.5f, 0.5f, 0.5f, 0.5f + 2 * (t.x1 - 0.5f), 0.5f + 2 * (t.y1 - 0.5f), 0.5f + 2 * (t.z1 - 0.5f)});
         through.push_back({t.x0, t.y0, t.z0, t.x0, t.y0, t.z0});
     }
     out.push_back({"sphere, through vertices and at them", through, sphere, false});
@@ -90,8 +91,8 @@ std::vector<Set> bvh_sets()
         s = {s.x0 + 1e4f, s.y0 - 1e4f, s.z0 + 3e3f, s.x1 + 1e4f, s.y1 - 1e4f, s.z1 + 3e3f};
     }
     for (Triangle3D& t : far_sphere) {
-        t = {t.x0 + 1e4f, t.y0 - 1e4f, t.z0 + 3e3f, t.x1 + 1e4f, t.y1 - 1e4f, t.z1 + 3e3f,
-             t.x2 + 1e4f, t.y2 - 1e4f, t.z2 + 3e3f};
+        t = {t.x0 + 1e4f, t.y0 - 1e4f, t.z0 + 3e3f, t.x1 + 1e4f, t.y1 - 1e4f,
+             t.z1 + 3e3f, t.x2 + 1e4f, t.y2 - 1e4f, t.z2 + 3e3f};
     }
     out.push_back({"sphere far from the origin", far_segments, far_sphere, false});
     std::vector<Segment3D> across = tools::uniform_segments3d(1500, 26, 0.4f);
@@ -589,35 +590,51 @@ TEST(SegTriBvhCpu, WideTreesRefitInPlace)
     expect_wide_tree_refits_in_place<detail::wide_bvh_avx2>();
 }
 
-// The wide traversal (the CPU scene's in exact precision) against the
-// binary one (the GPU scene's host completion) on the same tree: the same
-// closest record, flags, counts and hits, segment for segment, on every
-// set. (Float precision's results may depend on the candidates, which
-// differ: the CPU scene traverses the binary tree there.)
+// Bit 0 of leaf_maybe_hits for the one-triangle leaf {t}: the pair may hit.
+bool leaf_keeps(const Triangle3D& t, const Segment3D& seg, bool ray)
+{
+    const detail::BvhView no_tree;
+    const detail::bvh_cpu::LeafSegment s =
+        detail::bvh_cpu::leaf_segment(detail::bvh_cpu::segment_visit(no_tree, seg, ray, true, 0));
+    return (detail::bvh_cpu::leaf_maybe_hits(&t, 1, s) & 1u) != 0;
+}
+
+shared::SegTriRecord exact_record(const Segment3D& s, const Triangle3D& t, bool ray)
+{
+    return shared::segtri_intersect_hit(glm::vec3(s.x0, s.y0, s.z0), glm::vec3(s.x1, s.y1, s.z1),
+                                        glm::vec3(t.x0, t.y0, t.z0), glm::vec3(t.x1, t.y1, t.z1),
+                                        glm::vec3(t.x2, t.y2, t.z2), ray, true);
+}
+
 // The wide traversal's leaf cull (bvh_traversal.hpp, leaf_maybe_hits) keeps
 // every pair exact precision calls a hit, and culls certain misses. The
-// touching pairs are exact: a triangle of random float vertices in [1, 2)
-// (v1 = v0 + 2 e1, v2 = v0 + 2 e2, e1 and e2 multiples of 2^-23), and
-// segments and rays through a vertex or an edge's midpoint (v0 + e1,
-// v0 + e2, v0 + e1 + e2, all exact floats): an edge volume exactly 0 there,
-// which double's rounding can make a small nonzero (the cull's margin).
+// touching pairs are exact: triangles of float vertices v0 in [1.25, 1.5),
+// v1 = v0 + 2 e1, v2 = v0 + 2 e2 (all coordinates multiples of 2^-23 in
+// [1, 2), so every sum below is exact), and segments and rays through a
+// vertex or an edge's midpoint (v0 + e1, v0 + e2, v0 + e1 + e2): an edge
+// volume exactly 0 there, which double's rounding can make a small nonzero
+// (the cull's margin); then every pair of every test set (degenerate
+// triangles, segments in a triangle's plane, points, rays) against the
+// exact record. A margin of 0 fails this test.
 TEST(SegTriBvhCpu, LeafCullKeepsEveryHit)
 {
     uint64_t state = 77;
-    auto unit = [&] {
+    auto grid = [&](int64_t lo, int64_t hi) { // a multiple of 2^-23 in [lo, hi] * 2^-23
         state = state * 6364136223846793005ull + 1442695040888963407ull;
-        return static_cast<float>(state >> 41) * 0x1p-23f; // [0, 1), a multiple of 2^-23
+        return static_cast<float>(lo + static_cast<int64_t>((state >> 20) % static_cast<uint64_t>(hi - lo + 1))) *
+               0x1p-23f;
     };
-    auto offset = [&](float scale) {
-        return glm::vec3((unit() - 0.5f) * scale, (unit() - 0.5f) * scale, (unit() - 0.5f) * scale);
-    };
-    const detail::BvhView no_tree;
+    auto offset = [&](int64_t half) { return glm::vec3(grid(-half, half), grid(-half, half), grid(-half, half)); };
     size_t hits = 0, culled_misses = 0, misses = 0;
     for (int trial = 0; trial < 4000; ++trial) {
-        const glm::vec3 v0 = glm::vec3(1.25f) + offset(0.5f);
-        const glm::vec3 e1 = offset(0.25f), e2 = offset(0.25f);
+        const glm::vec3 v0 = glm::vec3(1.25f) + glm::vec3(grid(0, 1 << 21), grid(0, 1 << 21), grid(0, 1 << 21));
+        const glm::vec3 e1 = offset(1 << 19), e2 = offset(1 << 19); // |e| <= 2^-4
         const glm::vec3 corner[3] = {v0, v0 + 2.0f * e1, v0 + 2.0f * e2};
         const glm::vec3 points[6] = {corner[0], corner[1], corner[2], v0 + e1, v0 + e2, v0 + e1 + e2};
+        for (int a = 0; a < 3; ++a) { // the sums are exact: the midpoints lie on their edges
+            ASSERT_EQ(double(points[5][a]) - double(corner[1][a]), double(corner[2][a]) - double(points[5][a]));
+            ASSERT_EQ(double(points[3][a]) - double(corner[0][a]), double(corner[1][a]) - double(points[3][a]));
+        }
         const Triangle3D t{corner[0].x, corner[0].y, corner[0].z, corner[1].x, corner[1].y,
                            corner[1].z, corner[2].x, corner[2].y, corner[2].z};
         // The triangle in lane trial % 4 of a leaf of 4, the others far off.
@@ -625,47 +642,62 @@ TEST(SegTriBvhCpu, LeafCullKeepsEveryHit)
         const uint32_t lane = static_cast<uint32_t>(trial % 4);
         leaf[lane] = t;
         for (const glm::vec3& x : points) {
-            const glm::vec3 o = offset(0.0625f);
-            const glm::vec3 p0 = x + o, p1 = x - o; // exact: multiples of 2^-23 in [1, 2)
+            const glm::vec3 o = offset(1 << 18); // |o| <= 2^-5
+            const glm::vec3 p0 = x + o, p1 = x - o;
+            const Segment3D seg{p0.x, p0.y, p0.z, p1.x, p1.y, p1.z};
             for (bool ray : {false, true}) {
-                const Segment3D seg{p0.x, p0.y, p0.z, p1.x, p1.y, p1.z};
-                const shared::SegTriRecord exact =
-                    shared::segtri_intersect_hit(p0, p1, corner[0], corner[1], corner[2], ray, true);
-                const detail::bvh_cpu::LeafSegment s =
-                    detail::bvh_cpu::leaf_segment(detail::bvh_cpu::segment_visit(no_tree, seg, ray, true, 0));
-                const uint32_t maybe = detail::bvh_cpu::leaf_maybe_hits(leaf.data(), 4, s);
+                const detail::BvhView no_tree;
+                const uint32_t maybe = detail::bvh_cpu::leaf_maybe_hits(
+                    leaf.data(), 4,
+                    detail::bvh_cpu::leaf_segment(detail::bvh_cpu::segment_visit(no_tree, seg, ray, true, 0)));
                 if (!ray) {
                     EXPECT_EQ(maybe & ~(1u << lane), 0u) << "the far triangles (z = 5) are certain misses";
                 }
+                const shared::SegTriRecord exact = exact_record(seg, t, ray);
                 if (shared::segtri_is_hit(exact.kind)) {
                     ++hits;
                     EXPECT_NE(maybe >> lane & 1u, 0u)
                         << "trial " << trial << ": a hit of kind " << exact.kind << " culled";
                 }
             }
-            // A segment beside the point, parallel to the first, offset in
-            // the plane or off it: mostly misses, most of them culled.
-            const glm::vec3 shift = 3.0f * e1 + offset(0.01f);
-            const glm::vec3 q0 = p0 + shift, q1 = p1 + shift;
-            const Segment3D beside{q0.x, q0.y, q0.z, q1.x, q1.y, q1.z};
-            const shared::SegTriRecord exact =
-                shared::segtri_intersect_hit(q0, q1, corner[0], corner[1], corner[2], false, true);
-            const uint32_t maybe = detail::bvh_cpu::leaf_maybe_hits(
-                leaf.data(), 4,
-                detail::bvh_cpu::leaf_segment(detail::bvh_cpu::segment_visit(no_tree, beside, false, true, 0)));
-            if (shared::segtri_is_hit(exact.kind)) {
-                EXPECT_NE(maybe >> lane & 1u, 0u) << "trial " << trial << ": a hit beside the point culled";
+            // A segment beside the point, parallel to the first: mostly
+            // misses, most of them culled.
+            const glm::vec3 shift = 3.0f * e1 + offset(1 << 16);
+            const Segment3D beside{p0.x + shift.x, p0.y + shift.y, p0.z + shift.z,
+                                   p1.x + shift.x, p1.y + shift.y, p1.z + shift.z};
+            const bool kept = leaf_keeps(t, beside, false);
+            if (shared::segtri_is_hit(exact_record(beside, t, false).kind)) {
+                EXPECT_TRUE(kept) << "trial " << trial << ": a hit beside the point culled";
             } else {
                 ++misses;
-                culled_misses += (maybe >> lane & 1u) == 0 ? 1 : 0;
+                culled_misses += kept ? 0 : 1;
             }
         }
     }
     EXPECT_GT(hits, 20000u);
     EXPECT_GT(misses, 1000u);
     EXPECT_GT(culled_misses, misses * 9 / 10);
+    // Every pair of every set: no exact hit culled, and most misses culled.
+    for (const Set& set : bvh_sets()) {
+        SCOPED_TRACE(set.name);
+        size_t set_hits = 0, set_culled = 0;
+        for (size_t i = 0; i < set.segments.size(); i += 3) {
+            for (const Triangle3D& tri : set.triangles) {
+                const bool kept = leaf_keeps(tri, set.segments[i], set.rays);
+                if (shared::segtri_is_hit(exact_record(set.segments[i], tri, set.rays).kind)) {
+                    ++set_hits;
+                    ASSERT_TRUE(kept) << "segment " << i << ": an exact hit culled";
+                } else {
+                    set_culled += kept ? 0 : 1;
+                }
+            }
+        }
+        EXPECT_GT(set_culled, 0u);
+        hits += set_hits;
+    }
     // Fewer than 4 triangles: the lanes from count on are clear.
     const std::vector<Triangle3D> one = {Triangle3D{0, 0, 0, 1, 0, 0, 0, 1, 0}};
+    const detail::BvhView no_tree;
     const Segment3D through{0.25f, 0.25f, -1.0f, 0.25f, 0.25f, 1.0f};
     EXPECT_EQ(detail::bvh_cpu::leaf_maybe_hits(
                   one.data(), 1,
@@ -673,6 +705,11 @@ TEST(SegTriBvhCpu, LeafCullKeepsEveryHit)
               1u);
 }
 
+// The wide traversal (the CPU scene's in exact precision) against the
+// binary one (the GPU scene's host completion) on the same tree: the same
+// closest record, flags, counts and hits, segment for segment, on every
+// set. (Float precision's results may depend on the candidates, which
+// differ: the CPU scene traverses the binary tree there.)
 TEST(SegTriBvhCpu, WideAndBinaryTraversalsAgree)
 {
     const bool exact = true;
@@ -873,8 +910,8 @@ TEST(SegTriBvhCpu, AutomaticChoiceFollowsTheMeasuredCrossover)
 TEST(SegTriBvhCpu, AccelChoicesGiveTheSameResults)
 {
     auto cpu = make_cpu_segtri();
-    Set set{"sphere", tools::sphere_workload_segments(3000, 41, 0.5f), tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f),
-            false};
+    Set set{"sphere", tools::sphere_workload_segments(3000, 41, 0.5f),
+            tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f), false};
     SegTriQuery q{set.segments, set.triangles, false};
     ASSERT_TRUE(bvh_pays_off("cpu", set.segments.size(), set.triangles.size())); // automatic is the BVH here
     std::vector<SegTriHit> want = cpu->hits(q, accel(Accel::all_pairs));
@@ -928,7 +965,7 @@ void expect_refit_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs,
 // order (far from the spatial one), segments and rays, every mode, against
 // all pairs.
 void expect_spatially_ordered_scene_equals_all_pairs(SegTriScene& scene, SegTriBackend& all_pairs,
-                                                      const std::vector<Triangle3D>& mesh)
+                                                     const std::vector<Triangle3D>& mesh)
 {
     ASSERT_GE(mesh.size(), detail::spatial_order_min_primitives);
     const std::vector<Segment3D> s = tools::sphere_workload_segments(600, 7, 0.5f);
@@ -1102,8 +1139,8 @@ TEST_F(SegTriBvhGpu, TraversalsPastTheDeviceLoopCapAreFinished)
 TEST_F(SegTriBvhGpu, AccelChoicesGiveTheSameResults)
 {
     auto gpu = make_gpu_segtri(context());
-    Set set{"sphere", tools::sphere_workload_segments(3000, 61, 0.5f), tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f),
-            false};
+    Set set{"sphere", tools::sphere_workload_segments(3000, 61, 0.5f),
+            tools::uv_sphere(50, 25, 0.5f, 0.5f, 0.5f, 0.35f), false};
     SegTriQuery q{set.segments, set.triangles, false};
     ASSERT_TRUE(bvh_pays_off("gpu", set.segments.size(), set.triangles.size()));
     std::vector<SegTriHit> want = gpu->hits(q, accel(Accel::all_pairs));

@@ -17,9 +17,11 @@ using glm::vec3;
 
 constexpr uint32_t bin_count = 16;
 // Ranges of up to this many primitives split by a sweep over their sorted
-// centroids instead of bins.
+// centroids instead of bins. (A range that reaches the sweep has 3 or more:
+// split always, as the bins' cost test would, every range above
+// BVH_MAX_LEAF = 2 being split.)
 constexpr size_t sweep_max = 16;
-static_assert(sweep_max > shared::BVH_MAX_LEAF);
+static_assert(sweep_max > shared::BVH_MAX_LEAF && shared::BVH_MAX_LEAF < 3);
 // Depth from which splits are medians (see build_bvh in the header).
 constexpr uint32_t sah_depth_limit = 28;
 static_assert(sah_depth_limit + 32 <= shared::BVH_MAX_DEPTH);
@@ -29,7 +31,7 @@ static_assert(shared::BVH_MAX_DEPTH + 1 < shared::BVH_STACK_SIZE);
 constexpr size_t parallel_subtree = 1u << 15;
 
 // Four floats (GCC's vector extensions: SSE on x86-64, NEON on AArch64):
-// a box's corner in lanes 0 to 2, lane 3 unused (kept 0).
+// a box's corner in lanes 0 to 2, lane 3 unused.
 using Float4 = float __attribute__((vector_size(16)));
 using Int4 = int32_t __attribute__((vector_size(16)));
 
@@ -73,6 +75,7 @@ struct Primitive {
         const Int4 xyz{-1, -1, -1, 0};
         return reinterpret_cast<Float4>(reinterpret_cast<Int4>(lo_id) & xyz);
     }
+    Box box() const { return Box{lo(), hi}; }
     uint32_t id() const { return static_cast<uint32_t>(reinterpret_cast<Int4>(lo_id)[3]); }
     // The centroid of the unpadded bounds: the padding is symmetric, so the
     // padded box's centre is it (up to rounding, which only moves a split).
@@ -106,7 +109,7 @@ Range range_of(const HugeArray<Primitive>& prims, size_t begin, size_t end)
 {
     Range r{begin, end, {}, {}};
     for (size_t i = begin; i < end; ++i) {
-        r.bounds.grow(Box{prims[i].lo(), prims[i].hi});
+        r.bounds.grow(prims[i].box());
         r.centroids.grow(prims[i].centroid());
     }
     return r;
@@ -122,10 +125,11 @@ struct Builder {
         uint32_t depth = 0;
     };
 
-    // A small range's split: the primitives sorted by centroid on `axis`,
-    // and SAH over every split of that order (exact, where the bins would
-    // approximate it at a cost that does not shrink with the range).
-    bool sweep_split(const Range& r, int axis, Range& left, Range& right)
+    // A small range's split (3 to sweep_max primitives): the primitives
+    // sorted by centroid on `axis`, and SAH over every split of that order
+    // (exact, where the bins would approximate it at a cost that does not
+    // shrink with the range). Both sides nonempty.
+    void sweep_split(const Range& r, int axis, Range& left, Range& right)
     {
         const size_t n = r.end - r.begin;
         Primitive* p = &prims[r.begin];
@@ -134,14 +138,14 @@ struct Builder {
         std::array<float, sweep_max> left_cost{};
         Box acc;
         for (size_t k = 0; k + 1 < n; ++k) {
-            acc.grow(Box{p[k].lo(), p[k].hi});
+            acc.grow(p[k].box());
             left_cost[k] = acc.half_area() * float(k + 1);
         }
         acc = Box{};
         float best_cost = std::numeric_limits<float>::max();
         size_t best_m = n / 2;
         for (size_t m = n - 1; m > 0; --m) {
-            acc.grow(Box{p[m].lo(), p[m].hi});
+            acc.grow(p[m].box());
             const float cost = left_cost[m - 1] + acc.half_area() * float(n - m);
             if (cost < best_cost) {
                 best_cost = cost;
@@ -150,7 +154,6 @@ struct Builder {
         }
         left = range_of(prims, r.begin, r.begin + best_m);
         right = range_of(prims, r.begin + best_m, r.end);
-        return true;
     }
 
     // Splits r into `left` and `right`; false when r should stay a leaf.
@@ -186,7 +189,8 @@ struct Builder {
             return true;
         }
         if (n <= sweep_max) {
-            return sweep_split(r, axis, left, right);
+            sweep_split(r, axis, left, right);
+            return true;
         }
         struct Bin {
             Box bounds, centroids;
@@ -201,7 +205,7 @@ struct Builder {
         };
         for (size_t i = r.begin; i < r.end; ++i) {
             Bin& b = bins[bin_of(prims[i])];
-            b.bounds.grow(Box{prims[i].lo(), prims[i].hi});
+            b.bounds.grow(prims[i].box());
             b.centroids.grow(prims[i].centroid());
             ++b.n;
         }

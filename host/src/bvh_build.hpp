@@ -71,8 +71,9 @@ struct BvhData {
 // on `threads` threads (0: every core). Any triangle, degenerate or not, is
 // in exactly one leaf. Binned SAH with 16 bins on the largest centroid axis,
 // and for ranges of up to 16 triangles SAH over every split of their order
-// along that axis (a sweep: 0.150 -> 0.111 s of build for the 998,000-triangle
-// sphere on two threads, BENCHMARKS.md); below depth 28 the split is SAH's,
+// along that axis (a sweep; with 32-byte primitives binned in vector lanes,
+// 0.148-0.160 -> 0.098-0.113 s of build for the 998,000-triangle sphere on
+// two threads, BENCHMARKS.md); below depth 28 the split is SAH's,
 // from there on the median of the largest centroid axis, so that depth stays
 // within 28 + 32 (BVH_MAX_DEPTH).
 BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads = 0);

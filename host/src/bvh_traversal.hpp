@@ -219,19 +219,19 @@ template <uint32_t Width>
 // 0), with the signs computed in double (GCC's vector extensions: 4 lanes,
 // AVX in the 8-wide traversal, the one that culls). A certain miss is one
 // in exact precision too (its kinds are exact), so a culled pair changes no
-// exact result: only exact precision's queries cull. On the sphere workload's count it
-// leaves 315,724 of 3,267,540 candidates, exactly the hits, where the
-// first pass cost each candidate some 45 ns (BENCHMARKS.md, "A leaf's
-// triangles culled at once").
+// exact result: only exact precision's queries cull. On the sphere
+// workload's count it leaves 315,724 of 3,267,540 candidates, exactly the
+// hits, where the first pass cost each candidate some 46 ns
+// (BENCHMARKS.md, "A faster build, and a leaf's triangles culled at once").
 //
 // Why double decides these signs: from float inputs every value below is a
 // sum of products of at most three differences of inputs, rounded at most
 // 10 times on the way from an input to the value, so its error is below
 // 10 * 2^-53 * B < 2^-49 * B, B the same sum over the terms' absolute
-// values (computed alongside, within a factor 1 + 2^-50 of the exact one).
+// values (computed alongside, within a factor 1 + 2^-49 of the exact one).
 // A float input's differences, their products of three and the sums stay
-// within double's normal range (2^-447 to 2^390): nothing underflows or
-// overflows. A sign counts as certain only where |value| > 2^-40 * B, over
+// within double's normal range (every nonzero one a multiple of 2^-447,
+// none reaching 2^392): nothing underflows or overflows. A sign counts as certain only where |value| > 2^-40 * B, over
 // 2^9 times that error; B == 0 means every term is 0, so is the value, and
 // no sign is certain.
 struct LeafSegment {
@@ -351,7 +351,14 @@ template <uint32_t Width, class Visitor>
     const vec3 m = max(abs(v.p0), abs(v.p1));
     s.pad = max(m.x, max(m.y, m.z)) * BVH_SEGMENT_PAD_MAGNITUDE;
     const float fixed_end = v.ray ? BVH_FAR : 1.0f;
-    const LeafSegment leaf = leaf_segment(v);
+    // The leaf cull's part of the segment: only the 8-wide traversal culls
+    // (the 4-wide one runs on SSE alone, where the cull's 4 doubles take
+    // two instructions each: no faster there, any 5% slower; BENCHMARKS.md).
+    constexpr bool culls = Width == wide_bvh_avx2;
+    LeafSegment leaf;
+    if constexpr (culls) {
+        leaf = leaf_segment(v);
+    }
 
     struct Entry {
         uint32_t child;
@@ -399,12 +406,12 @@ template <uint32_t Width, class Visitor>
                 continue;
             }
         } else {
-            // (The 4-wide traversal runs on SSE alone, where the cull's
-            // 4 doubles take two instructions each: no faster there, any
-            // 5% slower; BENCHMARKS.md.)
-            const bool cull = Width == wide_bvh_avx2 && v.exact;
-            const uint32_t maybe =
-                cull ? leaf_maybe_hits(&v.bvh.triangles[at.child], at.count, leaf) : (1u << at.count) - 1u;
+            uint32_t maybe = (1u << at.count) - 1u;
+            if constexpr (culls) {
+                if (v.exact) {
+                    maybe = leaf_maybe_hits(&v.bvh.triangles[at.child], at.count, leaf);
+                }
+            }
             for (uint32_t k = 0; k < at.count; ++k) {
                 if ((maybe >> k & 1u) != 0 && visitor.visit(at.child + k)) {
                     return;
