@@ -231,9 +231,12 @@ template <uint32_t Width>
 // values (computed alongside, within a factor 1 + 2^-49 of the exact one).
 // A float input's differences, their products of three and the sums stay
 // within double's normal range (every nonzero one a multiple of 2^-447,
-// none reaching 2^392): nothing underflows or overflows. A sign counts as certain only where |value| > 2^-40 * B, over
-// 2^9 times that error; B == 0 means every term is 0, so is the value, and
-// no sign is certain.
+// none reaching 2^392): nothing underflows or overflows. A sign counts as
+// certain only where |value| > 2^-40 * B, over 2^9 times that error;
+// B == 0 means every term is 0, so is the value, and no sign is certain.
+// (The criteria restate segtri_filter's certain misses, not its error
+// bounds: a change to those criteria in segtri.glsl is to be made here too;
+// LeafCullKeepsEveryHit compares the two on every test set.)
 struct LeafSegment {
     using Double = double __attribute__((vector_size(32)));
     Double p0[3]; // broadcast
