@@ -705,6 +705,43 @@ TEST(SegTriBvhCpu, LeafCullKeepsEveryHit)
               1u);
 }
 
+// A hit the first pass proves (the closest query's best, mostly) is
+// reported by segtri_filtered_hit, without the exact path's signs: the same
+// record, byte for byte, as segtri_intersect_hit's, for every such pair of
+// every set (segments and rays) and of the sphere workload.
+TEST(SegTriBvhCpu, FilteredHitRecordsEqualTheFullTest)
+{
+    std::vector<Set> all = bvh_sets();
+    all.push_back({"sphere workload", tools::sphere_workload_segments(2000, 12, 0.5f),
+                   tools::uv_sphere(60, 30, 0.5f, 0.5f, 0.5f, 0.35f), false});
+    size_t filtered = 0;
+    for (const Set& set : all) {
+        SCOPED_TRACE(set.name);
+        for (bool ray : {false, true}) {
+            for (size_t i = 0; i < set.segments.size(); ++i) {
+                const Segment3D& s = set.segments[i];
+                const glm::vec3 p0(s.x0, s.y0, s.z0), p1(s.x1, s.y1, s.z1);
+                const glm::vec3 d = p1 - p0;
+                for (const Triangle3D& t : set.triangles) {
+                    const glm::vec3 v0(t.x0, t.y0, t.z0), v1(t.x1, t.y1, t.z1), v2(t.x2, t.y2, t.z2);
+                    const shared::SegTriFrame f = shared::segtri_frame(v0, v1, v2);
+                    const shared::SegTriFiltered q = shared::segtri_first_pass(f, v0, p0, p1, d, ray, true);
+                    if (!q.hit) {
+                        continue;
+                    }
+                    ++filtered;
+                    const shared::SegTriRecord want = exact_record(s, t, ray);
+                    const shared::SegTriRecord got = shared::segtri_filtered_hit(p0, d, v0, v1, v2, f, q.r);
+                    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0)
+                        << "segment " << i << (ray ? " (ray)" : "") << ": kind " << got.kind << " against " << want.kind
+                        << ", r " << got.r << " against " << want.r;
+                }
+            }
+        }
+    }
+    EXPECT_GT(filtered, 10000u);
+}
+
 // The wide traversal (the CPU scene's in exact precision) against the
 // binary one (the GPU scene's host completion) on the same tree: the same
 // closest record, flags, counts and hits, segment for segment, on every

@@ -102,8 +102,10 @@ struct SegmentVisit {
     }
     // Whether the pair hits, and its r, as the kernel's hits_slot decides:
     // the branch-free first pass where it decides, segtri_intersect where it
-    // does not (their kinds and r agree, segtri.glsl).
-    bool hits(uint slot, float& r) const
+    // does not (their kinds and r agree, segtri.glsl). `filtered`: exact
+    // precision's first pass proved the hit (filtered_record gives its
+    // record).
+    bool hits(uint slot, float& r, bool& filtered) const
     {
         const Triangle3D& t = bvh.triangles[slot];
         const vec3 v0(t.x0, t.y0, t.z0);
@@ -111,6 +113,7 @@ struct SegmentVisit {
         const vec3 v2(t.x2, t.y2, t.z2);
         const shared::SegTriFiltered q =
             shared::segtri_first_pass(shared::segtri_frame(v0, v1, v2), v0, p0, p1, d, ray, exact);
+        filtered = exact && q.hit;
         if (!q.undecided) {
             r = q.r;
             return q.hit;
@@ -118,6 +121,24 @@ struct SegmentVisit {
         const shared::SegTriRecord h = full_test(p0, p1, v0, v1, v2, ray, exact);
         r = h.r;
         return shared::segtri_is_hit(h.kind);
+    }
+    bool hits(uint slot, float& r) const
+    {
+        bool filtered;
+        return hits(slot, r, filtered);
+    }
+    // test(slot) for a hit that hits() found `filtered`, at its r: the same
+    // record (segtri_filtered_hit), for a fraction of the cost.
+    shared::SegTriRecord filtered_record(uint slot, float r) const
+    {
+        const Triangle3D& t = bvh.triangles[slot];
+        const vec3 v0(t.x0, t.y0, t.z0);
+        const vec3 v1(t.x1, t.y1, t.z1);
+        const vec3 v2(t.x2, t.y2, t.z2);
+        shared::SegTriRecord h = shared::segtri_filtered_hit(p0, d, v0, v1, v2, shared::segtri_frame(v0, v1, v2), r);
+        h.seg = seg;
+        h.tri = bvh.triangle_index[slot];
+        return h;
     }
 };
 
@@ -339,7 +360,10 @@ inline LeafSegment leaf_segment(const SegmentVisit& v)
 // bvh_traverse on a wide tree: the same segments' boxes and stops, each
 // node's entered children visited nearer entry first (ties: in child
 // order), the others stacked with their entries and skipped when popped
-// past end().
+// past end(). A visitor whose end() never shrinks and whose result does
+// not depend on the order of its visits (any, count, hits) declares
+// `void in_any_order() const`, and its children are visited in child order
+// instead, without the sort (BENCHMARKS.md: count about 5% faster).
 template <uint32_t Width, class Visitor>
 [[gnu::always_inline]] inline void wide_traverse(const WideBvhNode<Width>* nodes, const SegmentVisit& v,
                                                  Visitor& visitor)
@@ -379,7 +403,9 @@ template <uint32_t Width, class Visitor>
             const WideBvhNode<Width>& n = nodes[at.child];
             typename Lanes<Width>::Mask entered;
             wide_box_entries<Width>(n, s, min(fixed_end, visitor.end()), entry, entered);
-            // The entered children, nearest first (insertion sort).
+            // The entered children, nearest first (insertion sort), or in
+            // child order for a visitor that takes any order.
+            constexpr bool sorted = !requires(const Visitor& x) { x.in_any_order(); };
             Entry near[Width];
             uint32_t found = 0;
             for (uint32_t k = 0; k < Width; ++k) {
@@ -395,8 +421,10 @@ template <uint32_t Width, class Visitor>
                         __builtin_prefetch(&v.bvh.triangles[e.child]);
                     }
                     uint32_t j = found++;
-                    for (; j > 0 && near[j - 1].entry > e.entry; --j) {
-                        near[j] = near[j - 1];
+                    if constexpr (sorted) {
+                        for (; j > 0 && near[j - 1].entry > e.entry; --j) {
+                            near[j] = near[j - 1];
+                        }
                     }
                     near[j] = e;
                 }
@@ -472,60 +500,68 @@ void traverse(const BvhView& bvh, const SegmentVisit& v, Visitor& visitor)
 
 constexpr uint32_t bvh_no_slot = std::numeric_limits<uint32_t>::max();
 
-// The slot of the segment's closest hit (the smallest r, ties to the
-// smaller triangle index), or bvh_no_slot if none.
-inline uint32_t bvh_closest_slot(const BvhView& bvh, const Segment3D& s, bool ray, bool exact)
+// A segment's closest hit: the smallest r, ties to the smaller triangle
+// index (slot bvh_no_slot if none), and whether exact precision's first
+// pass proved it (its record is then SegmentVisit::filtered_record's).
+struct BvhClosestHit {
+    uint32_t slot = bvh_no_slot;
+    float r = 0.0f;
+    bool filtered = false;
+};
+
+inline BvhClosestHit bvh_closest_hit(const BvhView& bvh, const Segment3D& s, bool ray, bool exact)
 {
     struct Closest {
         const bvh_cpu::SegmentVisit& v;
-        uint32_t best_slot = bvh_no_slot;
-        uint32_t best_tri = 0;
-        float best_r = 0.0f;
-        // segtri_is_closer_any_order on (r, triangle index).
+        BvhClosestHit best;
+        // segtri_is_closer_any_order on (r, triangle index). The indices
+        // are read only for a tie in r (a load from the index array is
+        // often a cache miss).
         bool visit(shared::uint slot)
         {
             float r;
-            if (v.hits(slot, r)) {
-                const uint32_t tri = v.bvh.triangle_index[slot];
-                if (best_slot == bvh_no_slot || r < best_r || (r == best_r && tri < best_tri)) {
-                    best_slot = slot;
-                    best_tri = tri;
-                    best_r = r;
+            bool filtered;
+            if (v.hits(slot, r, filtered)) {
+                if (best.slot == bvh_no_slot || r < best.r ||
+                    (r == best.r && v.bvh.triangle_index[slot] < v.bvh.triangle_index[best.slot])) {
+                    best = BvhClosestHit{slot, r, filtered};
                 }
             }
             return false;
         }
         float end() const
         {
-            return best_slot != bvh_no_slot ? shared::segtri_closest_end(best_r, v.exact) : shared::BVH_FAR;
+            return best.slot != bvh_no_slot ? shared::segtri_closest_end(best.r, v.exact) : shared::BVH_FAR;
         }
     };
     const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, 0);
-    Closest c{v};
+    Closest c{v, {}};
     bvh_cpu::traverse(bvh, v, c);
-    return c.best_slot;
+    return c.best;
 }
 
-// The record of segment `seg`'s pair with `slot`.
-inline shared::SegTriRecord bvh_record(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg,
-                                       uint32_t slot)
+// The record of segment `seg`'s closest hit `hit` (found, slot not
+// bvh_no_slot): segtri_intersect_hit's, computed once, as the kernel does.
+inline shared::SegTriRecord bvh_closest_record(const BvhView& bvh, const Segment3D& s, bool ray, bool exact,
+                                               uint32_t seg, const BvhClosestHit& hit)
 {
-    return bvh_cpu::segment_visit(bvh, s, ray, exact, seg).test(slot);
+    const bvh_cpu::SegmentVisit v = bvh_cpu::segment_visit(bvh, s, ray, exact, seg);
+    return hit.filtered ? v.filtered_record(hit.slot, hit.r) : v.test(hit.slot);
 }
 
-// Segment `seg`'s closest hit (kind disjoint if none), as SegTriBackend::closest:
-// the record computed once, as the kernel does.
+// Segment `seg`'s closest hit (kind disjoint if none), as SegTriBackend::closest.
 inline shared::SegTriRecord bvh_closest(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg)
 {
-    const uint32_t slot = bvh_closest_slot(bvh, s, ray, exact);
-    return slot != bvh_no_slot ? bvh_record(bvh, s, ray, exact, seg, slot)
-                               : shared::segtri_no_hit(shared::SEGTRI_KIND_DISJOINT);
+    const BvhClosestHit hit = bvh_closest_hit(bvh, s, ray, exact);
+    return hit.slot != bvh_no_slot ? bvh_closest_record(bvh, s, ray, exact, seg, hit)
+                                   : shared::segtri_no_hit(shared::SEGTRI_KIND_DISJOINT);
 }
 
 // Whether the segment hits any triangle.
 inline bool bvh_any(const BvhView& bvh, const Segment3D& s, bool ray, bool exact)
 {
     struct Any {
+        void in_any_order() const {} // the first hit found stops it: any hit will do
         const bvh_cpu::SegmentVisit& v;
         bool found = false;
         bool visit(shared::uint slot)
@@ -547,6 +583,7 @@ inline bool bvh_any(const BvhView& bvh, const Segment3D& s, bool ray, bool exact
 template <class Out> void bvh_hits(const BvhView& bvh, const Segment3D& s, bool ray, bool exact, uint32_t seg, Out& out)
 {
     struct Hits {
+        void in_any_order() const {} // sorted by triangle below
         const bvh_cpu::SegmentVisit& v;
         Out& out;
         bool visit(shared::uint slot)
@@ -570,6 +607,7 @@ template <class Out> void bvh_hits(const BvhView& bvh, const Segment3D& s, bool 
 inline uint32_t bvh_count(const BvhView& bvh, const Segment3D& s, bool ray, bool exact)
 {
     struct Count {
+        void in_any_order() const {} // a sum over every candidate
         const bvh_cpu::SegmentVisit& v;
         uint32_t n = 0;
         bool visit(shared::uint slot)

@@ -55,10 +55,10 @@ protected:
         // The record of each segment's closest hit, computed once, right
         // after its walk.
         return records(q, options, [&](size_t i, detail::HugeArray<SegTriHit>& out) {
-            const uint32_t slot = detail::bvh_closest_slot(bvh, q.segments[i], q.rays, exact);
-            if (slot != detail::bvh_no_slot) {
+            const detail::BvhClosestHit hit = detail::bvh_closest_hit(bvh, q.segments[i], q.rays, exact);
+            if (hit.slot != detail::bvh_no_slot) {
                 out.push_back(detail::to_public(
-                    detail::bvh_record(bvh, q.segments[i], q.rays, exact, static_cast<uint32_t>(i), slot)));
+                    detail::bvh_closest_record(bvh, q.segments[i], q.rays, exact, static_cast<uint32_t>(i), hit)));
             }
         });
     }

@@ -1174,6 +1174,21 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
     return segtri_located_hit(p, r, v0, v1, v2, f, segtri_largest_axis(f.n), s0 == 0, s1 == 0, s2 == 0);
 }
 
+// The record segtri_intersect_exact returns for a pair that segtri_filter
+// proves a hit (q.hit), from the triangle's frame and the filter's r, with
+// none of the signs it would recompute: there num, den, dn (for a segment)
+// and every w_e are certain and of den's sign, so no miss is returned (nor
+// are the boxes apart: the hit is certain), num and den pass
+// segtri_r_from_filter (past SEGTRI_R_CONDITION times their bounds), so r
+// is the filter's segtri_open_r, and the hit is inside at p0 + r d. d is
+// p1 - p0 as segtri_intersect_exact rounds it. (The C++ traversal's closest
+// query reports its best hit this way where the first pass decided it.)
+SegTriRecord segtri_filtered_hit(vec3 p0, vec3 d, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, float r)
+{
+    precise vec3 at = p0 + r * d;
+    return segtri_located_hit(at, r, v0, v1, v2, f, segtri_largest_axis(f.n), false, false, false);
+}
+
 // Classifies S = [p0, p1] (when ray: from p0 through p1, r >= 0) against the
 // triangle (v0, v1, v2), in float or exact precision (the contract above).
 // seg and tri are left 0 for the caller. For kinds below
