@@ -71,6 +71,7 @@ bool g_undecided; // met a pair segtri_intersect left undecided
 uint g_best_slot; // NO_SLOT if none
 uint g_best_tri;
 float g_best_r;
+bool g_best_filtered; // exact precision's first pass proved it (segtri_filtered_hit)
 #elif defined(SEGTRI_BVH_MODE_ANY) || defined(SEGTRI_BVH_MODE_COUNT)
 uint g_hits;
 #else
@@ -114,7 +115,7 @@ float bvh_end()
 // all-pairs kernels decide (shaders/segtri.comp), the branch-free first pass
 // (segtri_first_pass) where it decides and segtri_intersect for the pairs it
 // leaves undecided, whose kinds agree.
-bool hits_slot(uint slot, out float r)
+bool hits_slot(uint slot, out float r, out bool filtered)
 {
     vec3 v0 = tri_vertex(slot, 0u);
     vec3 v1 = tri_vertex(slot, 1u);
@@ -122,6 +123,7 @@ bool hits_slot(uint slot, out float r)
     SegTriFrame f = segtri_frame(v0, v1, v2);
     SegTriFiltered q = segtri_first_pass(f, v0, g_p0, g_p1, g_d, g_ray, SEGTRI_EXACT);
     r = q.r;
+    filtered = SEGTRI_EXACT && q.hit;
     if (q.undecided) {
         SegTriRecord h = segtri_intersect_hit(g_p0, g_p1, v0, v1, v2, g_ray, SEGTRI_EXACT);
         r = h.r;
@@ -133,9 +135,15 @@ bool hits_slot(uint slot, out float r)
     return q.hit;
 }
 
-SegTriRecord record_of(uint slot)
+// The pair's record; where hits_slot found it `filtered`, from its r (the
+// same record, segtri_filtered_hit, for less).
+SegTriRecord record_of(uint slot, bool filtered, float r)
 {
-    SegTriRecord h = segtri_intersect_hit(g_p0, g_p1, tri_vertex(slot, 0u), tri_vertex(slot, 1u), tri_vertex(slot, 2u), g_ray, SEGTRI_EXACT);
+    vec3 v0 = tri_vertex(slot, 0u);
+    vec3 v1 = tri_vertex(slot, 1u);
+    vec3 v2 = tri_vertex(slot, 2u);
+    SegTriRecord h = filtered ? segtri_filtered_hit(g_p0, g_d, v0, v1, v2, segtri_frame(v0, v1, v2), r)
+                              : segtri_intersect_hit(g_p0, g_p1, v0, v1, v2, g_ray, SEGTRI_EXACT);
     h.seg = g_seg;
     h.tri = triangle_index(slot);
     return h;
@@ -144,7 +152,8 @@ SegTriRecord record_of(uint slot)
 bool bvh_visit(uint slot)
 {
     float r;
-    if (!hits_slot(slot, r)) {
+    bool filtered;
+    if (!hits_slot(slot, r, filtered)) {
         return false;
     }
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
@@ -154,6 +163,7 @@ bool bvh_visit(uint slot)
         g_best_slot = slot;
         g_best_tri = tri;
         g_best_r = r;
+        g_best_filtered = filtered;
     }
     return false;
 #elif defined(SEGTRI_BVH_MODE_ANY)
@@ -166,7 +176,7 @@ bool bvh_visit(uint slot)
     // The count pass saw the same pairs: g_out never passes g_out_end
     // (checked anyway, and against the binding's capacity).
     if (g_out < g_out_end && g_out < pc.out_capacity) {
-        hits[g_out] = record_of(slot);
+        hits[g_out] = record_of(slot, filtered, r);
     }
     ++g_out;
     return g_out >= g_out_end;
@@ -199,7 +209,7 @@ void main()
     if (!finished || g_undecided) {
         best.kind = BVH_UNFINISHED;
     } else if (g_best_slot != NO_SLOT) {
-        best = record_of(g_best_slot);
+        best = record_of(g_best_slot, g_best_filtered, g_best_r);
         // A record the device cannot complete (its s and t need the host's
         // double, segtri_located_hit) leaves the segment to the host too.
         best.kind = segtri_is_undecided(best.kind) ? BVH_UNFINISHED : best.kind;
