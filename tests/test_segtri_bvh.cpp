@@ -311,6 +311,31 @@ TEST(SpatialOrder, ResultsMapBackToTheCallersOrder)
         }
         ASSERT_EQ(shuffled.size(), records.size());
         expect_identical<SegTriHit>(ordered.records<&SegTriHit::seg>(shuffled), want, "records out of order");
+        // At most one record per element (a closest query's, mapped back by
+        // bits): every third position has none; in position order, and out
+        // of it (the odd positions' first).
+        std::vector<SegTriHit> single, single_odd_first, single_want;
+        for (uint32_t k = 0; k < segments.size(); ++k) {
+            if (k % 3 != 0) {
+                SegTriHit h{};
+                h.seg = k;
+                h.tri = 5 * k;
+                h.r = float(k);
+                single.push_back(h);
+                (k % 2 == 1 ? single_odd_first : single_want).push_back(h);
+            }
+        }
+        single_odd_first.insert(single_odd_first.end(), single_want.begin(), single_want.end());
+        single_want = single;
+        for (SegTriHit& h : single_want) {
+            h.seg = ordered.order[h.seg];
+        }
+        std::sort(single_want.begin(), single_want.end(),
+                  [](const SegTriHit& a, const SegTriHit& b) { return a.seg < b.seg; });
+        expect_identical<SegTriHit>(ordered.records<&SegTriHit::seg>(single), single_want, "one record each");
+        expect_identical<SegTriHit>(ordered.records<&SegTriHit::seg>(single_odd_first), single_want,
+                                    "one record each, out of order");
+        EXPECT_TRUE(ordered.records<&SegTriHit::seg>(std::vector<SegTriHit>{}).empty());
     }
 }
 

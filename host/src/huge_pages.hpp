@@ -27,14 +27,17 @@ constexpr size_t whole_huge_pages(size_t bytes)
 void advise_huge_pages(void* data, size_t bytes);
 
 // Reserves room for n elements in `v`, backed by huge pages as above,
-// where v cannot be a HugeArray (a result handed to the caller). Its ends
-// short of huge-page boundaries stay in 4 KiB pages.
+// where v cannot be a HugeArray (a result handed to the caller). Its start
+// short of a huge-page boundary stays in 4 KiB pages; so would its end,
+// but from a huge page's worth of elements on it reserves a huge page
+// more, so that the n elements end inside the advised range (a closest
+// query's 283,208 records put back in order: 9.1 to 9.4 -> 7.1 to 7.7 ms).
 // The advice stays on the address range after the vector frees it, so
 // later allocations there may get huge pages too.
 template <class T>
 void reserve_huge(std::vector<T>& v, size_t n)
 {
-    v.reserve(n);
+    v.reserve(n + (n * sizeof(T) >= huge_page_bytes ? huge_page_bytes / sizeof(T) : 0));
     advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 
