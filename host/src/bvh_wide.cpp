@@ -88,8 +88,12 @@ template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::sp
         struct Child {
             uint32_t binary;
             SlotRange leaf; // count 0: an inner node
+            float area;     // an inner node's half_area (to open the largest)
         };
-        auto child_of = [&](uint32_t b) { return Child{b, slots[b].count <= wide_leaf_max ? slots[b] : SlotRange{}}; };
+        auto child_of = [&](uint32_t b) {
+            const bool is_leaf = slots[b].count <= wide_leaf_max;
+            return Child{b, is_leaf ? slots[b] : SlotRange{}, is_leaf ? 0.0f : half_area(binary[b])};
+        };
         std::array<Child, Width> kids{};
         uint32_t arity = 0;
         const shared::BvhNode& top = binary[p.binary];
@@ -103,9 +107,9 @@ template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::sp
             int open = -1;
             float open_area = -1.0f;
             for (uint32_t k = 0; k < arity; ++k) {
-                if (kids[k].leaf.count == 0 && half_area(binary[kids[k].binary]) > open_area) {
+                if (kids[k].leaf.count == 0 && kids[k].area > open_area) {
                     open = static_cast<int>(k);
-                    open_area = half_area(binary[kids[k].binary]);
+                    open_area = kids[k].area;
                 }
             }
             if (open < 0) {
