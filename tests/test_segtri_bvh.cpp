@@ -173,6 +173,26 @@ TEST(SegTriBvhCpu, SceneTakesTheWidthOfThisCpu)
     }
 }
 
+// The build's passes over every triangle run in parts from 65,536 of them
+// on (the boxes, the slot order), its subtrees on threads of their own: the
+// same tree, slots and triangles on 1 and 3 threads.
+TEST(SegTriBvhCpu, BuildIsTheSameOnAnyNumberOfThreads)
+{
+    const std::vector<Triangle3D> sphere = tools::uv_sphere(260, 130, 0.5f, 0.5f, 0.5f, 0.35f);
+    ASSERT_GE(sphere.size(), 65536u);
+    const detail::BvhData one = detail::build_bvh(sphere, 1);
+    const detail::BvhData three = detail::build_bvh(sphere, 3);
+    ASSERT_EQ(three.nodes.size(), one.nodes.size());
+    EXPECT_EQ(std::memcmp(three.nodes.data(), one.nodes.data(), one.nodes.size() * sizeof(one.nodes[0])), 0);
+    EXPECT_EQ(three.triangle_index, one.triangle_index);
+    ASSERT_EQ(three.triangles.size(), sphere.size());
+    EXPECT_EQ(std::memcmp(three.triangles.data(), one.triangles.data(), sphere.size() * sizeof(Triangle3D)), 0);
+    for (size_t slot = 0; slot < sphere.size(); ++slot) {
+        ASSERT_EQ(std::memcmp(&one.triangles[slot], &sphere[one.triangle_index[slot]], sizeof(Triangle3D)), 0)
+            << "slot " << slot;
+    }
+}
+
 // The CPU scene's threads and its spatial order in parts (from 65,536
 // segments on a scene of spatial_order_min_primitives triangles or more):
 // 1 and 3 threads, and queries of fewer segments (ordered on one thread),

@@ -1,5 +1,6 @@
 #include "bvh_build.hpp"
 #include "huge_pages.hpp"
+#include "parallel_rows.hpp"
 
 #include <glm/glm.hpp>
 
@@ -334,11 +335,15 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
         return out;
     }
     threads = threads != 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
-    HugeArray<Primitive> prims;
-    prims.reserve(n);
-    for (size_t i = 0; i < n; ++i) {
-        prims.push_back(primitive(box_of(i), static_cast<uint32_t>(i)));
-    }
+    // The passes over every primitive run in parts on every thread
+    // (parallel_parts: from 65,536 on).
+    const unsigned parts = parallel_parts(n, threads);
+    HugeArray<Primitive> prims = huge_vector<Primitive>(n);
+    for_each_part(n, parts, [&](unsigned, size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            prims[i] = primitive(box_of(i), static_cast<uint32_t>(i));
+        }
+    });
     Builder builder{prims};
     Builder::Subtree tree;
     tree.nodes.reserve(2 * n - 1); // a binary tree over n leaves or fewer
@@ -346,23 +351,27 @@ BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& bo
     builder.build(tree, 0, range_of(prims, 0, n), 0, threads - 1);
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
-    out.slot_index.reserve(n);
-    for (size_t slot = 0; slot < n; ++slot) {
-        out.slot_index.push_back(prims[slot].id());
-    }
+    out.slot_index = huge_vector<uint32_t>(n);
+    for_each_part(n, parts, [&](unsigned, size_t begin, size_t end) {
+        for (size_t slot = begin; slot < end; ++slot) {
+            out.slot_index[slot] = prims[slot].id();
+        }
+    });
     return out;
 }
 
 namespace {
 
-// The primitives in slot order.
-template <class T> HugeArray<T> in_slot_order(std::span<const T> primitives, const HugeArray<uint32_t>& slot_index)
+// The primitives in slot order, on up to `threads` threads.
+template <class T>
+HugeArray<T> in_slot_order(std::span<const T> primitives, const HugeArray<uint32_t>& slot_index, unsigned threads)
 {
-    HugeArray<T> out;
-    out.reserve(primitives.size());
-    for (size_t slot = 0; slot < primitives.size(); ++slot) {
-        out.push_back(primitives[slot_index[slot]]);
-    }
+    HugeArray<T> out = huge_vector<T>(primitives.size());
+    for_each_part(out.size(), parallel_parts(out.size(), threads), [&](unsigned, size_t begin, size_t end) {
+        for (size_t slot = begin; slot < end; ++slot) {
+            out[slot] = primitives[slot_index[slot]];
+        }
+    });
     return out;
 }
 
@@ -375,7 +384,7 @@ BvhData build_bvh(std::span<const Triangle3D> triangles, unsigned threads)
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
     out.triangle_index = std::move(tree.slot_index);
-    out.triangles = in_slot_order(triangles, out.triangle_index);
+    out.triangles = in_slot_order(triangles, out.triangle_index, threads);
     return out;
 }
 
@@ -392,7 +401,7 @@ Bvh2D build_bvh_2d(std::span<const Segment2D> segments, unsigned threads)
     out.nodes = std::move(tree.nodes);
     out.depth = tree.depth;
     out.segment_index = std::move(tree.slot_index);
-    out.segments = in_slot_order(segments, out.segment_index);
+    out.segments = in_slot_order(segments, out.segment_index, threads);
     return out;
 }
 

@@ -49,7 +49,8 @@ struct BvhTree {
 
 // Builds the tree over primitives 0 .. n - 1 with box_of(i) their
 // (conservative) boxes, on `threads` threads (0: every core), as build_bvh
-// below states. Every primitive is in exactly one leaf.
+// below states; box_of is called from all of them at once. Every
+// primitive is in exactly one leaf.
 BvhTree build_bvh_tree(size_t n, const std::function<shared::BvhBox(size_t)>& box_of, unsigned threads = 0);
 
 // A built BVH over triangles: nodes depth first (root 0, children adjacent), the triangles
