@@ -331,9 +331,9 @@ TEST(SpatialOrder, ResultsMapBackToTheCallersOrder)
         }
         ASSERT_EQ(shuffled.size(), records.size());
         expect_identical<SegTriHit>(ordered.records<&SegTriHit::seg>(shuffled), want, "records out of order");
-        // At most one record per element (a closest query's, mapped back by
-        // bits): every third position has none; in position order, and out
-        // of it (the odd positions' first).
+        // At most one record per element (a closest query's): every third
+        // position has none; in position order, and out of it (the odd
+        // positions' first).
         std::vector<SegTriHit> single, single_odd_first, single_want;
         for (uint32_t k = 0; k < segments.size(); ++k) {
             if (k % 3 != 0) {

@@ -53,8 +53,7 @@ HugeArray<uint32_t> spatial_order(std::span<const Segment2D> elements, bool rays
 // position, are mapped back here. Scratch while the query runs: the copy
 // and 4 bytes per element (28 in all for a 3D segment, 20 in 2D); before
 // the copy, 32 per element while the order is sorted; while records are
-// put back in order, a second copy of the records, and 8 bytes per element
-// (at most one record per element, as closest: a bit per element).
+// put back in order, 8 per element and a second copy of the records.
 template <class Element>
 struct SpatiallyOrdered {
     HugeArray<uint32_t> order; // position k -> the caller's index
@@ -62,8 +61,8 @@ struct SpatiallyOrdered {
     unsigned threads; // as given (0: every core): the mapping back runs on as many
 
     // On `threads` threads (0: every core), as spatial_order.
-    SpatiallyOrdered(std::span<const Element> in, bool rays, unsigned threads_)
-        : order(spatial_order(in, rays, threads_)), elements(huge_vector<Element>(in.size())), threads(threads_)
+    SpatiallyOrdered(std::span<const Element> in, bool rays, unsigned thread_count)
+        : order(spatial_order(in, rays, thread_count)), elements(huge_vector<Element>(in.size())), threads(thread_count)
     {
         for_each_part(order.size(), parallel_parts(order.size(), threads), [&](unsigned, size_t begin, size_t end) {
             for (size_t k = begin; k < end; ++k) {
@@ -86,56 +85,10 @@ struct SpatiallyOrdered {
         return out;
     }
 
-    // Records whose field `Index` names an element by position, in
-    // position order (gather_rows'), renamed and in the caller's element
-    // order; one element's records keep their order.
-    template <auto Index, class Record>
-    std::vector<Record> records(const std::vector<Record>& by_position) const
-    {
-        bool at_most_one = true; // per element, as a closest query's
-        for (size_t i = 1; i < by_position.size() && at_most_one; ++i) {
-            at_most_one = by_position[i - 1].*Index < by_position[i].*Index;
-        }
-        return at_most_one ? one_record_each<Index>(by_position) : records_by_count<Index>(by_position);
-    }
-
-private:
-    // Each record's place: the number of the caller's elements before its
-    // own that have one (a bit per element, and a count per 64 of them),
-    // the records put there on every thread. (A closest query's 283,208
-    // records of 1M segments: 11 ms by counts, BENCHMARKS.md.)
-    template <auto Index, class Record>
-    std::vector<Record> one_record_each(const std::vector<Record>& by_position) const
-    {
-        std::vector<uint64_t> has((order.size() + 63) / 64, 0);
-        for (const Record& h : by_position) {
-            const uint32_t c = order[h.*Index];
-            has[c / 64] |= uint64_t(1) << (c % 64);
-        }
-        std::vector<size_t> before(has.size());
-        size_t sum = 0;
-        for (size_t w = 0; w < has.size(); ++w) {
-            before[w] = sum;
-            sum += static_cast<size_t>(__builtin_popcountll(has[w]));
-        }
-        std::vector<Record> out = huge_result<Record>(by_position.size());
-        for_each_part(by_position.size(), parallel_parts(by_position.size(), threads),
-                      [&](unsigned, size_t begin, size_t end) {
-                          for (size_t i = begin; i < end; ++i) {
-                              Record h = by_position[i];
-                              const uint32_t c = order[h.*Index];
-                              const uint64_t below = (uint64_t(1) << (c % 64)) - 1;
-                              h.*Index = c;
-                              out[before[c / 64] + static_cast<size_t>(__builtin_popcountll(has[c / 64] & below))] = h;
-                          }
-                      });
-        return out;
-    }
-
-    // Any number of records per element: a stable counting sort by the
-    // caller's index.
-    template <auto Index, class Record>
-    std::vector<Record> records_by_count(const std::vector<Record>& by_position) const
+    // Records whose field `Index` names an element by position, renamed and
+    // in the caller's element order; one element's records keep their order
+    // (a stable counting sort).
+    template <auto Index, class Record> std::vector<Record> records(const std::vector<Record>& by_position) const
     {
         HugeArray<size_t> first = huge_vector<size_t>(order.size() + 1);
         for (const Record& h : by_position) {
