@@ -13,8 +13,11 @@
 // BVH_UNFINISHED instead (count, any; closest: as its kind): Mesa's
 // llvmpipe ends every loop of an invocation after 65535 iterations in all
 // (host/src/pair_tiling.hpp), and the host finishes such a segment with the
-// same traversal in C++. Every candidate pair is decided by segtri_intersect,
-// so the results are the all-pairs kernels', record for record.
+// same traversal in C++. Every candidate pair is decided as the all-pairs
+// kernels decide it (the first pass, segtri_intersect where it leaves the
+// pair open), and a record is segtri_intersect's (segtri_filtered_hit's
+// where the first pass proved the hit: the same record), so the results are
+// the all-pairs kernels', record for record.
 //
 // Bindings: 0 segments (6 floats each, vkisect::Segment3D), 1 the scene's
 // triangles in slot order (9 floats each), 2 per-segment results (fill: the
@@ -203,8 +206,8 @@ void main()
 #if defined(SEGTRI_BVH_MODE_CLOSEST)
     g_best_slot = NO_SLOT;
     bool finished = bvh_traverse(g_p0, g_p1, g_ray, pc.node_count, pc.step_budget);
-    // The record of the closest hit, computed once (segtri_intersect, as
-    // the all-pairs closest kernel does).
+    // The record of the closest hit, computed once (record_of: the record
+    // the all-pairs closest kernel computes).
     SegTriRecord best = segtri_no_hit(SEGTRI_KIND_DISJOINT);
     if (!finished || g_undecided) {
         best.kind = BVH_UNFINISHED;

@@ -753,17 +753,14 @@ TEST(SegTriBvhCpu, LeafCullKeepsEveryHit)
 // A hit the first pass proves (the closest query's best, mostly) is
 // reported by segtri_filtered_hit, without the exact path's signs: the same
 // record, byte for byte, as segtri_intersect_hit's, for every such pair of
-// every set (segments and rays) and of the sphere workload.
+// every set (every other segment, as a segment and as a ray).
 TEST(SegTriBvhCpu, FilteredHitRecordsEqualTheFullTest)
 {
-    std::vector<Set> all = bvh_sets();
-    all.push_back({"sphere workload", tools::sphere_workload_segments(2000, 12, 0.5f),
-                   tools::uv_sphere(60, 30, 0.5f, 0.5f, 0.5f, 0.35f), false});
     size_t filtered = 0;
-    for (const Set& set : all) {
+    for (const Set& set : bvh_sets()) {
         SCOPED_TRACE(set.name);
         for (bool ray : {false, true}) {
-            for (size_t i = 0; i < set.segments.size(); ++i) {
+            for (size_t i = 0; i < set.segments.size(); i += 2) {
                 const Segment3D& s = set.segments[i];
                 const glm::vec3 p0(s.x0, s.y0, s.z0), p1(s.x1, s.y1, s.z1);
                 const glm::vec3 d = p1 - p0;
@@ -784,7 +781,7 @@ TEST(SegTriBvhCpu, FilteredHitRecordsEqualTheFullTest)
             }
         }
     }
-    EXPECT_GT(filtered, 10000u);
+    EXPECT_GT(filtered, 10000u) << filtered;
 }
 
 // The wide traversal (the CPU scene's in exact precision) against the

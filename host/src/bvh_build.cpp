@@ -207,7 +207,8 @@ struct Builder {
         // bin: each fills one of bin_sets sets of bins in turn, so that a
         // bin's update does not wait on the one before (binning 1M of the
         // sphere's triangles: 4.4 -> 3.0 ms), and the sets are merged.
-        // (Bounds are minima and maxima: the merged bins are the same.)
+        // (Bounds are minima and maxima: the merged bins are the same, up
+        // to the sign of a zero bound, which no box test tells apart.)
         constexpr size_t bin_sets = 4;
         std::array<std::array<Bin, bin_count>, bin_sets> sets{};
         for (size_t i = r.begin; i < r.end; ++i) {

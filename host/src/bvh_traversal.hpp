@@ -90,15 +90,29 @@ struct SegmentVisit {
         return shared::segtri_intersect_hit(p0, p1, v0, v1, v2, ray, exact);
     }
 
-    // The pair's record.
-    shared::SegTriRecord test(uint slot) const
+    // The triangle in `slot`.
+    struct Vertices {
+        vec3 v0, v1, v2;
+    };
+    Vertices vertices(uint slot) const
     {
         const Triangle3D& t = bvh.triangles[slot];
-        shared::SegTriRecord h =
-            full_test(p0, p1, vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2), ray, exact);
+        return Vertices{vec3(t.x0, t.y0, t.z0), vec3(t.x1, t.y1, t.z1), vec3(t.x2, t.y2, t.z2)};
+    }
+    // A record of the pair, named as the query's (seg, and the slot's
+    // triangle index).
+    shared::SegTriRecord named(shared::SegTriRecord h, uint slot) const
+    {
         h.seg = seg;
         h.tri = bvh.triangle_index[slot];
         return h;
+    }
+
+    // The pair's record.
+    shared::SegTriRecord test(uint slot) const
+    {
+        const Vertices t = vertices(slot);
+        return named(full_test(p0, p1, t.v0, t.v1, t.v2, ray, exact), slot);
     }
     // Whether the pair hits, and its r, as the kernel's hits_slot decides:
     // the branch-free first pass where it decides, segtri_intersect where it
@@ -107,18 +121,15 @@ struct SegmentVisit {
     // record).
     bool hits(uint slot, float& r, bool& filtered) const
     {
-        const Triangle3D& t = bvh.triangles[slot];
-        const vec3 v0(t.x0, t.y0, t.z0);
-        const vec3 v1(t.x1, t.y1, t.z1);
-        const vec3 v2(t.x2, t.y2, t.z2);
+        const Vertices t = vertices(slot);
         const shared::SegTriFiltered q =
-            shared::segtri_first_pass(shared::segtri_frame(v0, v1, v2), v0, p0, p1, d, ray, exact);
+            shared::segtri_first_pass(shared::segtri_frame(t.v0, t.v1, t.v2), t.v0, p0, p1, d, ray, exact);
         filtered = exact && q.hit;
         if (!q.undecided) {
             r = q.r;
             return q.hit;
         }
-        const shared::SegTriRecord h = full_test(p0, p1, v0, v1, v2, ray, exact);
+        const shared::SegTriRecord h = full_test(p0, p1, t.v0, t.v1, t.v2, ray, exact);
         r = h.r;
         return shared::segtri_is_hit(h.kind);
     }
@@ -131,14 +142,9 @@ struct SegmentVisit {
     // record (segtri_filtered_hit), for a fraction of the cost.
     shared::SegTriRecord filtered_record(uint slot, float r) const
     {
-        const Triangle3D& t = bvh.triangles[slot];
-        const vec3 v0(t.x0, t.y0, t.z0);
-        const vec3 v1(t.x1, t.y1, t.z1);
-        const vec3 v2(t.x2, t.y2, t.z2);
-        shared::SegTriRecord h = shared::segtri_filtered_hit(p0, d, v0, v1, v2, shared::segtri_frame(v0, v1, v2), r);
-        h.seg = seg;
-        h.tri = bvh.triangle_index[slot];
-        return h;
+        const Vertices t = vertices(slot);
+        return named(shared::segtri_filtered_hit(p0, d, t.v0, t.v1, t.v2, shared::segtri_frame(t.v0, t.v1, t.v2), r),
+                     slot);
     }
 };
 
@@ -363,7 +369,8 @@ inline LeafSegment leaf_segment(const SegmentVisit& v)
 // past end(). A visitor whose end() never shrinks and whose result does
 // not depend on the order of its visits (any, count, hits) declares
 // `void in_any_order() const`, and its children are visited in child order
-// instead, without the sort (BENCHMARKS.md: count about 5% faster).
+// instead, without the sort (BENCHMARKS.md, "Less work around the walk":
+// count 0.169-0.175 -> 0.161-0.164 s on the sphere workload).
 template <uint32_t Width, class Visitor>
 [[gnu::always_inline]] inline void wide_traverse(const WideBvhNode<Width>* nodes, const SegmentVisit& v,
                                                  Visitor& visitor)

@@ -37,7 +37,7 @@ void advise_huge_pages(void* data, size_t bytes);
 template <class T>
 void reserve_huge(std::vector<T>& v, size_t n)
 {
-    v.reserve(n + (n * sizeof(T) >= huge_page_bytes ? huge_page_bytes / sizeof(T) : 0));
+    v.reserve(n + (n * sizeof(T) >= huge_page_bytes ? (huge_page_bytes + sizeof(T) - 1) / sizeof(T) : 0));
     advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 

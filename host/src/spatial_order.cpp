@@ -69,7 +69,7 @@ template <class PointOf> HugeArray<uint32_t> morton_order_of(size_t n, PointOf&&
         lo = glm::min(lo, part_lo[part]);
         hi = glm::max(hi, part_hi[part]);
     }
-    // The axes along which the points differ share the code's code_bits:
+    // The axes along which the points differ share morton_code_bits:
     // 8 each in 3D, 12 each in a plane (a 2D set's z = 0), 24 on a line.
     int axes[3];
     int active = 0;

@@ -1181,8 +1181,10 @@ SegTriRecord segtri_intersect_exact(vec3 p0, vec3 p1, vec3 v0, vec3 v1, vec3 v2,
 // are the boxes apart: the hit is certain), num and den pass
 // segtri_r_from_filter (past SEGTRI_R_CONDITION times their bounds), so r
 // is the filter's segtri_open_r, and the hit is inside at p0 + r d. d is
-// p1 - p0 as segtri_intersect_exact rounds it. (The C++ traversal's closest
-// query reports its best hit this way where the first pass decided it.)
+// p1 - p0 as segtri_intersect_exact rounds it. (The BVH queries report a
+// hit this way where their first pass proved it: the C++ traversal's
+// closest, segtri_bvh.comp's closest and hits;
+// FilteredHitRecordsEqualTheFullTest compares the two records.)
 SegTriRecord segtri_filtered_hit(vec3 p0, vec3 d, vec3 v0, vec3 v1, vec3 v2, SegTriFrame f, float r)
 {
     precise vec3 at = p0 + r * d;
