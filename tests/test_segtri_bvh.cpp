@@ -577,6 +577,57 @@ TEST(SegTriBvhCpu, WideTreesAreWellFormedAtEveryScale)
     expect_wide_trees_well_formed_at_every_scale<detail::wide_bvh_avx2>();
 }
 
+// From collapse_parallel_min_nodes binary nodes on, the collapse on 2 or
+// more threads takes the root's subtrees in two groups: the same tree as on
+// one thread, node for node in a walk from the root (only where the nodes
+// lie in the array differs), and well formed.
+template <uint32_t Width> void expect_wide_tree_the_same_on_two_threads()
+{
+    SCOPED_TRACE("width " + std::to_string(Width));
+    const std::vector<Triangle3D> mesh = tools::uv_sphere(260, 130, 0.5f, 0.5f, 0.5f, 0.35f);
+    const detail::BvhData d = detail::build_bvh(mesh, 2);
+    ASSERT_GE(d.nodes.size(), detail::collapse_parallel_min_nodes);
+    const detail::HugeArray<detail::WideBvhNode<Width>> one = detail::collapse_to_wide<Width>(d.nodes, 1);
+    const detail::HugeArray<detail::WideBvhNode<Width>> two = detail::collapse_to_wide<Width>(d.nodes, 2);
+    ASSERT_EQ(two.size(), one.size());
+    expect_wide_well_formed<Width>(two, d, "collapsed on 2 threads");
+    std::vector<std::pair<uint32_t, uint32_t>> stack = {{0, 0}};
+    size_t compared = 0, moved = 0;
+    while (!stack.empty()) {
+        const auto [i, j] = stack.back();
+        stack.pop_back();
+        ++compared;
+        moved += i != j ? 1 : 0;
+        const detail::WideBvhNode<Width>& a = one[i];
+        const detail::WideBvhNode<Width>& b = two[j];
+        ASSERT_EQ(a.arity, b.arity) << "node " << i;
+        for (uint32_t k = 0; k < Width; ++k) {
+            ASSERT_EQ(std::memcmp(&a.lo_x[k], &b.lo_x[k], 4) | std::memcmp(&a.lo_y[k], &b.lo_y[k], 4) |
+                          std::memcmp(&a.lo_z[k], &b.lo_z[k], 4) | std::memcmp(&a.hi_x[k], &b.hi_x[k], 4) |
+                          std::memcmp(&a.hi_y[k], &b.hi_y[k], 4) | std::memcmp(&a.hi_z[k], &b.hi_z[k], 4),
+                      0)
+                << "node " << i << ", child " << k << ": another box";
+            if (k >= a.arity) {
+                continue;
+            }
+            ASSERT_EQ(a.count[k], b.count[k]) << "node " << i << ", child " << k;
+            if (a.count[k] != 0) {
+                ASSERT_EQ(a.child[k], b.child[k]) << "node " << i << ", child " << k << ": another leaf";
+            } else {
+                stack.push_back({a.child[k], b.child[k]});
+            }
+        }
+    }
+    EXPECT_EQ(compared, one.size()) << "every node reached";
+    EXPECT_GT(moved, one.size() / 4) << "the second group's nodes lie after the first's";
+}
+
+TEST(SegTriBvhCpu, WideTreeIsTheSameOnAnyNumberOfThreads)
+{
+    expect_wide_tree_the_same_on_two_threads<detail::wide_bvh_narrow>();
+    expect_wide_tree_the_same_on_two_threads<detail::wide_bvh_avx2>();
+}
+
 // A refit in place (refit_wide after refit_bvh): the same tree, each box
 // exactly the union of its subtree's moved triangles' padded boxes.
 template <uint32_t Width> void expect_wide_tree_refits_in_place()

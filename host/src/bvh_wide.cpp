@@ -1,6 +1,9 @@
 #include "bvh_wide.hpp"
 
+#include <algorithm>
 #include <array>
+#include <future>
+#include <vector>
 
 namespace vkisect::detail {
 namespace {
@@ -54,7 +57,129 @@ bool cpu_has_avx2()
 
 uint32_t cpu_wide_width() { return cpu_has_avx2() ? wide_bvh_avx2 : wide_bvh_narrow; }
 
-template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::span<const shared::BvhNode> binary)
+namespace {
+
+// A wide node's children before their wide nodes exist: the binary node's
+// two, each inner one of largest surface area opened in turn until there
+// are Width, or only leaves (binary leaves, and subtrees small enough to be
+// one). A root that is a leaf stands alone.
+struct WideChild {
+    uint32_t binary;
+    SlotRange leaf; // count 0: an inner node
+    float area;     // an inner node's half_area (to open the largest)
+};
+
+template <uint32_t Width> struct WideChildren {
+    std::array<WideChild, Width> kids{};
+    uint32_t arity = 0;
+};
+
+template <uint32_t Width>
+WideChildren<Width> children_of(std::span<const shared::BvhNode> binary, const HugeArray<SlotRange>& slots, uint32_t b)
+{
+    auto child_of = [&](uint32_t c) {
+        const bool is_leaf = slots[c].count <= wide_leaf_max;
+        return WideChild{c, is_leaf ? slots[c] : SlotRange{}, is_leaf ? 0.0f : half_area(binary[c])};
+    };
+    WideChildren<Width> w;
+    const shared::BvhNode& top = binary[b];
+    if (top.count != 0) {
+        w.kids[w.arity++] = child_of(b);
+        return w;
+    }
+    w.kids[w.arity++] = child_of(top.first);
+    w.kids[w.arity++] = child_of(top.first + 1);
+    while (w.arity < Width) {
+        int open = -1;
+        float open_area = -1.0f;
+        for (uint32_t k = 0; k < w.arity; ++k) {
+            if (w.kids[k].leaf.count == 0 && w.kids[k].area > open_area) {
+                open = static_cast<int>(k);
+                open_area = w.kids[k].area;
+            }
+        }
+        if (open < 0) {
+            break;
+        }
+        const uint32_t first = binary[w.kids[open].binary].first;
+        w.kids[open] = child_of(first);
+        w.kids[w.arity++] = child_of(first + 1);
+    }
+    return w;
+}
+
+// The wide node of `w`: its children's boxes and leaves; an inner child's
+// node index is the caller's to set (count 0).
+template <uint32_t Width>
+WideBvhNode<Width> node_of(std::span<const shared::BvhNode> binary, const WideChildren<Width>& w)
+{
+    WideBvhNode<Width> node{};
+    node.arity = w.arity;
+    for (uint32_t k = 0; k < Width; ++k) {
+        if (k >= w.arity) {
+            // Never entered (the lane is masked by arity); an empty box all
+            // the same.
+            node.lo_x[k] = node.lo_y[k] = node.lo_z[k] = shared::BVH_FAR;
+            node.hi_x[k] = node.hi_y[k] = node.hi_z[k] = -shared::BVH_FAR;
+            continue;
+        }
+        const shared::BvhNode& n = binary[w.kids[k].binary];
+        node.lo_x[k] = n.lo.x;
+        node.lo_y[k] = n.lo.y;
+        node.lo_z[k] = n.lo.z;
+        node.hi_x[k] = n.hi.x;
+        node.hi_y[k] = n.hi.y;
+        node.hi_z[k] = n.hi.z;
+        node.child[k] = w.kids[k].leaf.first;
+        node.count[k] = static_cast<uint8_t>(w.kids[k].leaf.count);
+    }
+    return node;
+}
+
+// (binary node, its wide node's index in the array being filled).
+struct Pending {
+    uint32_t binary;
+    uint32_t wide;
+};
+
+// The wide nodes of `pending`'s binary nodes (their places allocated in
+// `out`) and of their subtrees, depth first: a node's inner children are
+// allocated together, then the first one's subtree comes next. At most
+// Width - 1 entries more per level wait than on the level above, over at
+// most BVH_MAX_DEPTH levels.
+template <uint32_t Width>
+void collapse_pending(std::span<const shared::BvhNode> binary, const HugeArray<SlotRange>& slots,
+                      HugeArray<WideBvhNode<Width>>& out, std::vector<Pending> pending)
+{
+    pending.reserve(pending.size() + (Width - 1) * shared::BVH_MAX_DEPTH + 1);
+    while (!pending.empty()) {
+        const Pending p = pending.back();
+        pending.pop_back();
+        const WideChildren<Width> w = children_of<Width>(binary, slots, p.binary);
+        WideBvhNode<Width> node = node_of<Width>(binary, w);
+        std::array<uint32_t, Width> inner_children{};
+        uint32_t inner = 0;
+        for (uint32_t k = 0; k < w.arity; ++k) {
+            if (w.kids[k].leaf.count == 0) {
+                node.child[k] = static_cast<uint32_t>(out.size());
+                out.emplace_back();
+                inner_children[inner++] = k;
+            }
+        }
+        // The pending stack takes them last first, so that the first
+        // child's subtree comes next.
+        for (uint32_t j = inner; j-- > 0;) {
+            const uint32_t k = inner_children[j];
+            pending.push_back({w.kids[k].binary, node.child[k]});
+        }
+        out[p.wide] = node;
+    }
+}
+
+} // namespace
+
+template <uint32_t Width>
+HugeArray<WideBvhNode<Width>> collapse_to_wide(std::span<const shared::BvhNode> binary, unsigned threads)
 {
     HugeArray<WideBvhNode<Width>> wide;
     if (binary.empty()) {
@@ -65,98 +190,58 @@ template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::sp
     // address-space bound: only the nodes written are resident).
     wide.reserve(binary.size() / 2 + 1);
     const HugeArray<SlotRange> slots = subtree_slots(binary);
-    // (binary node, wide node to fill), depth first: a node's inner
-    // children are allocated together, then the first one's subtree.
-    struct Pending {
-        uint32_t binary;
-        uint32_t wide;
-    };
-    // At most Width - 1 entries more per level than the level above (a
-    // node's inner children but the first go on waiting), over at most
-    // BVH_MAX_DEPTH levels.
-    std::vector<Pending> pending;
-    pending.reserve((Width - 1) * shared::BVH_MAX_DEPTH + 1);
-    wide.emplace_back();
-    pending.push_back({0, 0});
-    while (!pending.empty()) {
-        const Pending p = pending.back();
-        pending.pop_back();
-        // The children: the node's two, each inner one of largest area
-        // opened in turn until there are Width, or only leaves (binary
-        // leaves, and subtrees small enough to be one). A root that is a
-        // leaf stands alone.
-        struct Child {
-            uint32_t binary;
-            SlotRange leaf; // count 0: an inner node
-            float area;     // an inner node's half_area (to open the largest)
-        };
-        auto child_of = [&](uint32_t b) {
-            const bool is_leaf = slots[b].count <= wide_leaf_max;
-            return Child{b, is_leaf ? slots[b] : SlotRange{}, is_leaf ? 0.0f : half_area(binary[b])};
-        };
-        std::array<Child, Width> kids{};
-        uint32_t arity = 0;
-        const shared::BvhNode& top = binary[p.binary];
-        if (top.count != 0) {
-            kids[arity++] = child_of(p.binary);
-        } else {
-            kids[arity++] = child_of(top.first);
-            kids[arity++] = child_of(top.first + 1);
+    const WideChildren<Width> top = children_of<Width>(binary, slots, 0);
+    std::vector<uint32_t> inner; // the root's inner children (k)
+    for (uint32_t k = 0; k < top.arity; ++k) {
+        if (top.kids[k].leaf.count == 0) {
+            inner.push_back(k);
         }
-        while (arity < Width) {
-            int open = -1;
-            float open_area = -1.0f;
-            for (uint32_t k = 0; k < arity; ++k) {
-                if (kids[k].leaf.count == 0 && kids[k].area > open_area) {
-                    open = static_cast<int>(k);
-                    open_area = kids[k].area;
-                }
-            }
-            if (open < 0) {
-                break;
-            }
-            const uint32_t first = binary[kids[open].binary].first;
-            kids[open] = child_of(first);
-            kids[arity++] = child_of(first + 1);
-        }
-        // Children are written (and their wide nodes allocated) in order;
-        // the pending stack takes them last first, so that the first
-        // child's subtree comes next.
-        WideBvhNode<Width> node{};
-        node.arity = arity;
-        std::array<uint32_t, Width> inner_children{};
-        uint32_t inner = 0;
-        for (uint32_t k = 0; k < Width; ++k) {
-            if (k >= arity) {
-                // Never entered (the lane is masked by arity); an empty
-                // box all the same.
-                node.lo_x[k] = node.lo_y[k] = node.lo_z[k] = shared::BVH_FAR;
-                node.hi_x[k] = node.hi_y[k] = node.hi_z[k] = -shared::BVH_FAR;
-                continue;
-            }
-            const shared::BvhNode& n = binary[kids[k].binary];
-            node.lo_x[k] = n.lo.x;
-            node.lo_y[k] = n.lo.y;
-            node.lo_z[k] = n.lo.z;
-            node.hi_x[k] = n.hi.x;
-            node.hi_y[k] = n.hi.y;
-            node.hi_z[k] = n.hi.z;
-            if (kids[k].leaf.count != 0) {
-                node.child[k] = kids[k].leaf.first;
-                node.count[k] = static_cast<uint8_t>(kids[k].leaf.count);
-            } else {
-                node.child[k] = static_cast<uint32_t>(wide.size());
-                node.count[k] = 0;
-                wide.emplace_back();
-                inner_children[inner++] = k;
-            }
-        }
-        for (uint32_t j = inner; j-- > 0;) {
-            const uint32_t k = inner_children[j];
-            pending.push_back({kids[k].binary, node.child[k]});
-        }
-        wide[p.wide] = node;
     }
+    if (threads < 2 || binary.size() < collapse_parallel_min_nodes || inner.size() < 2) {
+        wide.emplace_back();
+        collapse_pending<Width>(binary, slots, wide, {{0, 0}});
+        return wide;
+    }
+    // The root's inner children in two groups of about as many triangles
+    // (in child order: the first ones here, the others on a thread of their
+    // own into nodes of their own, appended after and renumbered).
+    uint64_t total = 0;
+    for (uint32_t k : inner) {
+        total += slots[top.kids[k].binary].count;
+    }
+    size_t split = 0;
+    for (uint64_t here = 0; split + 1 < inner.size() && 2 * here < total; ++split) {
+        here += slots[top.kids[inner[split]].binary].count;
+    }
+    split = std::max<size_t>(split, 1);
+    WideBvhNode<Width> root = node_of<Width>(binary, top);
+    wide.emplace_back();
+    std::vector<Pending> here, there;
+    HugeArray<WideBvhNode<Width>> other;
+    other.reserve(binary.size() / 2 + 1);
+    for (size_t j = 0; j < inner.size(); ++j) {
+        const uint32_t k = inner[j];
+        HugeArray<WideBvhNode<Width>>& out = j < split ? wide : other;
+        root.child[k] = static_cast<uint32_t>(out.size());
+        out.emplace_back();
+        (j < split ? here : there).push_back({top.kids[k].binary, root.child[k]});
+    }
+    std::reverse(here.begin(), here.end()); // the first child's subtree first
+    std::reverse(there.begin(), there.end());
+    auto done = std::async(std::launch::async, [&] { collapse_pending<Width>(binary, slots, other, there); });
+    collapse_pending<Width>(binary, slots, wide, here);
+    done.get();
+    const uint32_t base = static_cast<uint32_t>(wide.size());
+    for (size_t j = split; j < inner.size(); ++j) {
+        root.child[inner[j]] += base;
+    }
+    for (WideBvhNode<Width> n : other) {
+        for (uint32_t k = 0; k < n.arity; ++k) {
+            n.child[k] += n.count[k] == 0 ? base : 0;
+        }
+        wide.push_back(n);
+    }
+    wide[0] = root;
     return wide;
 }
 
@@ -194,8 +279,8 @@ void refit_wide(std::span<WideBvhNode<Width>> wide, std::span<const Triangle3D> 
     }
 }
 
-template HugeArray<WideBvhNode<wide_bvh_narrow>> collapse_to_wide(std::span<const shared::BvhNode>);
-template HugeArray<WideBvhNode<wide_bvh_avx2>> collapse_to_wide(std::span<const shared::BvhNode>);
+template HugeArray<WideBvhNode<wide_bvh_narrow>> collapse_to_wide(std::span<const shared::BvhNode>, unsigned);
+template HugeArray<WideBvhNode<wide_bvh_avx2>> collapse_to_wide(std::span<const shared::BvhNode>, unsigned);
 template void refit_wide(std::span<WideBvhNode<wide_bvh_narrow>>, std::span<const Triangle3D>);
 template void refit_wide(std::span<WideBvhNode<wide_bvh_avx2>>, std::span<const Triangle3D>);
 

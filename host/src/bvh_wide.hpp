@@ -86,9 +86,16 @@ static_assert(sizeof(WideBvhNode<wide_bvh_avx2>) == 256);
 // stack bound holds. Memory, in huge pages: for the 998,000-triangle
 // sphere's 1,100,567 binary nodes, 142,872 nodes of 4 (128 bytes: 18.3 MB,
 // 18 bytes per triangle) or 86,911 nodes of 8 (256 bytes: 22.2 MB, 22 bytes
-// per triangle). O(nodes), on one thread (15 ms for the sphere at width 4,
-// 19 ms at width 8).
-template <uint32_t Width> HugeArray<WideBvhNode<Width>> collapse_to_wide(std::span<const shared::BvhNode> binary);
+// per triangle). O(nodes): on one thread 15 ms for the sphere at width 4,
+// 19 ms at width 8. From collapse_parallel_min_nodes binary nodes on, with
+// `threads` of 2 or more, the subtrees of the root's inner children are
+// collapsed in two groups of about as many triangles, the second on a
+// thread of its own into nodes appended after the first's: the same tree
+// (WideTreeIsTheSameOnAnyNumberOfThreads), 13 to 14 ms at width 8 on two
+// threads (BENCHMARKS.md, "Less work around the walk").
+constexpr size_t collapse_parallel_min_nodes = size_t(1) << 16;
+template <uint32_t Width>
+HugeArray<WideBvhNode<Width>> collapse_to_wide(std::span<const shared::BvhNode> binary, unsigned threads = 1);
 
 // Refit: every child box from the moved triangles in `slot_triangles` (slot
 // order), in place, the tree kept: a leaf's box is the union of its

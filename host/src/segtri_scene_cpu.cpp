@@ -100,10 +100,10 @@ private:
                                        static_cast<uint32_t>(bvh_.nodes.size())};
         wide_view_ = binary_view_;
         if (width == detail::wide_bvh_avx2) {
-            wide_avx2_ = detail::collapse_to_wide<detail::wide_bvh_avx2>(bvh_.nodes);
+            wide_avx2_ = detail::collapse_to_wide<detail::wide_bvh_avx2>(bvh_.nodes, threads_);
             wide_view_.wide_avx2 = wide_avx2_.data();
         } else {
-            wide_ = detail::collapse_to_wide<detail::wide_bvh_narrow>(bvh_.nodes);
+            wide_ = detail::collapse_to_wide<detail::wide_bvh_narrow>(bvh_.nodes, threads_);
             wide_view_.wide = wide_.data();
         }
     }
