@@ -30,8 +30,9 @@ void advise_huge_pages(void* data, size_t bytes);
 // where v cannot be a HugeArray (a result handed to the caller). Its start
 // short of a huge-page boundary stays in 4 KiB pages; so would its end,
 // but from a huge page's worth of elements on it reserves a huge page
-// more, so that the n elements end inside the advised range (a closest
-// query's 283,208 records put back in order: 9.1 to 9.4 -> 7.1 to 7.7 ms).
+// more, so that the n elements end inside the advised range (a record
+// mapping measured with it: 9.1 to 9.4 -> 7.1 to 7.7 ms for a closest
+// query's 283,208 records; BENCHMARKS.md, "Less work around the walk").
 // The advice stays on the address range after the vector frees it, so
 // later allocations there may get huge pages too.
 template <class T>
